@@ -1,0 +1,26 @@
+"""Simulation: the Unitree A1 in PyBullet with PMTG control over procedural terrain."""
+
+import gymnasium
+
+from envs.locomotion import A1TerrainEnv
+from envs.observation import (
+    ACTION_SIZE,
+    OBSERVATION_SIZE,
+    OBSERVATION_SLICES,
+    OBSERVATION_VERSION,
+    PROPRIOCEPTIVE_SIZE,
+)
+
+ENV_ID = "poet/A1Terrain-v0"
+if ENV_ID not in gymnasium.registry:
+    gymnasium.register(id=ENV_ID, entry_point="envs.locomotion:A1TerrainEnv")
+
+__all__ = [
+    "ACTION_SIZE",
+    "A1TerrainEnv",
+    "ENV_ID",
+    "OBSERVATION_SIZE",
+    "OBSERVATION_SLICES",
+    "OBSERVATION_VERSION",
+    "PROPRIOCEPTIVE_SIZE",
+]

@@ -1,0 +1,398 @@
+"""The A1 walking environment: PMTG control over procedurally generated terrain.
+
+``A1TerrainEnv`` follows the Gymnasium API.
+
+Action space: ``Box(-1, 1, (16,))``.  Values 0-11 are foot-position residuals
+per leg (FR, FL, RR, RL) and axis (x, y, z), scaled to +-0.12 m in x and
++-0.10 m in y and z and added to the trajectory generators' targets; values
+12-15 are per-leg frequency offsets scaled to +-0.5 Hz around 1.25 Hz.
+Out-of-range values are clipped; a NaN or inf action ends the episode as a
+fall with zero reward.
+
+Observation space: ``Box(-inf, inf, (43,))``, laid out in
+``envs.observation`` (version ``OBSERVATION_VERSION``): joint angles and
+velocities, roll, pitch and body rates (the 29 proprioceptive values), phase
+features, body-frame base velocity and the command.
+
+Reward: per action, the sum of named parts returned in ``info["reward_parts"]``
+(``reward="thesis"``, the default, is equation 4.1; ``"energy"`` is the
+energy-minimisation reward; see ``envs.rewards``).
+
+Episode end: ``terminated`` when |roll| or |pitch| exceeds 1 rad (a fall) or
+the action is not finite; ``truncated`` after ``max_steps`` actions (420 =
+7 s at 60 Hz).  Physics runs at 240 Hz with a PD torque loop on every
+physics step.
+
+Randomness: everything random in an episode (pushes, foot friction and, when
+``terrain_seed`` is None, the terrain) is drawn from the seed given to
+``reset``, so the same seed and actions give the same trajectory.
+"""
+
+from __future__ import annotations
+
+import math
+
+import contextlib
+import os
+
+import gymnasium
+import numpy as np
+
+
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Silence what PyBullet's C code prints to stdout (build time, argv), which would corrupt --json output."""
+    try:
+        fd = os.dup(1)
+    except OSError:  # no stdout to protect
+        yield
+        return
+    try:
+        import sys
+
+        sys.stdout.flush()
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 1)
+            yield
+            _LIBC and _LIBC.fflush(None)  # C stdio buffers what it printed: drop it now
+    finally:
+        os.dup2(fd, 1)
+        os.close(fd)
+
+
+def _load_libc():
+    try:
+        import ctypes
+
+        return ctypes.CDLL(None)
+    except OSError:
+        return None
+
+
+_LIBC = _load_libc()
+if _LIBC is not None and hasattr(_LIBC, "mallopt"):
+    # A heightfield swap makes PyBullet build ~14 MB of triangle arrays; with
+    # glibc's defaults each goes through mmap and page faults.  Keeping such
+    # blocks in the heap makes a swap ~25% faster and keeps its time steady.
+    _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+    _LIBC.mallopt(_M_MMAP_THRESHOLD, 32 * 1024 * 1024)
+    _LIBC.mallopt(_M_TRIM_THRESHOLD, 256 * 1024 * 1024)
+
+
+with _quiet_stdout():
+    import pybullet
+    import pybullet_data
+    from pybullet_utils import bullet_client
+
+from envs import a1
+from envs.kinematics import inverse_kinematics
+from envs.observation import ACTION_SIZE, FORWARD_COMMAND, OBSERVATION_SIZE, OBSERVATION_VERSION
+from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
+from envs.rewards import REWARDS
+from terrains import CELL_SIZE, COLS, FLAT, ROWS, TerrainCache, validate_encoding
+
+FALL_ANGLE = 1.0  # rad, roll or pitch
+# Every heightfield given to PyBullet spans at most [-HEIGHT_BOUND, HEIGHT_BOUND].
+# The shape is first created with exactly that range, because PyBullet keeps
+# the first heightfield's height range (its bounding box and centre) when
+# data is swapped in place; without this a taller swapped-in terrain lies
+# outside the box and the robot falls through it.
+HEIGHT_BOUND = 2.0
+PUSH_STD = 30.0  # N, per axis
+_COMMAND = list(FORWARD_COMMAND)
+
+
+class A1TerrainEnv(gymnasium.Env):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": a1.POLICY_HZ}
+    observation_version = OBSERVATION_VERSION
+
+    def __init__(
+        self,
+        *,
+        encoding=FLAT,
+        terrain_seed: int | None = 0,
+        reward: str = "thesis",
+        random_pushes: bool = False,
+        push_std: float = PUSH_STD,
+        randomize_friction: bool = False,
+        friction_range: tuple[float, float] = (0.4, 0.8),
+        foot_friction: float = a1.FOOT_FRICTION,
+        push_force: float | None = None,
+        push_time: float | None = None,
+        push_direction=(0.0, 1.0, 0.0),
+        payload: float = 0.0,
+        max_steps: int = a1.EPISODE_STEPS,
+        terrain_cache_size: int = 64,
+        render_mode: str | None = None,
+    ):
+        if reward not in REWARDS:
+            raise ValueError(f"unknown reward {reward!r}; choose from {sorted(REWARDS)}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"unknown render mode {render_mode!r}")
+        if (push_force is None) != (push_time is None):
+            raise ValueError("push_force and push_time go together")
+        self.encoding = validate_encoding(encoding)
+        self.terrain_seed = terrain_seed
+        self.reward_name = reward
+        self._reward_fn = REWARDS[reward]
+        self.random_pushes = random_pushes
+        self.push_std = push_std
+        self.randomize_friction = randomize_friction
+        self.friction_range = friction_range
+        self.foot_friction = foot_friction
+        self.push_force = push_force
+        self.push_time = push_time
+        self.push_direction = np.asarray(push_direction, dtype=np.float64)
+        self.payload = payload
+        self.max_steps = max_steps
+        self.render_mode = render_mode
+
+        self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACTION_SIZE,), dtype=np.float32)
+        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (OBSERVATION_SIZE,), dtype=np.float32)
+
+        self.terrain_cache = TerrainCache(capacity=terrain_cache_size)
+        self.dt = 1.0 / a1.POLICY_HZ
+        self.tg = TrajectoryGenerators(self.dt)
+        self._build_simulation()
+        self._terrain_key = None
+        self._heights = None
+
+    # ----------------------------------------------------------------- set-up
+    def _build_simulation(self) -> None:
+        with _quiet_stdout():
+            self.client = bullet_client.BulletClient(connection_mode=pybullet.DIRECT)
+        c = self.client
+        c.setAdditionalSearchPath(pybullet_data.getDataPath())
+        c.setGravity(0, 0, -9.81)
+        c.setTimeStep(1.0 / a1.PHYSICS_HZ)
+        c.setPhysicsEngineParameter(deterministicOverlappingPairs=1)
+
+        anchored = np.zeros((ROWS, COLS), dtype=np.float32)
+        anchored[0, 0], anchored[-1, -1] = -HEIGHT_BOUND, HEIGHT_BOUND
+        self._terrain_shape = c.createCollisionShape(
+            pybullet.GEOM_HEIGHTFIELD,
+            meshScale=[CELL_SIZE, CELL_SIZE, 1.0],
+            heightfieldData=anchored.ravel().tolist(),
+            numHeightfieldRows=COLS,
+            numHeightfieldColumns=ROWS,
+        )
+        self.terrain_body = c.createMultiBody(0, self._terrain_shape, basePosition=[0, 0, 0])
+        c.changeDynamics(self.terrain_body, -1, lateralFriction=a1.TERRAIN_FRICTION)
+        c.changeVisualShape(self.terrain_body, -1, rgbaColor=[0.55, 0.6, 0.5, 1])
+
+        self.robot = c.loadURDF(a1.URDF_PATH, [0, 0, 0.4], useFixedBase=False)
+        names = {c.getJointInfo(self.robot, j)[1].decode(): j for j in range(c.getNumJoints(self.robot))}
+        links = {c.getJointInfo(self.robot, j)[12].decode(): j for j in range(c.getNumJoints(self.robot))}
+        self.joint_ids = [names[name] for name in a1.JOINT_NAMES]
+        self.toe_ids = [links[name] for name in a1.TOE_LINK_NAMES]
+        # Torque control needs the default velocity motors switched off.
+        c.setJointMotorControlArray(
+            self.robot, self.joint_ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * a1.NUM_JOINTS
+        )
+        self.base_mass = c.getDynamicsInfo(self.robot, -1)[0]
+        self._cid = c._client  # raw pybullet calls in the hot loop skip bullet_client's per-call wrapper
+        self.nominal_angles = inverse_kinematics(NOMINAL_FEET).ravel()
+        self._state_id = None
+
+    def set_terrain(self, encoding, seed: int) -> None:
+        """Swap the terrain in place (no rebuild); a cached (encoding, seed) costs one swap."""
+        key = TerrainCache.key(encoding, seed)
+        if key == self._terrain_key:
+            return
+        heights = self.terrain_cache.get(encoding, seed)
+        if float(np.abs(heights).max()) >= HEIGHT_BOUND:
+            raise ValueError(f"terrain heights exceed +-{HEIGHT_BOUND} m")
+        self.client.createCollisionShape(
+            pybullet.GEOM_HEIGHTFIELD,
+            meshScale=[CELL_SIZE, CELL_SIZE, 1.0],
+            heightfieldData=heights.ravel().tolist(),
+            numHeightfieldRows=COLS,
+            numHeightfieldColumns=ROWS,
+            replaceHeightfieldIndex=self._terrain_shape,
+        )
+        self._terrain_key = key
+        self._heights = heights
+
+    def terrain_height(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Heightfield value (m) of the grid point nearest to world (x, y)."""
+        col = np.clip(np.rint(np.asarray(x) / CELL_SIZE + (COLS - 1) / 2), 0, COLS - 1).astype(int)
+        row = np.clip(np.rint(np.asarray(y) / CELL_SIZE + (ROWS - 1) / 2), 0, ROWS - 1).astype(int)
+        return self._heights[row, col]
+
+    def _spawn_height(self) -> float:
+        half_x, half_y = a1.SPAWN_FOOTPRINT
+        cols = slice(int((COLS - 1) / 2 - half_x / CELL_SIZE), int((COLS - 1) / 2 + half_x / CELL_SIZE) + 2)
+        rows = slice(int((ROWS - 1) / 2 - half_y / CELL_SIZE), int((ROWS - 1) / 2 + half_y / CELL_SIZE) + 2)
+        return float(self._heights[rows, cols].max())
+
+    # ----------------------------------------------------------------- episode
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = set(options) - {"encoding", "terrain_seed", "foot_friction"}
+        if unknown:
+            raise ValueError(f"unknown reset options {sorted(unknown)}")
+        rng = self.np_random
+        if "encoding" in options:
+            self.encoding = validate_encoding(options["encoding"])
+        terrain_seed = options.get("terrain_seed", self.terrain_seed)
+        if terrain_seed is None:
+            terrain_seed = int(rng.integers(0, 2**31))
+        self.set_terrain(self.encoding, int(terrain_seed))
+
+        friction = options.get("foot_friction")
+        if friction is None:
+            friction = rng.uniform(*self.friction_range) if self.randomize_friction else self.foot_friction
+        self.episode_friction = float(friction)
+        self._pushes = (
+            rng.normal(0.0, self.push_std, size=(self.max_steps, 3)) if self.random_pushes else None
+        )
+        self._push_step = (
+            None if self.push_time is None else int(round(self.push_time * a1.PHYSICS_HZ))
+        )
+
+        c = self.client
+        for toe in self.toe_ids:
+            c.changeDynamics(self.robot, toe, lateralFriction=self.episode_friction)
+        c.changeDynamics(self.robot, -1, mass=self.base_mass + self.payload)
+        start = [0.0, 0.0, self._spawn_height() - a1.STANCE_HEIGHT + a1.SPAWN_CLEARANCE]
+        c.resetBasePositionAndOrientation(self.robot, start, [0, 0, 0, 1])
+        c.resetBaseVelocity(self.robot, [0, 0, 0], [0, 0, 0])
+        for joint, angle in zip(self.joint_ids, self.nominal_angles):
+            c.resetJointState(self.robot, joint, angle, 0.0)
+
+        self.tg.reset()
+        self.steps = 0
+        self.physics_step_count = 0
+        self.start_position = np.array(start)
+        self._previous_position = np.array(start)
+        self._targets = (NOMINAL_FEET, NOMINAL_FEET, NOMINAL_FEET)  # this and the two previous foot targets
+        self.fell = False
+        observation, _ = self._observe(np.zeros(3))
+        return observation, self._info({})
+
+    def pd_physics_step(self, joint_targets: np.ndarray, push: np.ndarray | None = None) -> tuple[float, float]:
+        """One 240 Hz step of the PD loop towards ``joint_targets`` (12,); returns (sum |tau|, sum |tau qdot|)."""
+        cid = self._cid
+        states = pybullet.getJointStates(self.robot, self.joint_ids, physicsClientId=cid)
+        angles = np.array([s[0] for s in states])
+        velocities = np.array([s[1] for s in states])
+        torques = a1.KP * (joint_targets - angles) - a1.KD * velocities
+        torques = np.minimum(np.maximum(torques, -a1.MAX_TORQUE), a1.MAX_TORQUE)
+        pybullet.setJointMotorControlArray(
+            self.robot, self.joint_ids, pybullet.TORQUE_CONTROL, forces=torques, physicsClientId=cid
+        )
+        if push is not None:
+            pybullet.applyExternalForce(self.robot, -1, push, (0.0, 0.0, 0.0), pybullet.LINK_FRAME, physicsClientId=cid)
+        pybullet.stepSimulation(physicsClientId=cid)
+        self.physics_step_count += 1
+        return float(np.abs(torques).sum()), float(np.abs(torques * velocities).sum())
+
+    def _push_at(self, substep: int, orientation) -> np.ndarray | None:
+        push = None
+        if self._pushes is not None:
+            push = self._pushes[self.steps]
+        if self._push_step is not None and self.physics_step_count == self._push_step:
+            strong = self.push_force * self.push_direction
+            push = strong if push is None else push + strong
+        if push is None:
+            return None
+        # Forces are given in the world frame; PyBullet's LINK_FRAME applies at the COM.
+        rotation = np.array(self.client.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        return rotation.T @ push
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != (ACTION_SIZE,):
+            raise ValueError(f"action must have shape ({ACTION_SIZE},), got {action.shape}")
+        if not math.isfinite(float(action.sum())):  # a NaN or inf anywhere makes the sum non-finite
+            self.fell = True
+            observation, _ = self._observe(np.zeros(3))
+            return observation, 0.0, True, False, self._info({"invalid_action": 0.0})
+        action = np.minimum(np.maximum(action, -1.0), 1.0)  # np.clip costs ~7 us on 16 values
+        feet = self.tg.step(action)
+        joint_targets = np.minimum(np.maximum(inverse_kinematics(feet).ravel(), a1.JOINT_LOWER), a1.JOINT_UPPER)
+        self.joint_targets = joint_targets
+        self._targets = (feet, self._targets[0], self._targets[1])
+
+        torque_sum = power = 0.0
+        orientation = None
+        needs_orientation = self._pushes is not None or self._push_step is not None
+        for substep in range(a1.PHYSICS_STEPS_PER_ACTION):
+            push = None
+            if needs_orientation:
+                orientation = self.client.getBasePositionAndOrientation(self.robot)[1]
+                push = self._push_at(substep, orientation)
+            tau, watts = self.pd_physics_step(joint_targets, push)
+            torque_sum += tau
+            power += watts
+        torque_sum /= a1.PHYSICS_STEPS_PER_ACTION
+        power /= a1.PHYSICS_STEPS_PER_ACTION
+
+        self.steps += 1
+        observation, state = self._observe(*self._velocity_and_orientation())
+        parts = self._reward_fn(
+            state["velocity"], state["angular_velocity"], *self._targets, torque_sum, power
+        )
+        reward = float(sum(parts.values()))
+        self.fell = abs(state["roll"]) > FALL_ANGLE or abs(state["pitch"]) > FALL_ANGLE
+        truncated = self.steps >= self.max_steps and not self.fell
+        return observation, reward, self.fell, truncated, self._info(parts)
+
+    def _velocity_and_orientation(self):
+        position, orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self._cid)
+        position = np.asarray(position)
+        displacement = (position - self._previous_position) / self.dt
+        self._previous_position = position
+        return displacement, orientation
+
+    def _observe(self, world_velocity: np.ndarray, orientation=None) -> tuple[np.ndarray, dict]:
+        cid = self._cid
+        if orientation is None:
+            orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[1]
+        # getMatrixFromQuaternion gives R (body to world); body-frame vectors are R^T v.
+        rotation_t = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3).T
+        roll, pitch, _ = pybullet.getEulerFromQuaternion(orientation)
+        angular = rotation_t @ pybullet.getBaseVelocity(self.robot, physicsClientId=cid)[1]
+        velocity = rotation_t @ world_velocity
+        states = pybullet.getJointStates(self.robot, self.joint_ids, physicsClientId=cid)
+        observation = np.array(
+            [s[0] for s in states]
+            + [s[1] for s in states]
+            + [roll, pitch, angular[0], angular[1], angular[2]]
+            + [0.0] * 8
+            + [velocity[0], velocity[1], velocity[2]]
+            + _COMMAND,
+            dtype=np.float32,
+        )
+        observation[29:37] = self.tg.features()
+        return observation, {"velocity": velocity, "angular_velocity": angular, "roll": roll, "pitch": pitch}
+
+    def _info(self, parts: dict) -> dict:
+        position = self._previous_position
+        return {
+            "base_position": position.copy(),
+            "distance": float(position[0] - self.start_position[0]),
+            "fell": bool(self.fell),
+            "steps": self.steps,
+            "reward_parts": parts,
+            "foot_friction": self.episode_friction,
+        }
+
+    # ----------------------------------------------------------------- pictures
+    def render(self, width: int = 320, height: int = 240):
+        """An RGB frame, uint8 (height, width, 3), from a camera following the robot."""
+        c = self.client
+        position = c.getBasePositionAndOrientation(self.robot)[0]
+        view = c.computeViewMatrixFromYawPitchRoll(position, 1.0, 50.0, -25.0, 0.0, 2)
+        projection = c.computeProjectionMatrixFOV(60.0, width / height, 0.05, 20.0)
+        image = c.getCameraImage(width, height, view, projection, renderer=pybullet.ER_TINY_RENDERER)
+        return np.asarray(image[2], dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
+
+    def close(self):
+        if getattr(self, "client", None) is not None:
+            try:
+                self.client.disconnect()
+            except pybullet.error:
+                pass
+            self.client = None

@@ -1,0 +1,3 @@
+from poet.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,100 @@
+"""Benchmarks: ``poet bench env`` (simulation speed) and later ``poet bench ars``."""
+
+from __future__ import annotations
+
+import os
+import statistics
+import time
+
+import numpy as np
+
+ROUGH_ENCODING = (0.5, 0.5, 0.3, 0.4, 0.4, 0.5, 0.2, 0.5)
+
+
+def pin_to_one_core() -> int:
+    """Run this process (all its threads) on one core; returns the core."""
+    core = min(os.sched_getaffinity(0))
+    os.sched_setaffinity(0, {core})
+    return core
+
+
+def rss_mb() -> float:
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def bench_env(*, steps: int = 1200, rounds: int = 5, seed: int = 0) -> dict:
+    """Env speed against the bare physics-plus-PD loop, measured side by side in rounds.
+
+    Each round times ``steps`` policy steps of a zero-action rollout on a rough
+    terrain, then replays the joint targets that rollout produced through the
+    PD loop alone (4 physics steps per target, nothing else) on the same robot
+    and terrain from the same start; the medians over rounds are reported.
+    ``physics_steps_per_s`` counts groups of 4 physics steps, so ``ratio`` is
+    the share of the bare simulator's speed that the env keeps.
+    """
+    from envs import A1TerrainEnv
+    from envs.a1 import PHYSICS_STEPS_PER_ACTION
+    from terrains import heightfield
+
+    core = pin_to_one_core()
+    env = A1TerrainEnv(encoding=ROUGH_ENCODING, terrain_seed=seed)
+    zero = np.zeros(16)
+    env_rates, physics_rates = [], []
+    for round_index in range(rounds):
+        env.reset(seed=seed + round_index)
+        targets = np.empty((steps, 12))
+        resets = set()
+        start = time.perf_counter()
+        for index in range(steps):
+            _, _, terminated, truncated, _ = env.step(zero)
+            targets[index] = env.joint_targets
+            if terminated or truncated:
+                env.reset(seed=seed + round_index)
+                resets.add(index)
+        env_rates.append(steps / (time.perf_counter() - start))
+
+        # The replay resets where the rollout did, so both simulate the same motion.
+        env.reset(seed=seed + round_index)
+        start = time.perf_counter()
+        for index in range(steps):
+            for _ in range(PHYSICS_STEPS_PER_ACTION):
+                env.pd_physics_step(targets[index])
+            if index in resets:
+                env.reset(seed=seed + round_index)
+        physics_rates.append(steps / (time.perf_counter() - start))
+
+    # Switching between two cached terrains.
+    other = (0.2, 0.5, 0.1, 0.5, 0.3, 0.5, 0.0, 0.0)
+    env.set_terrain(other, seed)
+    switches = []
+    for index in range(20):
+        start = time.perf_counter()
+        env.set_terrain(ROUGH_ENCODING if index % 2 == 0 else other, seed)
+        switches.append(time.perf_counter() - start)
+
+    heightfield(ROUGH_ENCODING, 10_000)  # warm caches of the noise packages
+    generates = []
+    for index in range(10):
+        start = time.perf_counter()
+        heightfield((1.0,) * 8, 20_000 + index)
+        generates.append(time.perf_counter() - start)
+
+    env_rate = statistics.median(env_rates)
+    physics_rate = statistics.median(physics_rates)
+    result = {
+        "env_steps_per_s": round(env_rate, 1),
+        "physics_steps_per_s": round(physics_rate, 1),
+        "ratio": round(env_rate / physics_rate, 3),
+        "terrain_switch_ms": round(1000 * statistics.median(switches), 2),
+        "terrain_generate_ms": round(1000 * statistics.median(generates), 1),
+        "rss_mb": round(rss_mb(), 1),
+        "core": core,
+        "steps_per_round": steps,
+        "rounds": rounds,
+    }
+    env.close()
+    return result
