@@ -252,6 +252,12 @@ class A1TerrainEnv(gymnasium.Env):
         )
 
         c = self.client
+        # Clear the contact manifolds (and their warm-start impulses) left by
+        # the last episode: lift the robot clear of the terrain and let the
+        # broadphase drop the pairs.  Without this an episode depends on the
+        # one before it.
+        c.resetBasePositionAndOrientation(self.robot, [0.0, 0.0, HEIGHT_BOUND + 10.0], [0, 0, 0, 1])
+        c.performCollisionDetection()
         for toe in self.toe_ids:
             c.changeDynamics(self.robot, toe, lateralFriction=self.episode_friction)
         c.changeDynamics(self.robot, -1, mass=self.base_mass + self.payload)

@@ -1,0 +1,227 @@
+import numpy as np
+import pybullet
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import envs
+from envs import A1TerrainEnv, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, PROPRIOCEPTIVE_SIZE
+from envs.a1 import EPISODE_STEPS
+from envs.rewards import THESIS_WEIGHTS
+from poet.rollout import ZeroPolicy, run_episode
+
+ROUGH = [0.5, 0.5, 0.3, 0.4, 0.4, 0.5, 0.2, 0.5]
+
+
+def rollout_observations(env, seed, steps=150, options=None):
+    observation, _ = env.reset(seed=seed, options=options)
+    rng = np.random.default_rng(seed)
+    observations = [observation]
+    for _ in range(steps):
+        observation, _, terminated, _, _ = env.step(rng.uniform(-0.3, 0.3, 16))
+        observations.append(observation)
+        if terminated:
+            break
+    return np.array(observations)
+
+
+def test_gymnasium_env_checker():
+    env = A1TerrainEnv()
+    check_env(env, skip_render_check=True)
+    env.close()
+
+
+def test_registered_with_gymnasium():
+    import gymnasium
+
+    env = gymnasium.make(envs.ENV_ID, max_steps=5)
+    observation, _ = env.reset(seed=0)
+    assert observation.shape == (OBSERVATION_SIZE,)
+    env.close()
+
+
+def test_observation_layout_and_version(flat_env):
+    assert OBSERVATION_VERSION == "a1-pmtg-obs-v1"
+    assert OBSERVATION_SIZE == 43 and PROPRIOCEPTIVE_SIZE == 29
+    sizes = {name: s.stop - s.start for name, s in OBSERVATION_SLICES.items()}
+    assert sizes == {
+        "joint_angles": 12, "joint_velocities": 12, "roll": 1, "pitch": 1, "roll_rate": 1,
+        "pitch_rate": 1, "yaw_rate": 1, "phase": 8, "base_velocity": 3, "command": 3,
+    }
+    observation, _ = flat_env.reset(seed=0)
+    np.testing.assert_allclose(observation[OBSERVATION_SLICES["command"]], [1, 0, 0])
+    np.testing.assert_allclose(observation[OBSERVATION_SLICES["joint_angles"]], flat_env.nominal_angles, atol=1e-6)
+    phase = observation[OBSERVATION_SLICES["phase"]].reshape(4, 2)
+    np.testing.assert_allclose(np.hypot(phase[:, 0], phase[:, 1]), 1.0, atol=1e-6)
+    np.testing.assert_allclose(phase[:, 0], [1, -1, -1, 1], atol=1e-6)  # trot: diagonal legs in phase
+    for _ in range(30):
+        observation, _, _, _, info = flat_env.step(np.zeros(16))
+    client, robot = flat_env.client, flat_env.robot
+    roll, pitch, _ = client.getEulerFromQuaternion(client.getBasePositionAndOrientation(robot)[1])
+    assert observation[OBSERVATION_SLICES["roll"]][0] == pytest.approx(roll, abs=1e-6)
+    assert observation[OBSERVATION_SLICES["pitch"]][0] == pytest.approx(pitch, abs=1e-6)
+    joint_states = client.getJointStates(robot, flat_env.joint_ids)
+    np.testing.assert_allclose(observation[12:24], [s[1] for s in joint_states], rtol=1e-5, atol=1e-5)
+
+
+def test_zero_action_stands_for_a_whole_episode_on_flat(flat_env):
+    result = run_episode(flat_env, ZeroPolicy(), seed=0)
+    assert result.steps == EPISODE_STEPS == 420
+    assert not result.fell
+    assert abs(result.distance) < 0.5  # steps in place
+    assert set(result.reward_parts) == set(THESIS_WEIGHTS)
+    assert result.reward == pytest.approx(sum(result.reward_parts.values()))
+    assert 0.02 * 420 < result.reward < 0.125 * 420  # every step earns part of the 0.115 maximum
+
+
+def test_swapped_taller_terrain_holds_the_robot():
+    env = A1TerrainEnv()  # the shape starts as flat ground
+    env.reset(seed=0)
+    stairs = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]  # rises ~0.7 m towards +x
+    env.set_terrain(stairs, 0)
+    client = env.client
+    heights = env.terrain_cache.get(stairs, 0)
+    # Ray casts find the swapped-in heights where they are, not re-centred.
+    profile = heights[0]
+    inside_treads = [c for c in range(1, 255) if profile[c - 1] == profile[c] == profile[c + 1]]
+    for column in inside_treads[::20]:
+        x = (column - 127.5) * 0.025
+        hit = client.rayTest([x, 0.3, 5.0], [x, 0.3, -5.0])[0]
+        assert hit[0] == env.terrain_body
+        assert hit[3][2] == pytest.approx(float(profile[column]), abs=1e-5)
+    assert heights.max() > 0.6
+    # Stand the robot on the top of the stairs and step in place for a whole episode.
+    env.reset(seed=0)
+    top = 2.6
+    ground = float(env.terrain_height(np.array([top - 0.3, top, top + 0.3]), 0.0).max())
+    client.resetBasePositionAndOrientation(env.robot, [top, 0.0, ground + 0.3], [0, 0, 0, 1])
+    env._previous_position = np.array([top, 0.0, ground + 0.3])
+    lowest_clearance = np.inf
+    for _ in range(EPISODE_STEPS):
+        _, _, terminated, _, info = env.step(np.zeros(16))
+        x, y, z = info["base_position"]
+        lowest_clearance = min(lowest_clearance, z - float(env.terrain_height(x, y)))
+        assert not terminated
+    assert lowest_clearance > 0.15
+    env.close()
+
+
+def test_episode_is_a_function_of_its_seed():
+    env = A1TerrainEnv(random_pushes=True, randomize_friction=True)
+    first = rollout_observations(env, seed=1)
+    rollout_observations(env, seed=2, options={"encoding": ROUGH, "terrain_seed": 3})
+    again = rollout_observations(env, seed=1, options={"encoding": [0.0] * 8, "terrain_seed": 0})
+    assert np.array_equal(first, again)
+    other = rollout_observations(env, seed=3, options={"encoding": [0.0] * 8})
+    assert not np.array_equal(first[: len(other)], other[: len(first)])
+    env.close()
+    fresh = A1TerrainEnv(random_pushes=True, randomize_friction=True)
+    assert np.array_equal(first, rollout_observations(fresh, seed=1))
+    fresh.close()
+
+
+def test_terrain_seed_none_comes_from_the_episode_seed():
+    env = A1TerrainEnv(encoding=ROUGH, terrain_seed=None)
+    env.reset(seed=5)
+    key_5 = env._terrain_key
+    env.reset(seed=6)
+    assert env._terrain_key != key_5
+    env.reset(seed=5)
+    assert env._terrain_key == key_5
+    env.close()
+
+
+def test_friction_randomisation_range_and_fixed_friction():
+    env = A1TerrainEnv(randomize_friction=True, max_steps=1)
+    frictions = []
+    for seed in range(20):
+        _, info = env.reset(seed=seed)
+        frictions.append(info["foot_friction"])
+        toe_friction = env.client.getDynamicsInfo(env.robot, env.toe_ids[0])[1]
+        assert toe_friction == pytest.approx(info["foot_friction"])
+    assert 0.4 <= min(frictions) and max(frictions) <= 0.8 and np.std(frictions) > 0.05
+    _, info = env.reset(seed=0, options={"foot_friction": 0.55})
+    assert info["foot_friction"] == 0.55
+    env.close()
+
+
+def test_strong_push_moves_the_robot_sideways():
+    quiet = A1TerrainEnv(max_steps=120)
+    pushed = A1TerrainEnv(max_steps=120, push_force=2000.0, push_time=1.0)
+    quiet_result = run_episode(quiet, ZeroPolicy(), seed=0)
+    quiet_y = quiet.client.getBasePositionAndOrientation(quiet.robot)[0][1]
+    pushed.reset(seed=0)
+    velocity_y = []
+    for _ in range(120):
+        _, _, terminated, _, info = pushed.step(np.zeros(16))
+        velocity_y.append(pushed.client.getBaseVelocity(pushed.robot)[0][1])
+        if terminated:
+            break
+    # 2000 N for 1/240 s on ~12 kg is ~0.7 m/s of sideways velocity at t = 1 s.
+    assert max(velocity_y[58:64]) > 0.3
+    assert abs(quiet_y) < 0.1 and not quiet_result.fell
+    quiet.close()
+    pushed.close()
+
+
+def test_random_pushes_and_payload_change_the_motion():
+    plain = rollout_observations(A1TerrainEnv(), seed=4, steps=60)
+    pushed = rollout_observations(A1TerrainEnv(random_pushes=True), seed=4, steps=60)
+    heavy_env = A1TerrainEnv(payload=3.0)
+    heavy = rollout_observations(heavy_env, seed=4, steps=60)
+    assert heavy_env.client.getDynamicsInfo(heavy_env.robot, -1)[0] == pytest.approx(heavy_env.base_mass + 3.0)
+    assert not np.allclose(plain, pushed) and not np.allclose(plain, heavy)
+
+
+def test_nan_action_ends_the_episode_as_a_fall(flat_env):
+    flat_env.reset(seed=0)
+    action = np.zeros(16)
+    action[3] = np.nan
+    _, reward, terminated, truncated, info = flat_env.step(action)
+    assert terminated and not truncated and info["fell"] and reward == 0.0
+    flat_env.reset(seed=0)
+    action[3] = np.inf
+    assert flat_env.step(action)[2]
+
+
+def test_falling_over_terminates(flat_env):
+    flat_env.reset(seed=0)
+    client = flat_env.client
+    client.resetBasePositionAndOrientation(
+        flat_env.robot, [0, 0, 0.4], client.getQuaternionFromEuler([1.3, 0, 0])
+    )
+    _, _, terminated, truncated, info = flat_env.step(np.zeros(16))
+    assert terminated and info["fell"] and not truncated
+
+
+def test_energy_reward_parts():
+    env = A1TerrainEnv(reward="energy", max_steps=30)
+    result = run_episode(env, ZeroPolicy(), seed=0)
+    assert set(result.reward_parts) == {"velocity_tracking", "survival", "energy"}
+    assert result.reward_parts["energy"] < 0 < result.reward_parts["survival"]
+    env.close()
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"reward": "speed"}, "unknown reward"),
+        ({"encoding": [0.0] * 7}, "must have 8 values"),
+        ({"push_force": 10.0}, "go together"),
+    ],
+)
+def test_bad_constructor_arguments(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        A1TerrainEnv(**kwargs)
+
+
+def test_bad_reset_options(flat_env):
+    with pytest.raises(ValueError, match="unknown reset options"):
+        flat_env.reset(seed=0, options={"terrain": 1})
+    with pytest.raises(ValueError, match="entry 0"):
+        flat_env.reset(seed=0, options={"encoding": [float("nan")] + [0.0] * 7})
+
+
+def test_render_frame(flat_env):
+    flat_env.reset(seed=0)
+    frame = flat_env.render(width=64, height=48)
+    assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 1
