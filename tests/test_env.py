@@ -76,8 +76,8 @@ def test_zero_action_stands_for_a_whole_episode_on_flat(flat_env):
 def test_swapped_taller_terrain_holds_the_robot():
     env = A1TerrainEnv()  # the shape starts as flat ground
     env.reset(seed=0)
-    stairs = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]  # rises ~0.7 m towards +x
-    env.set_terrain(stairs, 0)
+    stairs = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.6]  # 5 cm risers, 0.675 m treads
+    env.reset(seed=0, options={"encoding": stairs, "terrain_seed": 0})
     client = env.client
     heights = env.terrain_cache.get(stairs, 0)
     # Ray casts find the swapped-in heights where they are, not re-centred.
@@ -88,11 +88,10 @@ def test_swapped_taller_terrain_holds_the_robot():
         hit = client.rayTest([x, 0.3, 5.0], [x, 0.3, -5.0])[0]
         assert hit[0] == env.terrain_body
         assert hit[3][2] == pytest.approx(float(profile[column]), abs=1e-5)
-    assert heights.max() > 0.6
-    # Stand the robot on the top of the stairs and step in place for a whole episode.
-    env.reset(seed=0)
-    top = 2.6
+    # Stand the robot on the fourth tread up (0.2 m) and step in place for a whole episode.
+    top = (128 + 4 * 27 - 127.5) * 0.025
     ground = float(env.terrain_height(np.array([top - 0.3, top, top + 0.3]), 0.0).max())
+    assert env.terrain_height(top, 0.0) == pytest.approx(0.2)
     client.resetBasePositionAndOrientation(env.robot, [top, 0.0, ground + 0.3], [0, 0, 0, 1])
     env._previous_position = np.array([top, 0.0, ground + 0.3])
     lowest_clearance = np.inf

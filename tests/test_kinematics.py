@@ -82,7 +82,7 @@ def test_inverse_kinematics_of_workspace_round_trips():
     # (-2.70 rad) keeps the foot at least 0.088 m from the upper joint.
     feet = NOMINAL_FEET + rng.uniform([-0.12, -0.1, -0.1], [0.12, 0.1, 0.2], size=(2000, 4, 3))
     # and outside the circle the abduction offset sweeps about the x axis.
-    reach = np.sqrt(np.sum(feet**2, axis=2) - 0.08505**2)
+    reach = np.sqrt(np.maximum(np.sum(feet**2, axis=2) - 0.08505**2, 0.0))
     radial = np.hypot(feet[..., 1], feet[..., 2])
     feet = feet[np.all((reach > 0.1) & (reach < 0.39) & (radial > 0.1) & (reach > np.abs(feet[..., 0]) + 0.01), axis=1)]
     assert len(feet) > 500

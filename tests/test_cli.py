@@ -1,0 +1,59 @@
+import json
+
+import pytest
+
+from tests.conftest import run_poet
+
+
+def test_help_on_every_subcommand():
+    for args in (["--help"], ["terrain", "--help"], ["terrain", "render", "--help"], ["rollout", "--help"],
+                 ["bench", "--help"], ["bench", "env", "--help"]):
+        result = run_poet(*args)
+        assert result.returncode == 0, result.stderr
+        assert "usage: poet" in result.stdout
+
+
+def test_terrain_render_writes_a_png(tmp_path):
+    out = tmp_path / "terrains.png"
+    result = run_poet("terrain", "render", "0,0,0.5,0.5,0,0,0,0", "0,0,0,0,0,0,0.4,0.6", "--seed", "3", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "2 terrains" in result.stdout
+
+
+def test_rollout_json_and_frames(tmp_path):
+    frames = tmp_path / "frames"
+    result = run_poet("rollout", "--encoding", "0,0,0,0,0,0,0,0", "--seed", "0", "--json", "--frames", str(frames))
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(result.stdout)
+    assert summary["steps"] == 420 and summary["fell"] is False
+    assert abs(summary["reward"] - sum(summary["reward_parts"].values())) < 1e-6
+    assert len(list(frames.glob("frame_*.png"))) > 60
+
+
+@pytest.mark.parametrize(
+    "encoding,message",
+    [
+        ("0,0,0,0,0,0,0", "must have 8 values"),
+        ("0,0,0,0,0,0,0,nan", "entry 7 (stairs_width) is nan"),
+        ("0,0,2,0,0,0,0,0", "outside [0, 1]"),
+        ("a,b", "8 comma-separated numbers"),
+    ],
+)
+def test_bad_encoding_is_one_line_and_nonzero(encoding, message, tmp_path):
+    for args in (["rollout", "--encoding", encoding], ["terrain", "render", encoding, "--out", str(tmp_path / "x.png")]):
+        result = run_poet(*args)
+        assert result.returncode == 2
+        lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+        assert len(lines) == 1 and message in lines[0]
+        assert "Traceback" not in result.stderr
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_bench_env_json_small():
+    result = run_poet("bench", "env", "--json", "--steps", "50", "--rounds", "1")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    for key in ("env_steps_per_s", "physics_steps_per_s", "ratio", "terrain_switch_ms", "terrain_generate_ms", "rss_mb"):
+        assert report[key] > 0
+    assert report["ratio"] == pytest.approx(report["env_steps_per_s"] / report["physics_steps_per_s"], rel=1e-2)
