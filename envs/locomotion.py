@@ -157,6 +157,33 @@ class A1TerrainEnv(gymnasium.Env):
         self._terrain_key = None
         self._heights = None
 
+    SETTINGS = (
+        "reward", "random_pushes", "push_std", "randomize_friction", "friction_range", "foot_friction",
+        "push_force", "push_time", "push_direction", "payload", "max_steps",
+    )
+
+    def configure(self, **settings) -> None:
+        """Change episode settings (any of ``SETTINGS``) for the next ``reset``, without rebuilding.
+
+        Lets one simulation (and its terrain cache) serve training and
+        evaluation episodes with different randomisation.
+        """
+        unknown = set(settings) - set(self.SETTINGS)
+        if unknown:
+            raise ValueError(f"unknown env settings {sorted(unknown)}")
+        if "reward" in settings:
+            if settings["reward"] not in REWARDS:
+                raise ValueError(f"unknown reward {settings['reward']!r}; choose from {sorted(REWARDS)}")
+            self.reward_name = settings["reward"]
+            self._reward_fn = REWARDS[self.reward_name]
+        for name, value in settings.items():
+            if name == "push_direction":
+                value = np.asarray(value, dtype=np.float64)
+            if name != "reward":
+                setattr(self, name, value)
+        if (self.push_force is None) != (self.push_time is None):
+            raise ValueError("push_force and push_time go together")
+
     # ----------------------------------------------------------------- set-up
     def _build_simulation(self) -> None:
         with _quiet_stdout():

@@ -98,3 +98,60 @@ def bench_env(*, steps: int = 1200, rounds: int = 5, seed: int = 0) -> dict:
     }
     env.close()
     return result
+
+
+def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1) -> dict:
+    """One ARS iteration's wall time: in-process, through Ray with 1 worker, and with 2 workers.
+
+    All three run the same rollouts (same policy, seeds and perturbations).
+    The policy is the shipped pre-trained one when present (realistic
+    episode lengths), else zero parameters.
+    """
+    import timeit
+
+    from poet.ars import ARSConfig, Pair, ars_iteration
+    from poet.workers import LocalPool, RayPool, start_ray
+    from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, RunningStats, load_policy
+    from policies.network import NUM_PARAMETERS
+
+    if PRETRAINED_FLAT.is_file():
+        params, stats, _ = load_policy(PRETRAINED_FLAT)
+        policy_name = "pretrained"
+    else:
+        params, stats, policy_name = np.zeros(NUM_PARAMETERS), RunningStats(), "zero"
+    config = ARSConfig(directions=directions, top_directions=max(1, directions // 2))
+    pair = Pair(params, stats, settings={"random_pushes": True, "randomize_friction": True})
+
+    def iteration_time(pool) -> float:
+        start = time.perf_counter()
+        ars_iteration(pool, [pair], config=config, run_seed=episodes_seed, iteration=0)
+        return time.perf_counter() - start
+
+    start_ray(num_workers=2)
+    times = {"local": [], "ray_1": [], "ray_2": []}
+    for _ in range(rounds):
+        local = LocalPool()
+        times["local"].append(iteration_time(local))
+        local.close()
+        for workers in (1, 2):
+            pool = RayPool(workers)
+            times[f"ray_{workers}"].append(iteration_time(pool))
+            pool.close()
+
+    policy = GRUPolicy(params, Normalizer(stats))
+    observation = np.zeros(43, dtype=np.float32)
+    calls = 5000
+    policy_step_us = 1e6 * timeit.timeit(lambda: policy.act(observation), number=calls) / calls
+    one, two, local_time = (statistics.median(times[k]) for k in ("ray_1", "ray_2", "local"))
+    return {
+        "iteration_s_1_worker": round(one, 3),
+        "iteration_s_2_workers": round(two, 3),
+        "speedup": round(one / two, 3),
+        "iteration_s_in_process": round(local_time, 3),
+        "ray_overhead": round(one / local_time, 3),
+        "policy_step_us": round(policy_step_us, 2),
+        "directions": directions,
+        "episodes_per_iteration": 2 * directions,
+        "policy": policy_name,
+        "rounds": rounds,
+    }

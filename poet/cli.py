@@ -69,6 +69,73 @@ def cmd_rollout(args) -> int:
     return 0
 
 
+def cmd_pretrain(args) -> int:
+    from poet.config import load_config
+    from poet.pretrain import PretrainConfig, Pretraining
+    from poet.workers import make_pool
+
+    config = load_config(PretrainConfig, args.config) if args.config else None
+    run = Pretraining(args.out, config=config, seed=args.seed, iterations=args.iterations, resume=args.resume)
+    pool = make_pool(workers=args.workers, address=args.address, local=args.local)
+    try:
+        state = run.run(pool, progress=not args.no_progress)
+    finally:
+        pool.close()
+    print(f"done: {state['iteration']} iterations, {state['env_steps']} env steps, "
+          f"best eval reward {state['best_eval_reward']:.3f}; policies in {args.out}")
+    return 0
+
+
+def _terrains_from_args(args) -> list[dict]:
+    from terrains import default_test_set, load_encodings
+
+    chosen = [bool(args.encoding), bool(args.encodings), args.test_set]
+    if sum(chosen) > 1:
+        raise UserError("give at most one of --encoding, --encodings and --test-set")
+    if args.test_set:
+        return default_test_set()
+    if args.encodings:
+        return load_encodings(args.encodings)
+    text = args.encoding or "0,0,0,0,0,0,0,0"
+    return [{"name": "flat" if text == "0,0,0,0,0,0,0,0" else text, "encoding": parse_encoding(text), "seed": args.seed}]
+
+
+def cmd_evaluate(args) -> int:
+    from poet.evaluate import evaluate_policy_file
+
+    if (args.push_force is None) != (args.push_time is None):
+        raise UserError("--push-force and --push-time go together")
+    if args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    report = evaluate_policy_file(
+        args.policy, _terrains_from_args(args), episodes=args.episodes, seed=args.seed, pushes=args.pushes,
+        push_force=args.push_force, push_time=args.push_time, friction=args.friction, frames_dir=args.frames,
+    )
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(f"{'terrain':<16}{'seed':>6}{'distance_m':>12}{'fell':>7}{'steps':>7}{'reward':>10}")
+    for row in report["episodes"]:
+        print(f"{row['terrain'][:15]:<16}{row['seed']:>6}{row['distance_m']:>12.3f}{str(row['fell']):>7}"
+              f"{row['steps']:>7}{row['reward']:>10.3f}")
+    summary = report["summary"]
+    print(f"summary: mean distance {summary['mean_distance_m']:.3f} m, falls {summary['falls']}/{summary['episodes']}, "
+          f"mean reward {summary['mean_reward']:.3f}")
+    return 0
+
+
+def cmd_bench_ars(args) -> int:
+    from poet.bench import bench_ars
+
+    result = bench_ars(directions=args.directions, episodes_seed=args.seed)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        for key, value in result.items():
+            print(f"{key:<24}{value}")
+    return 0
+
+
 def cmd_bench_env(args) -> int:
     from poet.bench import bench_env
 
@@ -105,6 +172,33 @@ def build_parser() -> argparse.ArgumentParser:
     rollout.add_argument("--json", action="store_true", help="print one JSON object")
     rollout.set_defaults(handler=cmd_rollout)
 
+    pretrain = commands.add_parser("pretrain", help="train the flat-ground policy with ARS from zero parameters")
+    pretrain.add_argument("--out", required=True, help="run directory (never overwritten without --resume)")
+    pretrain.add_argument("--iterations", type=int, help="total ARS iterations (default from the config)")
+    pretrain.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
+    pretrain.add_argument("--seed", type=int, help="run seed (default 0)")
+    pretrain.add_argument("--address", help="join a Ray cluster at HOST:PORT instead of starting Ray here")
+    pretrain.add_argument("--resume", action="store_true", help="continue the run in --out where it stopped")
+    pretrain.add_argument("--config", help="JSON file overriding PretrainConfig fields")
+    pretrain.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
+    pretrain.add_argument("--no-progress", action="store_true", help="no progress bar")
+    pretrain.set_defaults(handler=cmd_pretrain)
+
+    evaluate = commands.add_parser("evaluate", help="run a policy file's episodes without learning")
+    evaluate.add_argument("--policy", required=True, help="a policy .npz file")
+    evaluate.add_argument("--encoding", help="8 comma-separated values in [0,1] (default flat)")
+    evaluate.add_argument("--encodings", help="a JSON file of terrains")
+    evaluate.add_argument("--test-set", action="store_true", help="the shipped held-out test set")
+    evaluate.add_argument("--episodes", type=int, default=10, help="episodes per terrain")
+    evaluate.add_argument("--seed", type=int, default=0, help="first episode seed (and terrain seed for --encoding)")
+    evaluate.add_argument("--pushes", action="store_true", help="random N(0, 30 N) pushes at every action")
+    evaluate.add_argument("--push-force", type=float, help="one sideways (+y) push of this many newtons ...")
+    evaluate.add_argument("--push-time", type=float, help="... for one physics step at this time (s)")
+    evaluate.add_argument("--friction", type=float, help="fixed foot friction (default U(0.4, 0.8) per episode)")
+    evaluate.add_argument("--frames", help="write PNG frames of every episode under this folder")
+    evaluate.add_argument("--json", action="store_true", help="print one JSON object")
+    evaluate.set_defaults(handler=cmd_evaluate)
+
     bench = commands.add_parser("bench", help="benchmarks").add_subparsers(
         dest="bench_command", required=True, metavar="SUBCOMMAND"
     )
@@ -113,6 +207,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench_env.add_argument("--rounds", type=int, default=5)
     bench_env.add_argument("--json", action="store_true")
     bench_env.set_defaults(handler=cmd_bench_env)
+    bench_ars = bench.add_parser("ars", help="ARS iteration time with 1 and 2 Ray workers and in-process")
+    bench_ars.add_argument("--directions", type=int, default=32)
+    bench_ars.add_argument("--seed", type=int, default=0)
+    bench_ars.add_argument("--json", action="store_true")
+    bench_ars.set_defaults(handler=cmd_bench_ars)
     return parser
 
 
@@ -121,7 +220,10 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.handler(args)
-    except (UserError, ValueError) as error:
+    except (UserError, ValueError, KeyboardInterrupt) as error:
+        if isinstance(error, KeyboardInterrupt):
+            print("poet: interrupted", file=sys.stderr)
+            return 130
         print(f"poet: error: {error}", file=sys.stderr)
         return 2
 

@@ -22,29 +22,57 @@ class ZeroPolicy:
 
 @dataclasses.dataclass
 class EpisodeResult:
-    """What one episode did.  ``reward_parts`` sums each named reward term over the episode."""
+    """What one episode did.
+
+    ``reward`` is the env's reward summed over the episode (the thesis reward
+    by default) and ``reward_parts`` its named terms; ``objective`` is what
+    training optimises: ``reward`` plus the shaping terms (a per-step shift,
+    a fall penalty, a progress bonus), equal to ``reward`` without shaping.
+    ``observations`` (steps + 1, 43) is kept only when asked for.
+    """
 
     seed: int
     reward: float
+    objective: float
     distance: float
     fell: bool
     steps: int
     reward_parts: dict
     foot_friction: float
+    observations: np.ndarray | None = None
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        summary = dataclasses.asdict(self)
+        summary.pop("observations")
+        return summary
 
 
-def run_episode(env, policy, *, seed: int, options: dict | None = None, frames_dir=None, frame_every: int = 6):
+def run_episode(
+    env,
+    policy,
+    *,
+    seed: int,
+    options: dict | None = None,
+    fall_penalty: float = 0.0,
+    reward_shift: float = 0.0,
+    progress_weight: float = 0.0,
+    progress_cap: float = float("inf"),
+    keep_observations: bool = False,
+    frames_dir=None,
+    frame_every: int = 6,
+) -> EpisodeResult:
     """Run one episode of ``policy`` (with ``reset()`` and ``act(obs) -> action``) in ``env``.
 
-    Returns an ``EpisodeResult``.  With ``frames_dir``, writes every
-    ``frame_every``-th frame there as ``frame_NNNN.png``.
+    Shaping of the objective: ``fall_penalty`` is subtracted once if the
+    robot falls; ``reward_shift`` is added at every step; ``progress_weight``
+    times the distance walked along x (at most ``progress_cap`` m) is added
+    at the end.  With ``frames_dir``,
+    writes every ``frame_every``-th frame there as ``frame_NNNN.png``.
     """
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
     total, parts = 0.0, {}
+    observations = [observation] if keep_observations else None
     if frames_dir is not None:
         frames_dir = Path(frames_dir)
         frames_dir.mkdir(parents=True, exist_ok=True)
@@ -55,18 +83,25 @@ def run_episode(env, policy, *, seed: int, options: dict | None = None, frames_d
         total += reward
         for name, value in info["reward_parts"].items():
             parts[name] = parts.get(name, 0.0) + value
+        if keep_observations:
+            observations.append(observation)
         if frames_dir is not None and (info["steps"] % frame_every == 0 or terminated or truncated):
             _save_frame(env, frames_dir, info["steps"])
         if terminated or truncated:
             break
+    fell = bool(info["fell"])
+    objective = total + reward_shift * info["steps"] - (fall_penalty if fell else 0.0)
+    objective += progress_weight * min(float(info["distance"]), progress_cap)
     return EpisodeResult(
         seed=int(seed),
         reward=float(total),
+        objective=float(objective),
         distance=float(info["distance"]),
-        fell=bool(info["fell"]),
+        fell=fell,
         steps=int(info["steps"]),
         reward_parts=parts,
         foot_friction=float(info["foot_friction"]),
+        observations=np.array(observations) if keep_observations else None,
     )
 
 

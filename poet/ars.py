@@ -1,0 +1,180 @@
+"""Augmented Random Search, V2-t (Mania, Guy and Recht, 2018), for one or many (policy, terrain) pairs.
+
+One iteration for a pair with parameters theta:
+
+1. draw N directions delta_k ~ N(0, I) from counter-based seeds;
+2. run theta + nu delta_k and theta - nu delta_k, both with the same
+   episode seed (same pushes, friction and terrain), with the observation
+   normaliser frozen;
+3. keep the b directions with the largest max(r+_k, r-_k);
+4. theta += alpha / (b sigma_R) sum_k (r+_k - r-_k) delta_k, with sigma_R the
+   standard deviation of the 2b rewards kept;
+5. merge the observations the rollouts saw into the normaliser.
+
+All pairs' rollouts go out in one batch, so POET can optimise all its pairs
+at once.  Only seeds, indices and rewards cross the wire.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from poet.workers import EpisodeSpec, PolicyBatch, perturbation
+
+
+@dataclasses.dataclass
+class ARSConfig:
+    """ARS hyperparameters; see docs/ars.md for why these defaults."""
+
+    directions: int = 32
+    top_directions: int = 16
+    step_size: float = 0.02
+    noise: float = 0.03
+    step_size_decay: float = 1.0  # multiplied in once per iteration
+    noise_decay: float = 1.0
+    min_step_size: float = 0.0
+    min_noise: float = 0.0
+
+    def __post_init__(self):
+        if not 1 <= self.top_directions <= self.directions:
+            raise ValueError("top_directions must be between 1 and directions")
+        if self.step_size <= 0 or self.noise <= 0:
+            raise ValueError("step_size and noise must be positive")
+
+    def step_size_at(self, iteration: int) -> float:
+        return max(self.min_step_size, self.step_size * self.step_size_decay**iteration)
+
+    def noise_at(self, iteration: int) -> float:
+        return max(self.min_noise, self.noise * self.noise_decay**iteration)
+
+
+@dataclasses.dataclass
+class Pair:
+    """A policy and the episodes it is optimised on.
+
+    ``settings`` are env settings (pushes, friction, reward); ``fall_penalty``,
+    ``reward_shift``, ``progress_weight`` and ``progress_cap`` shape the
+    optimised objective (see ``poet.rollout.run_episode``).
+    """
+
+    params: np.ndarray
+    stats: object  # policies.RunningStats
+    encoding: tuple = (0.0,) * 8
+    terrain_seed: int | None = 0
+    settings: dict = dataclasses.field(default_factory=dict)
+    fall_penalty: float = 0.0
+    reward_shift: float = 0.0
+    progress_weight: float = 0.0
+    progress_cap: float = float("inf")
+
+
+@dataclasses.dataclass
+class PairUpdate:
+    params: np.ndarray
+    stats: object
+    mean_reward: float  # env reward of all 2N rollouts
+    max_reward: float
+    mean_objective: float
+    env_steps: int
+    falls: int
+    reward_std: float  # sigma_R
+
+
+def episode_seed(run_seed: int, iteration: int, pair: int, direction: int) -> int:
+    """The seed both rollouts of one direction share."""
+    return int(np.random.SeedSequence([run_seed, iteration, pair, direction, 0xE915]).generate_state(1)[0])
+
+
+def ars_step(params, deltas, rewards_plus, rewards_minus, *, top: int, step_size: float):
+    """One ARS V2-t step.  ``deltas`` (N, P); rewards (N,).  Returns (new params (P,), sigma_R)."""
+    rewards_plus = np.asarray(rewards_plus, dtype=np.float64)
+    rewards_minus = np.asarray(rewards_minus, dtype=np.float64)
+    # Stable sort: ties keep direction order, so the choice is deterministic.
+    order = np.argsort(-np.maximum(rewards_plus, rewards_minus), kind="stable")[:top]
+    kept = np.concatenate([rewards_plus[order], rewards_minus[order]])
+    sigma = float(kept.std())
+    if sigma < 1e-8:  # all kept rewards equal: no information, no step
+        return np.array(params, dtype=np.float64), sigma
+    differences = rewards_plus[order] - rewards_minus[order]
+    step = (step_size / (top * sigma)) * (differences @ np.asarray(deltas)[order])
+    return np.asarray(params, dtype=np.float64) + step, sigma
+
+
+def _settings_tuple(settings: dict) -> tuple:
+    return tuple(sorted((name, tuple(v) if isinstance(v, list) else v) for name, v in settings.items()))
+
+
+def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, iteration: int) -> list[PairUpdate]:
+    """One ARS iteration for every pair, all rollouts in one batch; returns each pair's update."""
+    noise = config.noise_at(iteration)
+    batch = PolicyBatch(
+        params=tuple(np.asarray(p.params, dtype=np.float64) for p in pairs),
+        stats=tuple(p.stats for p in pairs),
+        run_seed=run_seed,
+        iteration=iteration,
+        noise=noise,
+    )
+    specs = []
+    for index, pair in enumerate(pairs):
+        settings = _settings_tuple(pair.settings)
+        for direction in range(config.directions):
+            seed = episode_seed(run_seed, iteration, index, direction)
+            terrain_seed = pair.terrain_seed if pair.terrain_seed is not None else seed
+            for sign in (1, -1):
+                specs.append(
+                    EpisodeSpec(
+                        policy=index, seed=seed, encoding=tuple(pair.encoding), terrain_seed=int(terrain_seed),
+                        direction=direction, sign=sign, settings=settings, fall_penalty=pair.fall_penalty,
+                        reward_shift=pair.reward_shift, progress_weight=pair.progress_weight,
+                        progress_cap=pair.progress_cap, collect_stats=True,
+                    )
+                )
+    outcomes = pool.run(batch, specs)
+
+    updates = []
+    per_pair = 2 * config.directions
+    for index, pair in enumerate(pairs):
+        mine = outcomes[index * per_pair : (index + 1) * per_pair]
+        objective_plus = [o.objective for o in mine[0::2]]
+        objective_minus = [o.objective for o in mine[1::2]]
+        deltas = np.stack([perturbation(run_seed, iteration, index, d) for d in range(config.directions)])
+        new_params, sigma = ars_step(
+            pair.params, deltas, objective_plus, objective_minus,
+            top=config.top_directions, step_size=config.step_size_at(iteration),
+        )
+        stats = pair.stats.copy()
+        for outcome in mine:  # merged in spec order: the same result for any number of workers
+            stats.merge(outcome.stats)
+        rewards = np.array([o.reward for o in mine])
+        updates.append(
+            PairUpdate(
+                params=new_params,
+                stats=stats,
+                mean_reward=float(rewards.mean()),
+                max_reward=float(rewards.max()),
+                mean_objective=float(np.mean([o.objective for o in mine])),
+                env_steps=int(sum(o.steps for o in mine)),
+                falls=int(sum(o.fell for o in mine)),
+                reward_std=sigma,
+            )
+        )
+    return updates
+
+
+def evaluate_policies(pool, params_list, stats_list, episodes: list[dict]) -> list:
+    """Unperturbed episodes (no learning, normaliser untouched).
+
+    ``episodes``: dicts with ``policy`` (index), ``seed``, ``encoding``,
+    ``terrain_seed`` and optional ``settings``.  Returns ``EpisodeOutcome``s in order.
+    """
+    batch = PolicyBatch(params=tuple(params_list), stats=tuple(stats_list))
+    specs = [
+        EpisodeSpec(
+            policy=e["policy"], seed=int(e["seed"]), encoding=tuple(e["encoding"]), terrain_seed=int(e["terrain_seed"]),
+            settings=_settings_tuple(e.get("settings", {})),
+        )
+        for e in episodes
+    ]
+    return pool.run(batch, specs)

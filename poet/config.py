@@ -1,0 +1,49 @@
+"""Reading JSON configs into dataclasses: unknown keys are errors, nested dataclasses by field type."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import typing
+from pathlib import Path
+
+
+class ConfigError(ValueError):
+    """A config that cannot be used; the message is one line."""
+
+
+def from_dict(cls, data: dict, where: str = "config"):
+    """Build dataclass ``cls`` from ``data``; nested dataclass fields take nested dicts."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where} must be a JSON object")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(f"unknown {where} key(s) {unknown}; known: {sorted(fields)}")
+    hints = typing.get_type_hints(cls)
+    values = {}
+    for name, value in data.items():
+        kind = hints[name]
+        if dataclasses.is_dataclass(kind):
+            values[name] = from_dict(kind, value, f"{where}.{name}")
+        else:
+            values[name] = value
+    try:
+        return cls(**values)
+    except (TypeError, ValueError) as error:
+        raise ConfigError(f"bad {where}: {error}") from None
+
+
+def to_dict(config) -> dict:
+    return dataclasses.asdict(config)
+
+
+def load_config(cls, path) -> object:
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"config file {path} does not exist") from None
+    except (OSError, json.JSONDecodeError) as error:
+        raise ConfigError(f"config file {path} is not valid JSON: {error}") from None
+    return from_dict(cls, data, where=f"config {path.name}")

@@ -1,0 +1,80 @@
+"""Evaluating a policy file without learning (``poet evaluate``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from poet.rollout import run_episode
+from policies.files import load_policy
+from policies.network import GRUPolicy
+from policies.normalizer import Normalizer
+
+
+def evaluate_policy_file(
+    policy_path,
+    terrains: list[dict],
+    *,
+    episodes: int = 10,
+    seed: int = 0,
+    pushes: bool = False,
+    push_force: float | None = None,
+    push_time: float | None = None,
+    friction: float | None = None,
+    payload: float = 0.0,
+    frames_dir=None,
+) -> dict:
+    """Run ``episodes`` episodes on each terrain (dicts with name, encoding, seed).
+
+    Foot friction is drawn from U(0.4, 0.8) per episode unless ``friction``
+    is given.  Returns ``{"episodes": [...], "summary": {...}}``.
+    """
+    from envs import A1TerrainEnv
+
+    params, stats, metadata = load_policy(policy_path)
+    policy = GRUPolicy(params, Normalizer(stats))
+    env = A1TerrainEnv(
+        random_pushes=pushes,
+        randomize_friction=friction is None,
+        foot_friction=friction if friction is not None else 0.7,
+        push_force=push_force,
+        push_time=push_time,
+        payload=payload,
+    )
+    rows = []
+    try:
+        for terrain in terrains:
+            for index in range(episodes):
+                episode_seed = seed + index
+                frames = None
+                if frames_dir is not None:
+                    frames = Path(frames_dir) / f"{terrain['name']}_seed{episode_seed}"
+                result = run_episode(
+                    env, policy, seed=episode_seed,
+                    options={"encoding": terrain["encoding"], "terrain_seed": terrain["seed"]},
+                    frames_dir=frames,
+                )
+                rows.append({
+                    "terrain": terrain["name"], "seed": episode_seed, "distance_m": round(result.distance, 4),
+                    "fell": result.fell, "steps": result.steps, "reward": round(result.reward, 4),
+                    "foot_friction": round(result.foot_friction, 4),
+                })
+    finally:
+        env.close()
+    summary = {
+        "mean_distance_m": round(float(np.mean([r["distance_m"] for r in rows])), 4),
+        "falls": int(sum(r["fell"] for r in rows)),
+        "episodes": len(rows),
+        "mean_reward": round(float(np.mean([r["reward"] for r in rows])), 4),
+    }
+    if len(terrains) > 1:
+        summary["per_terrain"] = {
+            t["name"]: {
+                "mean_distance_m": round(float(np.mean([r["distance_m"] for r in rows if r["terrain"] == t["name"]])), 4),
+                "falls": int(sum(r["fell"] for r in rows if r["terrain"] == t["name"])),
+                "mean_reward": round(float(np.mean([r["reward"] for r in rows if r["terrain"] == t["name"]])), 4),
+            }
+            for t in terrains
+        }
+    return {"policy": str(policy_path), "policy_iteration": metadata.get("iteration"), "episodes": rows, "summary": summary}

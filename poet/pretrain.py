@@ -1,0 +1,217 @@
+"""Pre-training on flat ground with pushes and random friction (``poet pretrain``).
+
+A run directory holds:
+
+* ``run.json``: the config, seed and project version (written once);
+* ``checkpoint.npz``: parameters, normaliser and loop counters after the
+  last finished iteration, replaced atomically after every
+  ``checkpoint_every`` iterations;
+* ``metrics.csv``: one row per iteration;
+* ``best.npz`` (best evaluation reward so far) and ``final.npz`` policies.
+
+Every iteration is a function of (parameters, normaliser, run seed,
+iteration number), so ``--resume`` continues exactly where a killed run
+stopped.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
+from poet.config import ConfigError, from_dict, to_dict
+from poet.workers import EpisodeSpec, PolicyBatch
+from policies.files import atomic_save_npz, save_policy
+from policies.network import NUM_PARAMETERS
+from policies.normalizer import RunningStats
+from terrains import FLAT
+
+METRICS_COLUMNS = (
+    "iteration", "wall_time_s", "env_steps", "mean_rollout_reward", "max_rollout_reward", "mean_objective",
+    "rollout_falls", "eval_reward", "eval_distance_m", "eval_falls", "step_size", "noise", "reward_std",
+)
+
+
+@dataclasses.dataclass
+class PretrainConfig:
+    """What ``poet pretrain`` optimises and how; see docs/ars.md."""
+
+    iterations: int = 300
+    ars: ARSConfig = dataclasses.field(default_factory=ARSConfig)
+    random_pushes: bool = True
+    randomize_friction: bool = True
+    # Shaping of the optimised objective (evaluation always reports the plain env reward).
+    fall_penalty: float = 2.0
+    reward_shift: float = 0.0
+    progress_weight: float = 10.0
+    progress_cap: float = 2.5
+    warmup_episodes: int = 4  # zero-policy episodes that initialise the normaliser
+    eval_episodes: int = 2
+    checkpoint_every: int = 1
+    episode_steps: int = 420  # shorter only for smoke tests
+
+    def __post_init__(self):
+        if self.iterations < 0 or self.checkpoint_every < 1 or self.eval_episodes < 1:
+            raise ValueError("iterations >= 0, checkpoint_every >= 1 and eval_episodes >= 1")
+
+
+class RunDirectoryError(ValueError):
+    pass
+
+
+def _seed(*words) -> int:
+    return int(np.random.SeedSequence(list(words)).generate_state(1)[0])
+
+
+class Pretraining:
+    """The pre-training loop over a pool of rollout workers."""
+
+    def __init__(self, out_dir, *, config: PretrainConfig | None = None, seed: int | None = None,
+                 iterations: int | None = None, resume: bool = False):
+        """``config`` and ``seed`` None mean: the defaults (new run) or the stored ones (``resume``)."""
+        self.out = Path(out_dir)
+        self.resume = resume
+        run_file = self.out / "run.json"
+        if resume:
+            if not run_file.is_file():
+                raise RunDirectoryError(f"{self.out} holds no run to resume (no run.json)")
+            try:
+                stored = json.loads(run_file.read_text())
+                stored_config = from_dict(PretrainConfig, stored["config"], where="stored config")
+                stored_seed = int(stored["seed"])
+            except (json.JSONDecodeError, KeyError, TypeError, ConfigError) as error:
+                raise RunDirectoryError(f"{run_file} is unreadable ({error})") from None
+            # Only the iteration budget may change on resume.
+            if config is not None and dataclasses.replace(config, iterations=stored_config.iterations) != stored_config:
+                raise RunDirectoryError(f"{self.out} was started with another config; resume without --config")
+            if seed is not None and seed != stored_seed:
+                raise RunDirectoryError(f"{self.out} was started with seed {stored_seed}, not {seed}")
+            self.config, self.seed = stored_config, stored_seed
+        else:
+            if self.out.exists() and (not self.out.is_dir() or any(self.out.iterdir())):
+                raise RunDirectoryError(f"{self.out} is not empty (it holds another run); use --resume or another --out")
+            self.config, self.seed = config or PretrainConfig(), 0 if seed is None else seed
+        if iterations is not None:
+            self.config = dataclasses.replace(self.config, iterations=iterations)
+
+    # ------------------------------------------------------------------ state
+    def _settings(self) -> dict:
+        return {"random_pushes": self.config.random_pushes, "randomize_friction": self.config.randomize_friction,
+                "max_steps": self.config.episode_steps}
+
+    def _start_fresh(self, pool) -> dict:
+        from poet import __version__
+
+        self.out.mkdir(parents=True, exist_ok=True)
+        (self.out / "run.json").write_text(
+            json.dumps({"config": to_dict(self.config), "seed": self.seed, "project_version": __version__}, indent=2)
+        )
+        params = np.zeros(NUM_PARAMETERS)
+        stats = RunningStats()
+        steps = 0
+        if self.config.warmup_episodes:
+            settings = tuple(sorted(self._settings().items()))
+            specs = [
+                EpisodeSpec(policy=0, seed=_seed(self.seed, 7, i), encoding=FLAT, terrain_seed=0, settings=settings,
+                            collect_stats=True)
+                for i in range(self.config.warmup_episodes)
+            ]
+            for outcome in pool.run(PolicyBatch(params=(params,), stats=(stats,)), specs):
+                stats.merge(outcome.stats)
+                steps += outcome.steps
+        with open(self.out / "metrics.csv", "w", newline="") as stream:
+            csv.writer(stream).writerow(METRICS_COLUMNS)
+        state = {"params": params, "stats": stats, "iteration": 0, "env_steps": steps, "wall_time": 0.0,
+                 "best_eval_reward": -np.inf}
+        self._checkpoint(state)
+        return state
+
+    def _checkpoint(self, state: dict) -> None:
+        atomic_save_npz(
+            self.out / "checkpoint.npz",
+            params=state["params"], obs_count=np.float64(state["stats"].count), obs_mean=state["stats"].mean,
+            obs_m2=state["stats"].m2, iteration=np.int64(state["iteration"]), env_steps=np.int64(state["env_steps"]),
+            wall_time=np.float64(state["wall_time"]), best_eval_reward=np.float64(state["best_eval_reward"]),
+        )
+
+    def _load_checkpoint(self) -> dict:
+        path = self.out / "checkpoint.npz"
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                state = {key: data[key] for key in data.files}
+        except (OSError, ValueError, EOFError) as error:
+            raise RunDirectoryError(f"checkpoint {path} is missing or unreadable ({error})") from None
+        stats = RunningStats(count=float(state["obs_count"]), mean=state["obs_mean"], m2=state["obs_m2"])
+        iteration = int(state["iteration"])
+        self._truncate_metrics(iteration)
+        return {"params": state["params"], "stats": stats, "iteration": iteration,
+                "env_steps": int(state["env_steps"]), "wall_time": float(state["wall_time"]),
+                "best_eval_reward": float(state["best_eval_reward"])}
+
+    def _truncate_metrics(self, iteration: int) -> None:
+        """Drop rows of iterations after the checkpoint: they will be run again."""
+        path = self.out / "metrics.csv"
+        with open(path, newline="") as stream:
+            rows = list(csv.reader(stream))
+        kept = [rows[0]] + [row for row in rows[1:] if row and int(row[0]) < iteration]
+        temporary = path.with_suffix(".csv.tmp")
+        with open(temporary, "w", newline="") as stream:
+            csv.writer(stream).writerows(kept)
+        temporary.replace(path)
+
+    def _policy_metadata(self, state: dict, kind: str) -> dict:
+        return {"kind": kind, "config": to_dict(self.config), "seed": self.seed, "iteration": state["iteration"],
+                "env_steps": state["env_steps"], "trained_by": "poet pretrain"}
+
+    # ------------------------------------------------------------------ loop
+    def run(self, pool, *, progress: bool = True) -> dict:
+        from tqdm import tqdm
+
+        state = self._load_checkpoint() if self.resume else self._start_fresh(pool)
+        config = self.config
+        bar = tqdm(total=config.iterations, initial=min(state["iteration"], config.iterations), disable=not progress,
+                   unit="it", dynamic_ncols=True)
+        started = time.perf_counter() - state["wall_time"]
+        while state["iteration"] < config.iterations:
+            iteration = state["iteration"]
+            pair = Pair(
+                state["params"], state["stats"], FLAT, 0, self._settings(), config.fall_penalty, config.reward_shift,
+                config.progress_weight, config.progress_cap,
+            )
+            update = ars_iteration(pool, [pair], config=config.ars, run_seed=self.seed, iteration=iteration)[0]
+            evaluation = evaluate_policies(
+                pool, [update.params], [update.stats],
+                [{"policy": 0, "seed": _seed(self.seed, 11, iteration, i), "encoding": FLAT, "terrain_seed": 0,
+                  "settings": {"random_pushes": False, "randomize_friction": True,
+                               "max_steps": config.episode_steps}}
+                 for i in range(config.eval_episodes)],
+            )
+            state = {
+                "params": update.params, "stats": update.stats, "iteration": iteration + 1,
+                "env_steps": state["env_steps"] + update.env_steps + sum(e.steps for e in evaluation),
+                "wall_time": time.perf_counter() - started, "best_eval_reward": state["best_eval_reward"],
+            }
+            eval_reward = float(np.mean([e.reward for e in evaluation]))
+            eval_distance = float(np.mean([e.distance for e in evaluation]))
+            row = [iteration, round(state["wall_time"], 2), state["env_steps"], round(update.mean_reward, 4),
+                   round(update.max_reward, 4), round(update.mean_objective, 4), update.falls, round(eval_reward, 4),
+                   round(eval_distance, 4), int(sum(e.fell for e in evaluation)), config.ars.step_size_at(iteration),
+                   config.ars.noise_at(iteration), round(update.reward_std, 4)]
+            with open(self.out / "metrics.csv", "a", newline="") as stream:
+                csv.writer(stream).writerow(row)
+            if eval_reward > state["best_eval_reward"]:
+                state["best_eval_reward"] = eval_reward
+                save_policy(self.out / "best.npz", state["params"], state["stats"], self._policy_metadata(state, "best"))
+            if state["iteration"] % config.checkpoint_every == 0 or state["iteration"] == config.iterations:
+                self._checkpoint(state)
+            bar.update(1)
+            bar.set_postfix(eval_m=f"{eval_distance:.2f}", eval_r=f"{eval_reward:.1f}", falls=update.falls)
+        bar.close()
+        save_policy(self.out / "final.npz", state["params"], state["stats"], self._policy_metadata(state, "final"))
+        return state

@@ -1,0 +1,224 @@
+"""Rollout workers: one simulation each, fed episodes one at a time, in-process or as Ray actors.
+
+A batch is a ``PolicyBatch`` (the policies of this round and how to perturb
+them, sent once per round) and a list of ``EpisodeSpec`` (a few integers and
+settings each).  Workers regenerate perturbations from their counter-based
+seeds, so no perturbation vector ever crosses the wire.  Results come back
+in the order of the specs whatever order they finish in, so the learner's
+arithmetic, and its result, does not depend on the number of workers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import time
+
+import numpy as np
+
+from policies.network import NUM_PARAMETERS, GRUPolicy
+from policies.normalizer import Normalizer, RunningStats
+
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+
+
+def perturbation(run_seed: int, iteration: int, pair: int, direction: int) -> np.ndarray:
+    """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (NUM_PARAMETERS,)."""
+    return np.random.default_rng([run_seed, iteration, pair, direction, 0xA55]).standard_normal(NUM_PARAMETERS)
+
+
+@dataclasses.dataclass(frozen=True)
+class PolicyBatch:
+    """What is sent once per round: ``params[i]`` and ``stats[i]`` of each policy ``i``."""
+
+    params: tuple
+    stats: tuple
+    run_seed: int = 0
+    iteration: int = 0
+    noise: float = 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class EpisodeSpec:
+    """One episode: which policy, which perturbation (``direction`` None = none), where, how."""
+
+    policy: int
+    seed: int
+    encoding: tuple
+    terrain_seed: int
+    direction: int | None = None
+    sign: int = 1
+    settings: tuple = ()  # env settings as sorted (name, value) pairs
+    fall_penalty: float = 0.0
+    reward_shift: float = 0.0
+    progress_weight: float = 0.0
+    progress_cap: float = float("inf")
+    collect_stats: bool = False
+
+
+@dataclasses.dataclass
+class EpisodeOutcome:
+    reward: float
+    objective: float
+    distance: float
+    fell: bool
+    steps: int
+    stats: RunningStats | None
+
+
+class RolloutWorker:
+    """Owns one ``A1TerrainEnv`` (one PyBullet client, one terrain cache) and runs episodes."""
+
+    def __init__(self, pin_threads: bool = True):
+        if pin_threads:
+            for name in THREAD_VARIABLES:
+                os.environ[name] = "1"
+        from envs import A1TerrainEnv
+
+        self.env = A1TerrainEnv()
+        self._batch_key = None
+        self._policies: list[GRUPolicy] = []
+
+    def _policy(self, batch: PolicyBatch, spec: EpisodeSpec) -> GRUPolicy:
+        params = np.asarray(batch.params[spec.policy], dtype=np.float64)
+        if spec.direction is not None:
+            delta = perturbation(batch.run_seed, batch.iteration, spec.policy, spec.direction)
+            params = params + spec.sign * batch.noise * delta
+        return GRUPolicy(params, Normalizer(batch.stats[spec.policy]))
+
+    def run(self, batch: PolicyBatch, spec: EpisodeSpec) -> EpisodeOutcome:
+        from poet.rollout import run_episode
+
+        self.env.configure(**dict(spec.settings))
+        result = run_episode(
+            self.env,
+            self._policy(batch, spec),
+            seed=spec.seed,
+            options={"encoding": spec.encoding, "terrain_seed": spec.terrain_seed},
+            fall_penalty=spec.fall_penalty,
+            reward_shift=spec.reward_shift,
+            progress_weight=spec.progress_weight,
+            progress_cap=spec.progress_cap,
+            keep_observations=spec.collect_stats,
+        )
+        stats = None
+        if spec.collect_stats:
+            stats = RunningStats()
+            stats.push_batch(result.observations)
+        return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats)
+
+    def pid(self) -> int:
+        return os.getpid()
+
+
+class LocalPool:
+    """Runs every episode in this process, one after another (no Ray)."""
+
+    def __init__(self):
+        self.worker = RolloutWorker(pin_threads=False)
+        self.num_workers = 1
+
+    def run(self, batch: PolicyBatch, specs: list[EpisodeSpec]) -> list[EpisodeOutcome]:
+        return [self.worker.run(batch, spec) for spec in specs]
+
+    def close(self) -> None:
+        self.worker.env.close()
+
+
+class RayPool:
+    """Persistent Ray actors, one episode handed to each as soon as it is free.
+
+    Falling robots end episodes early, so episodes are queued and dealt out
+    as results arrive (``ray.wait``) rather than split evenly in advance.  If
+    an actor dies, a new one replaces it and its unfinished episodes run
+    again; episodes are pure functions of their spec, so the round's result
+    is the same as without the fault.
+    """
+
+    def __init__(self, num_workers: int, *, in_flight_per_worker: int = 2):
+        import ray
+
+        self._ray = ray
+        self._actor_class = ray.remote(num_cpus=1, max_restarts=0)(RolloutWorker)
+        self.num_workers = num_workers
+        self.in_flight_per_worker = in_flight_per_worker
+        self.actors = [self._actor_class.remote() for _ in range(num_workers)]
+        self.replaced_actors = 0
+        ray.get([actor.pid.remote() for actor in self.actors])  # wait until all are up
+
+    def run(self, batch: PolicyBatch, specs: list[EpisodeSpec], *, on_submitted=None) -> list[EpisodeOutcome]:
+        """Outcomes of ``specs``, in their order.  ``on_submitted(pool)`` runs once the first episodes are out."""
+        ray = self._ray
+        batch_ref = ray.put(batch)
+        queue = list(range(len(specs)))  # spec indices not yet handed out, lowest first
+        results: list[EpisodeOutcome | None] = [None] * len(specs)
+        pending: dict = {}  # object ref -> (spec index, actor slot)
+
+        def submit(slot: int) -> None:
+            index = queue.pop(0)
+            pending[self.actors[slot].run.remote(batch_ref, specs[index])] = (index, slot)
+
+        for _ in range(self.in_flight_per_worker):
+            for slot in range(self.num_workers):
+                if queue:
+                    submit(slot)
+        if on_submitted is not None:
+            on_submitted(self)
+        while pending:
+            (ref,), _ = ray.wait(list(pending), num_returns=1)
+            index, slot = pending.pop(ref)
+            try:
+                results[index] = ray.get(ref)
+            except (ray.exceptions.RayActorError, ray.exceptions.WorkerCrashedError):
+                # The actor died: requeue this episode and the others it held, start a new actor.
+                lost = [index]
+                for other_ref, (other_index, other_slot) in list(pending.items()):
+                    if other_slot == slot:
+                        del pending[other_ref]
+                        lost.append(other_index)
+                queue[:0] = sorted(lost)
+                ray.kill(self.actors[slot], no_restart=True)
+                self.actors[slot] = self._actor_class.remote()
+                self.replaced_actors += 1
+                for _ in range(self.in_flight_per_worker):
+                    if queue:
+                        submit(slot)
+                continue
+            if queue:
+                submit(slot)
+        return results
+
+    def close(self) -> None:
+        for actor in self.actors:
+            self._ray.kill(actor, no_restart=True)
+        self.actors = []
+
+
+def start_ray(*, address: str | None = None, num_workers: int | None = None) -> int:
+    """Start Ray on this machine (loopback only, no dashboard) or join ``address``; returns the worker count.
+
+    Locally, Ray is told to stay on 127.0.0.1: by default it listens on the
+    host's network address and on all interfaces.
+    """
+    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    import ray
+
+    if ray.is_initialized():
+        return num_workers or int(ray.cluster_resources().get("CPU", 1))
+    thread_env = {name: "1" for name in THREAD_VARIABLES}
+    common = dict(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": thread_env})
+    if address:
+        ray.init(address=address, **common)
+        return num_workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
+    num_workers = num_workers or os.cpu_count() or 1
+    ray.init(num_cpus=num_workers, _node_ip_address="127.0.0.1", **common)
+    return num_workers
+
+
+def make_pool(*, workers: int | None = None, address: str | None = None, local: bool = False):
+    """A ``LocalPool`` if ``local``, else a ``RayPool`` with one actor per core (or per cluster CPU)."""
+    if local:
+        return LocalPool()
+    count = start_ray(address=address, num_workers=workers)
+    return RayPool(count)

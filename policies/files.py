@@ -1,0 +1,102 @@
+"""Policy files: one ``.npz`` (loaded with ``allow_pickle=False``) plus a JSON metadata entry.
+
+Arrays: ``params`` (NUM_PARAMETERS,), ``obs_count`` (), ``obs_mean`` (43,),
+``obs_m2`` (43,), and ``metadata``: a JSON string with the parameter layout,
+the observation layout version, the training config and seed, and the
+project version.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from envs.observation import OBSERVATION_SIZE, OBSERVATION_VERSION
+from policies.network import NUM_PARAMETERS, layout_as_json
+from policies.normalizer import RunningStats
+
+FILE_FORMAT = "poet-policy-v1"
+
+
+class PolicyFileError(ValueError):
+    """A policy file that is missing, corrupt or does not fit this code; the message is one line."""
+
+
+def atomic_save_npz(path, **arrays) -> None:
+    """Write ``arrays`` to ``path`` via a temporary file and ``os.replace``: never a half-written file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            np.savez(stream, **arrays)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -> None:
+    from poet import __version__
+
+    params = np.asarray(params, dtype=np.float64)
+    if params.shape != (NUM_PARAMETERS,):
+        raise ValueError(f"policy parameters must have shape ({NUM_PARAMETERS},)")
+    full = {
+        "format": FILE_FORMAT,
+        "layout": layout_as_json(),
+        "observation_version": OBSERVATION_VERSION,
+        "project_version": __version__,
+        **metadata,
+    }
+    atomic_save_npz(
+        path,
+        params=params,
+        obs_count=np.float64(stats.count),
+        obs_mean=stats.mean,
+        obs_m2=stats.m2,
+        metadata=np.array(json.dumps(full)),
+    )
+
+
+def load_policy(path) -> tuple[np.ndarray, RunningStats, dict]:
+    """Read a policy file: (params, observation statistics, metadata); PolicyFileError if it is not usable."""
+    path = Path(path)
+    if not path.is_file():
+        raise PolicyFileError(f"policy file {path} does not exist")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {key: data[key] for key in data.files}
+    except (zipfile.BadZipFile, ValueError, OSError, EOFError) as error:
+        raise PolicyFileError(f"policy file {path} is not a readable .npz file ({error})") from None
+    missing = {"params", "obs_count", "obs_mean", "obs_m2", "metadata"} - set(arrays)
+    if missing:
+        raise PolicyFileError(f"policy file {path} lacks {sorted(missing)}")
+    try:
+        metadata = json.loads(str(arrays["metadata"]))
+    except json.JSONDecodeError as error:
+        raise PolicyFileError(f"policy file {path} has unreadable metadata ({error})") from None
+    if metadata.get("format") != FILE_FORMAT:
+        raise PolicyFileError(f"policy file {path} has format {metadata.get('format')!r}, expected {FILE_FORMAT!r}")
+    if metadata.get("observation_version") != OBSERVATION_VERSION:
+        raise PolicyFileError(
+            f"policy file {path} was trained on observation layout {metadata.get('observation_version')!r}, "
+            f"this code has {OBSERVATION_VERSION!r}"
+        )
+    if metadata.get("layout") != layout_as_json():
+        raise PolicyFileError(f"policy file {path} has parameter layout {metadata.get('layout')}, this code has {layout_as_json()}")
+    params = arrays["params"]
+    if params.shape != (NUM_PARAMETERS,) or arrays["obs_mean"].shape != (OBSERVATION_SIZE,) or arrays["obs_m2"].shape != (OBSERVATION_SIZE,):
+        raise PolicyFileError(f"policy file {path} has arrays of the wrong shape")
+    if not (np.all(np.isfinite(params)) and np.all(np.isfinite(arrays["obs_mean"])) and np.all(np.isfinite(arrays["obs_m2"]))):
+        raise PolicyFileError(f"policy file {path} holds non-finite numbers")
+    stats = RunningStats(OBSERVATION_SIZE, float(arrays["obs_count"]), arrays["obs_mean"], arrays["obs_m2"])
+    return params.astype(np.float64), stats, metadata

@@ -1,0 +1,85 @@
+"""The GRU + MLP policy as one flat parameter vector with a named layout.
+
+Shapes (no biases, as in the thesis), 9272 parameters in all:
+
+* ``gru_input``  (24, 29): update, reset and candidate weights on the
+  normalised proprioceptive observation (its first 29 values);
+* ``gru_hidden`` (24, 8): the same three gates on the hidden state;
+* ``mlp_0`` (64, 51): hidden state (8) + whole normalised observation (43);
+* ``mlp_1`` (64, 64);
+* ``mlp_2`` (16, 64): tanh outputs, the action.
+
+With all parameters zero the GRU state stays zero and the action is zero.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, PROPRIOCEPTIVE_SIZE
+
+HIDDEN_SIZE = 8
+MLP_SIZES = (64, 64)
+POLICY_LAYOUT = (
+    ("gru_input", (3 * HIDDEN_SIZE, PROPRIOCEPTIVE_SIZE)),
+    ("gru_hidden", (3 * HIDDEN_SIZE, HIDDEN_SIZE)),
+    ("mlp_0", (MLP_SIZES[0], HIDDEN_SIZE + OBSERVATION_SIZE)),
+    ("mlp_1", (MLP_SIZES[1], MLP_SIZES[0])),
+    ("mlp_2", (ACTION_SIZE, MLP_SIZES[1])),
+)
+NUM_PARAMETERS = sum(int(np.prod(shape)) for _, shape in POLICY_LAYOUT)
+
+
+def layout_as_json() -> list:
+    return [[name, list(shape)] for name, shape in POLICY_LAYOUT]
+
+
+def unflatten(params: np.ndarray) -> dict[str, np.ndarray]:
+    """Views of the flat vector (NUM_PARAMETERS,) as the named weight matrices."""
+    params = np.asarray(params, dtype=np.float64)
+    if params.shape != (NUM_PARAMETERS,):
+        raise ValueError(f"policy parameters must have shape ({NUM_PARAMETERS},), got {params.shape}")
+    weights, start = {}, 0
+    for name, shape in POLICY_LAYOUT:
+        size = int(np.prod(shape))
+        weights[name] = params[start : start + size].reshape(shape)
+        start += size
+    return weights
+
+
+def _sigmoid(x):
+    return 1.0 / (1.0 + np.exp(-x))
+
+
+class GRUPolicy:
+    """Acts from raw observations: normalise, GRU over the proprioceptive part, MLP.
+
+    ``params`` (NUM_PARAMETERS,) and a normaliser with ``normalize(obs)``.
+    Call ``reset()`` at every episode start (zeroes the GRU state).
+    """
+
+    def __init__(self, params: np.ndarray, normalizer):
+        weights = unflatten(params)
+        self.normalizer = normalizer
+        self.gru_input = weights["gru_input"]
+        self.gru_hidden_gates = weights["gru_hidden"][: 2 * HIDDEN_SIZE]
+        self.gru_hidden_candidate = weights["gru_hidden"][2 * HIDDEN_SIZE :]
+        self.mlp = (weights["mlp_0"], weights["mlp_1"], weights["mlp_2"])
+        self.hidden = np.zeros(HIDDEN_SIZE)
+
+    def reset(self) -> None:
+        self.hidden = np.zeros(HIDDEN_SIZE)
+
+    def act(self, observation: np.ndarray) -> np.ndarray:
+        x = self.normalizer.normalize(observation)
+        h = self.hidden
+        from_input = self.gru_input @ x[:PROPRIOCEPTIVE_SIZE]
+        gates = _sigmoid(from_input[: 2 * HIDDEN_SIZE] + self.gru_hidden_gates @ h)
+        update, reset = gates[:HIDDEN_SIZE], gates[HIDDEN_SIZE:]
+        candidate = np.tanh(from_input[2 * HIDDEN_SIZE :] + self.gru_hidden_candidate @ (reset * h))
+        h = (1.0 - update) * h + update * candidate
+        self.hidden = h
+        layer_0, layer_1, layer_2 = self.mlp
+        y = np.tanh(layer_0 @ np.concatenate([h, x]))
+        y = np.tanh(layer_1 @ y)
+        return np.tanh(layer_2 @ y)

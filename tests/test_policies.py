@@ -1,0 +1,171 @@
+import json
+import zipfile
+
+import numpy as np
+import pytest
+
+from envs import OBSERVATION_SIZE
+from poet.rollout import run_episode
+from policies import GRUPolicy, Normalizer, PolicyFileError, RunningStats, load_policy, save_policy
+from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, unflatten
+
+
+def test_parameter_count_and_layout():
+    assert NUM_PARAMETERS == 9272
+    shapes = dict(POLICY_LAYOUT)
+    assert shapes["gru_input"] == (24, 29) and shapes["gru_hidden"] == (24, 8)
+    assert shapes["mlp_0"] == (64, 51) and shapes["mlp_1"] == (64, 64) and shapes["mlp_2"] == (16, 64)
+    params = np.arange(NUM_PARAMETERS, dtype=np.float64)
+    weights = unflatten(params)
+    assert weights["gru_input"][0, 0] == 0 and weights["mlp_2"][-1, -1] == NUM_PARAMETERS - 1
+
+
+def test_zero_parameters_give_the_zero_action():
+    policy = GRUPolicy(np.zeros(NUM_PARAMETERS), Normalizer())
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        assert np.all(policy.act(rng.normal(size=OBSERVATION_SIZE)) == 0.0)
+    assert np.all(policy.hidden == 0.0)
+
+
+def test_gru_state_carries_history_and_resets():
+    rng = np.random.default_rng(1)
+    policy = GRUPolicy(rng.normal(0, 0.3, NUM_PARAMETERS), Normalizer())
+    a, b = rng.normal(size=OBSERVATION_SIZE), rng.normal(size=OBSERVATION_SIZE)
+    policy.reset()
+    first = policy.act(a)
+    after_b = (policy.act(b), policy.act(a))[1]
+    assert not np.allclose(first, after_b)  # the same observation after another history acts differently
+    policy.reset()
+    np.testing.assert_array_equal(policy.act(a), first)
+    assert np.all(np.abs(first) < 1)
+
+
+def test_gru_matches_the_textbook_equations():
+    rng = np.random.default_rng(2)
+    params = rng.normal(0, 0.3, NUM_PARAMETERS)
+    w = unflatten(params)
+    policy = GRUPolicy(params, Normalizer())
+    x = rng.normal(size=OBSERVATION_SIZE)
+    sig = lambda v: 1 / (1 + np.exp(-v))
+    h = np.zeros(8)
+    wz, wr, wh = np.split(w["gru_input"], 3)
+    uz, ur, uh = np.split(w["gru_hidden"], 3)
+    z = sig(wz @ x[:29] + uz @ h)
+    r = sig(wr @ x[:29] + ur @ h)
+    h = (1 - z) * h + z * np.tanh(wh @ x[:29] + uh @ (r * h))
+    y = np.tanh(w["mlp_2"] @ np.tanh(w["mlp_1"] @ np.tanh(w["mlp_0"] @ np.concatenate([h, x]))))
+    np.testing.assert_allclose(policy.act(x), y, rtol=1e-12)
+
+
+def test_normaliser_merge_equals_pooled_statistics():
+    rng = np.random.default_rng(3)
+    chunks = [rng.normal(loc=i, scale=1 + i, size=(n, OBSERVATION_SIZE)) for i, n in enumerate((5, 300, 1, 80))]
+    merged = RunningStats()
+    for chunk in chunks:
+        part = RunningStats()
+        part.push_batch(chunk)
+        merged.merge(part)
+    pooled = np.concatenate(chunks)
+    assert merged.count == len(pooled)
+    np.testing.assert_allclose(merged.mean, pooled.mean(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(merged.variance, pooled.var(axis=0), rtol=1e-10)
+
+
+def test_normaliser_floors_the_variance():
+    stats = RunningStats()
+    samples = np.ones((10, OBSERVATION_SIZE))
+    samples[:, 0] = np.arange(10)
+    stats.push_batch(samples)
+    normalizer = Normalizer(stats)
+    out = normalizer.normalize(np.full(OBSERVATION_SIZE, 1.0))
+    assert np.all(np.isfinite(out)) and np.all(out[1:] == 0.0)
+    assert normalizer.std[1] == pytest.approx(0.01)
+
+
+def make_file(tmp_path, name="policy.npz", **metadata):
+    rng = np.random.default_rng(4)
+    params = rng.normal(size=NUM_PARAMETERS)
+    stats = RunningStats()
+    stats.push_batch(rng.normal(size=(20, OBSERVATION_SIZE)))
+    path = tmp_path / name
+    save_policy(path, params, stats, {"seed": 3, "config": {"a": 1}, **metadata})
+    return path, params, stats
+
+
+def test_policy_file_round_trip(tmp_path):
+    path, params, stats = make_file(tmp_path)
+    loaded, loaded_stats, metadata = load_policy(path)
+    np.testing.assert_array_equal(loaded, params)
+    np.testing.assert_array_equal(loaded_stats.mean, stats.mean)
+    np.testing.assert_array_equal(loaded_stats.m2, stats.m2)
+    assert loaded_stats.count == stats.count
+    assert metadata["observation_version"] == "a1-pmtg-obs-v1"
+    assert metadata["seed"] == 3 and metadata["config"] == {"a": 1}
+    assert "project_version" in metadata and metadata["layout"][0] == ["gru_input", [24, 29]]
+    assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary file
+
+
+def rewrite(path, **changes):
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}
+    metadata = json.loads(str(arrays["metadata"]))
+    for key, value in changes.items():
+        if key in metadata:
+            metadata[key] = value
+        else:
+            arrays[key] = value
+    arrays["metadata"] = np.array(json.dumps(metadata))
+    np.savez(path, **arrays)
+
+
+@pytest.mark.parametrize(
+    "damage,message",
+    [
+        ("missing", "does not exist"),
+        ("garbage", "not a readable .npz"),
+        ("truncated", "not a readable .npz"),
+        ("observation_version", "observation layout 'a1-pmtg-obs-v0'"),
+        ("layout", "parameter layout"),
+        ("pickle", "not a readable .npz"),
+        ("nan", "non-finite"),
+        ("no_metadata", "lacks"),
+    ],
+)
+def test_bad_policy_files_are_named(tmp_path, damage, message):
+    path, params, _ = make_file(tmp_path)
+    if damage == "missing":
+        path = tmp_path / "nothing.npz"
+    elif damage == "garbage":
+        path.write_bytes(b"this is not a zip file at all")
+    elif damage == "truncated":
+        path.write_bytes(path.read_bytes()[:200])
+    elif damage == "observation_version":
+        rewrite(path, observation_version="a1-pmtg-obs-v0")
+    elif damage == "layout":
+        rewrite(path, layout=[["mlp", [9272]]])
+    elif damage == "pickle":
+        np.savez(path, params=np.array([{"evil": 1}], dtype=object), metadata=np.array("{}"))
+    elif damage == "nan":
+        bad = params.copy()
+        bad[5] = np.nan
+        rewrite(path, params=bad)
+    elif damage == "no_metadata":
+        with zipfile.ZipFile(path, "w") as archive:
+            archive.writestr("params.npy", b"")
+        np.savez(path, params=params)
+    with pytest.raises(PolicyFileError) as error:
+        load_policy(path)
+    assert message in str(error.value)
+    assert "\n" not in str(error.value)
+
+
+def test_nan_policy_output_ends_the_episode_as_a_fall():
+    from envs import A1TerrainEnv
+
+    params = np.zeros(NUM_PARAMETERS)
+    params[-1] = np.nan  # poisons one output of the last layer
+    env = A1TerrainEnv()
+    result = run_episode(env, GRUPolicy(params, Normalizer()), seed=0)
+    env.close()
+    assert result.fell and result.steps == 0 and result.reward == 0.0  # the NaN action is never applied
