@@ -36,6 +36,14 @@ class ARSConfig:
     noise_decay: float = 1.0
     min_step_size: float = 0.0
     min_noise: float = 0.0
+    # From zero parameters every layer's gradient is zero (each layer's output
+    # is zero), so ARS's averaged step would only random-walk.  With
+    # ``select_first`` the first iteration keeps just the best direction and
+    # steps onto the better of its two probes: a (1, 2N) random search that
+    # starts ARS from the best of N random networks of scale ``first_noise``.
+    select_first: bool = False
+    first_noise: float = 0.06
+    first_directions: int = 64
 
     def __post_init__(self):
         if not 1 <= self.top_directions <= self.directions:
@@ -47,7 +55,22 @@ class ARSConfig:
         return max(self.min_step_size, self.step_size * self.step_size_decay**iteration)
 
     def noise_at(self, iteration: int) -> float:
+        if self.select_first and iteration == 0:
+            return self.first_noise
         return max(self.min_noise, self.noise * self.noise_decay**iteration)
+
+    def directions_at(self, iteration: int) -> int:
+        return self.first_directions if self.select_first and iteration == 0 else self.directions
+
+    def top_at(self, iteration: int) -> int:
+        return 1 if self.select_first and iteration == 0 else self.top_directions
+
+    def step_at(self, iteration: int) -> float:
+        """Step size alpha; in a selecting first iteration, the one that lands on the better probe."""
+        if self.select_first and iteration == 0:
+            # With one direction kept, sigma_R = |r+ - r-| / 2, so alpha = nu / 2 moves by exactly nu delta.
+            return self.first_noise / 2
+        return self.step_size_at(iteration)
 
 
 @dataclasses.dataclass
@@ -119,7 +142,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
     specs = []
     for index, pair in enumerate(pairs):
         settings = _settings_tuple(pair.settings)
-        for direction in range(config.directions):
+        for direction in range(config.directions_at(iteration)):
             seed = episode_seed(run_seed, iteration, index, direction)
             terrain_seed = pair.terrain_seed if pair.terrain_seed is not None else seed
             for sign in (1, -1):
@@ -134,15 +157,16 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
     outcomes = pool.run(batch, specs)
 
     updates = []
-    per_pair = 2 * config.directions
+    directions = config.directions_at(iteration)
+    per_pair = 2 * directions
     for index, pair in enumerate(pairs):
         mine = outcomes[index * per_pair : (index + 1) * per_pair]
         objective_plus = [o.objective for o in mine[0::2]]
         objective_minus = [o.objective for o in mine[1::2]]
-        deltas = np.stack([perturbation(run_seed, iteration, index, d) for d in range(config.directions)])
+        deltas = np.stack([perturbation(run_seed, iteration, index, d) for d in range(directions)])
         new_params, sigma = ars_step(
             pair.params, deltas, objective_plus, objective_minus,
-            top=config.top_directions, step_size=config.step_size_at(iteration),
+            top=config.top_at(iteration), step_size=config.step_at(iteration),
         )
         stats = pair.stats.copy()
         for outcome in mine:  # merged in spec order: the same result for any number of workers

@@ -34,7 +34,7 @@ from terrains import FLAT
 
 METRICS_COLUMNS = (
     "iteration", "wall_time_s", "env_steps", "mean_rollout_reward", "max_rollout_reward", "mean_objective",
-    "rollout_falls", "eval_reward", "eval_distance_m", "eval_falls", "step_size", "noise", "reward_std",
+    "rollout_falls", "eval_reward", "eval_distance_m", "eval_falls", "step_size", "noise", "reward_std", "push_std",
 )
 
 
@@ -42,9 +42,16 @@ METRICS_COLUMNS = (
 class PretrainConfig:
     """What ``poet pretrain`` optimises and how; see docs/ars.md."""
 
-    iterations: int = 300
-    ars: ARSConfig = dataclasses.field(default_factory=ARSConfig)
+    iterations: int = 600
+    ars: ARSConfig = dataclasses.field(
+        default_factory=lambda: ARSConfig(
+            directions=16, top_directions=8, step_size=0.02, noise=0.025, select_first=True, first_noise=0.06,
+            first_directions=64,
+        )
+    )
     random_pushes: bool = True
+    push_std: float = 30.0  # N per axis, at every action
+    push_ramp_iterations: int = 100  # push std grows linearly from 0 over these iterations
     randomize_friction: bool = True
     # Shaping of the optimised objective (evaluation always reports the plain env reward).
     fall_penalty: float = 2.0
@@ -101,9 +108,11 @@ class Pretraining:
             self.config = dataclasses.replace(self.config, iterations=iterations)
 
     # ------------------------------------------------------------------ state
-    def _settings(self) -> dict:
-        return {"random_pushes": self.config.random_pushes, "randomize_friction": self.config.randomize_friction,
-                "max_steps": self.config.episode_steps}
+    def _settings(self, iteration: int = 0) -> dict:
+        ramp = self.config.push_ramp_iterations
+        push_std = self.config.push_std * (min(1.0, iteration / ramp) if ramp > 0 else 1.0)
+        return {"random_pushes": self.config.random_pushes and push_std > 0, "push_std": push_std,
+                "randomize_friction": self.config.randomize_friction, "max_steps": self.config.episode_steps}
 
     def _start_fresh(self, pool) -> dict:
         from poet import __version__
@@ -181,7 +190,7 @@ class Pretraining:
         while state["iteration"] < config.iterations:
             iteration = state["iteration"]
             pair = Pair(
-                state["params"], state["stats"], FLAT, 0, self._settings(), config.fall_penalty, config.reward_shift,
+                state["params"], state["stats"], FLAT, 0, self._settings(iteration), config.fall_penalty, config.reward_shift,
                 config.progress_weight, config.progress_cap,
             )
             update = ars_iteration(pool, [pair], config=config.ars, run_seed=self.seed, iteration=iteration)[0]
@@ -201,8 +210,8 @@ class Pretraining:
             eval_distance = float(np.mean([e.distance for e in evaluation]))
             row = [iteration, round(state["wall_time"], 2), state["env_steps"], round(update.mean_reward, 4),
                    round(update.max_reward, 4), round(update.mean_objective, 4), update.falls, round(eval_reward, 4),
-                   round(eval_distance, 4), int(sum(e.fell for e in evaluation)), config.ars.step_size_at(iteration),
-                   config.ars.noise_at(iteration), round(update.reward_std, 4)]
+                   round(eval_distance, 4), int(sum(e.fell for e in evaluation)), config.ars.step_at(iteration),
+                   config.ars.noise_at(iteration), round(update.reward_std, 4), pair.settings["push_std"]]
             with open(self.out / "metrics.csv", "a", newline="") as stream:
                 csv.writer(stream).writerow(row)
             if eval_reward > state["best_eval_reward"]:

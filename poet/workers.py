@@ -20,6 +20,11 @@ from policies.network import NUM_PARAMETERS, GRUPolicy
 from policies.normalizer import Normalizer, RunningStats
 
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+# Ray reads this when it is imported: a local instance then binds 127.0.0.1
+# only, instead of the host's address and all interfaces.  Set it here, before
+# anything of ours imports ray; ``start_ray`` also fixes it up if ray came first.
+os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 
 
 def perturbation(run_seed: int, iteration: int, pair: int, direction: int) -> np.ndarray:
@@ -200,9 +205,8 @@ def start_ray(*, address: str | None = None, num_workers: int | None = None) -> 
     Locally, Ray is told to stay on 127.0.0.1: by default it listens on the
     host's network address and on all interfaces.
     """
-    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
     import ray
+    from ray._private import ray_constants
 
     if ray.is_initialized():
         return num_workers or int(ray.cluster_resources().get("CPU", 1))
@@ -212,6 +216,9 @@ def start_ray(*, address: str | None = None, num_workers: int | None = None) -> 
         ray.init(address=address, **common)
         return num_workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
     num_workers = num_workers or os.cpu_count() or 1
+    # If ray was imported before our environment variable was set, apply it now.
+    ray_constants.ENABLE_RAY_CLUSTER = False
+    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
     ray.init(num_cpus=num_workers, _node_ip_address="127.0.0.1", **common)
     return num_workers
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from envs.observation import OBSERVATION_SIZE
+from envs.observation import OBSERVATION_SIZE, OBSERVATION_SLICES
+
+PASS_THROUGH = OBSERVATION_SLICES["command"]
 
 VARIANCE_FLOOR = 1e-4  # std at least 0.01: constant inputs (the command) normalise to 0, not inf
 
@@ -50,6 +52,10 @@ class RunningStats:
 class Normalizer:
     """A frozen snapshot of running statistics that maps observations to (obs - mean) / std.
 
+    The command (the last 3 values) passes through unchanged: it is constant
+    (1, 0, 0) while walking forward, so normalising would turn it into zeros,
+    and unnormalised it gives the bias-free network a constant input.
+
     Workers use a frozen ``Normalizer`` for a whole iteration (so a +delta
     and a -delta rollout see the same one) and report the observations they
     saw as ``RunningStats``, which the learner merges after the iteration.
@@ -59,6 +65,8 @@ class Normalizer:
         self.stats = (stats or RunningStats()).copy()
         self.mean = self.stats.mean.copy()
         self.std = np.sqrt(np.maximum(self.stats.variance, VARIANCE_FLOOR))
+        self.mean[PASS_THROUGH] = 0.0
+        self.std[PASS_THROUGH] = 1.0
         self.inverse_std = 1.0 / self.std
 
     def normalize(self, observation: np.ndarray) -> np.ndarray:

@@ -1,0 +1,153 @@
+import csv
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from pathlib import Path
+
+from policies import load_policy
+from tests.conftest import ROOT, run_poet
+
+TINY = {
+    "episode_steps": 60,
+    "warmup_episodes": 2,
+    "eval_episodes": 1,
+    "ars": {"directions": 3, "top_directions": 2, "step_size": 0.02, "noise": 0.03, "select_first": True},
+}
+
+
+@pytest.fixture
+def tiny_config(tmp_path):
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(TINY))
+    return path
+
+
+def metrics_rows(run_dir):
+    with open(run_dir / "metrics.csv", newline="") as stream:
+        return list(csv.DictReader(stream))
+
+
+def tree_digest(folder):
+    digest = hashlib.sha256()
+    for path in sorted(folder.rglob("*")):
+        if path.is_file():
+            digest.update(path.name.encode() + path.read_bytes())
+    return digest.hexdigest()
+
+
+def test_pretrain_writes_a_run_and_evaluate_reads_it(tmp_path, tiny_config):
+    out = tmp_path / "run"
+    result = run_poet("pretrain", "--out", str(out), "--iterations", "3", "--local", "--no-progress",
+                      "--config", str(tiny_config), "--seed", "4")
+    assert result.returncode == 0, result.stderr
+    rows = metrics_rows(out)
+    assert [int(r["iteration"]) for r in rows] == [0, 1, 2]
+    assert all(int(r["env_steps"]) > 0 for r in rows)
+    assert int(rows[-1]["env_steps"]) > int(rows[0]["env_steps"])
+    params, _, metadata = load_policy(out / "final.npz")
+    assert metadata["seed"] == 4 and metadata["iteration"] == 3 and metadata["config"]["episode_steps"] == 60
+    assert np.linalg.norm(params) > 0
+    load_policy(out / "best.npz")
+
+    evaluation = run_poet("evaluate", "--policy", str(out / "final.npz"), "--episodes", "2", "--json")
+    assert evaluation.returncode == 0, evaluation.stderr
+    report = json.loads(evaluation.stdout)
+    assert set(report["summary"]) >= {"mean_distance_m", "falls", "episodes", "mean_reward"}
+    assert report["summary"]["episodes"] == 2 and len(report["episodes"]) == 2
+    assert {"distance_m", "fell", "steps", "reward"} <= set(report["episodes"][0])
+
+    table = run_poet("evaluate", "--policy", str(out / "final.npz"), "--episodes", "1", "--pushes",
+                     "--push-force", "500", "--push-time", "1.0", "--friction", "0.6")
+    assert table.returncode == 0, table.stderr
+    assert "summary: mean distance" in table.stdout
+
+    # The run directory is never overwritten without --resume.
+    before = tree_digest(out)
+    again = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--local", "--config", str(tiny_config))
+    assert again.returncode == 2 and "not empty" in again.stderr and "Traceback" not in again.stderr
+    assert tree_digest(out) == before
+
+
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config):
+    straight = tmp_path / "straight"
+    result = run_poet("pretrain", "--out", str(straight), "--iterations", "6", "--local", "--no-progress",
+                      "--config", str(tiny_config))
+    assert result.returncode == 0, result.stderr
+
+    killed = tmp_path / "killed"
+    command = [sys.executable, "-m", "poet", "pretrain", "--out", str(killed), "--iterations", "6", "--local",
+               "--no-progress", "--config", str(tiny_config)]
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        rows = metrics_rows(killed) if (killed / "metrics.csv").exists() else []
+        if len(rows) >= 2:
+            break
+        time.sleep(0.01)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert process.returncode == -signal.SIGKILL
+    assert not (killed / "final.npz").exists()
+
+    resumed = run_poet("pretrain", "--out", str(killed), "--iterations", "6", "--local", "--no-progress", "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    a, a_stats, _ = load_policy(straight / "final.npz")
+    b, b_stats, _ = load_policy(killed / "final.npz")
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(a_stats.m2, b_stats.m2)
+    drop_time = lambda rows: [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows]
+    assert drop_time(metrics_rows(straight)) == drop_time(metrics_rows(killed))
+
+
+def test_bad_configs_and_resumes_are_one_line_errors(tmp_path, tiny_config):
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"ars": {"directionz": 4}}))
+    result = run_poet("pretrain", "--out", str(tmp_path / "a"), "--local", "--config", str(bad))
+    assert result.returncode == 2 and "unknown config bad.json.ars key(s) ['directionz']" in result.stderr
+    bad.write_text(json.dumps({"iteratons": 4}))
+    result = run_poet("pretrain", "--out", str(tmp_path / "a"), "--local", "--config", str(bad))
+    assert result.returncode == 2 and "iteratons" in result.stderr
+    result = run_poet("pretrain", "--out", str(tmp_path / "nothing"), "--local", "--resume")
+    assert result.returncode == 2 and "no run to resume" in result.stderr
+    for result in (
+        run_poet("evaluate", "--policy", str(tmp_path / "missing.npz")),
+        run_poet("evaluate", "--policy", str(bad)),
+    ):
+        assert result.returncode == 2 and "Traceback" not in result.stderr
+        assert len([line for line in result.stderr.splitlines() if line.startswith("poet:")]) == 1
+    assert not (tmp_path / "a").exists()
+
+
+def test_pretrain_through_ray(tmp_path, tiny_config):
+    out = tmp_path / "ray_run"
+    result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--workers", "2", "--no-progress",
+                      "--config", str(tiny_config))
+    assert result.returncode == 0, result.stderr
+    assert len(metrics_rows(out)) == 1
+
+
+def test_cluster_on_loopback(tmp_path, tiny_config):
+    """A head on 127.0.0.2, a second node on 127.0.0.3, and ``poet pretrain --address``."""
+    port = "6391"
+    env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0")
+    ray = [str(Path(sys.executable).parent / "ray")]
+    try:
+        subprocess.run(ray + ["start", "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
+                              "--include-dashboard=false", "--disable-usage-stats"],
+                       check=True, capture_output=True, env=env, timeout=120)
+        subprocess.run(ray + ["start", f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1"],
+                       check=True, capture_output=True, env=env, timeout=120)
+        out = tmp_path / "cluster_run"
+        result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--no-progress", "--config",
+                          str(tiny_config), "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})
+        assert result.returncode == 0, result.stderr
+        assert len(metrics_rows(out)) == 1
+    finally:
+        subprocess.run(ray + ["stop", "--force"], capture_output=True, env=env, timeout=120)
