@@ -45,7 +45,7 @@ class PretrainConfig:
     iterations: int = 600
     ars: ARSConfig = dataclasses.field(
         default_factory=lambda: ARSConfig(
-            directions=16, top_directions=8, step_size=0.02, noise=0.025, select_first=True, first_noise=0.06,
+            directions=16, top_directions=8, step_size=0.005, noise=0.01, select_first=True, first_noise=0.06,
             first_directions=64,
         )
     )

@@ -78,9 +78,12 @@ def test_normaliser_floors_the_variance():
     samples[:, 0] = np.arange(10)
     stats.push_batch(samples)
     normalizer = Normalizer(stats)
-    out = normalizer.normalize(np.full(OBSERVATION_SIZE, 1.0))
-    assert np.all(np.isfinite(out)) and np.all(out[1:] == 0.0)
+    observation = np.full(OBSERVATION_SIZE, 1.0)
+    out = normalizer.normalize(observation)
+    assert np.all(np.isfinite(out)) and np.all(out[1:40] == 0.0)
     assert normalizer.std[1] == pytest.approx(0.01)
+    # The command passes through as it is: a constant input for the bias-free network.
+    np.testing.assert_array_equal(out[40:], observation[40:])
 
 
 def make_file(tmp_path, name="policy.npz", **metadata):
