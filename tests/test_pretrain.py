@@ -133,21 +133,40 @@ def test_pretrain_through_ray(tmp_path, tiny_config):
     assert len(metrics_rows(out)) == 1
 
 
+def kill_processes_mentioning(text: str) -> None:
+    """End the Ray processes of this test's cluster only (``ray stop`` would end every Ray on the machine)."""
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            command = (entry / "cmdline").read_bytes().decode(errors="replace")
+        except OSError:
+            continue
+        if text in command:
+            try:
+                os.kill(int(entry.name), signal.SIGKILL)
+            except OSError:
+                pass
+
+
 def test_cluster_on_loopback(tmp_path, tiny_config):
-    """A head on 127.0.0.2, a second node on 127.0.0.3, and ``poet pretrain --address``."""
+    """A head on 127.0.0.2, a second node on 127.0.0.3, and ``poet pretrain --address``; loopback only."""
+    import tempfile
+
     port = "6391"
+    temp_dir = tempfile.mkdtemp(prefix="rayt", dir="/tmp")  # short: Ray's socket paths have a length limit
     env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0")
     ray = [str(Path(sys.executable).parent / "ray")]
     try:
         subprocess.run(ray + ["start", "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
-                              "--include-dashboard=false", "--disable-usage-stats"],
-                       check=True, capture_output=True, env=env, timeout=120)
+                              "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}"],
+                       check=True, capture_output=True, env=env, timeout=180)
         subprocess.run(ray + ["start", f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1"],
-                       check=True, capture_output=True, env=env, timeout=120)
+                       check=True, capture_output=True, env=env, timeout=180)
         out = tmp_path / "cluster_run"
         result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--no-progress", "--config",
                           str(tiny_config), "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})
         assert result.returncode == 0, result.stderr
         assert len(metrics_rows(out)) == 1
     finally:
-        subprocess.run(ray + ["stop", "--force"], capture_output=True, env=env, timeout=120)
+        kill_processes_mentioning(temp_dir)
