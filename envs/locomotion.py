@@ -80,9 +80,17 @@ if _LIBC is not None and hasattr(_LIBC, "mallopt"):
 
 
 with _quiet_stdout():
-    import pybullet
-    import pybullet_data
-    from pybullet_utils import bullet_client
+    # PyBullet prints its build time to stderr on import: keep it off the user's terminal.
+    _stderr = os.dup(2)
+    try:
+        with open(os.devnull, "w") as _devnull:
+            os.dup2(_devnull.fileno(), 2)
+            import pybullet
+            import pybullet_data
+            from pybullet_utils import bullet_client
+    finally:
+        os.dup2(_stderr, 2)
+        os.close(_stderr)
 
 from envs import a1
 from envs.kinematics import inverse_kinematics
