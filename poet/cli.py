@@ -124,11 +124,8 @@ def cmd_evaluate(args) -> int:
     return 0
 
 
-def cmd_bench_ars(args) -> int:
-    from poet.bench import bench_ars
-
-    result = bench_ars(directions=args.directions, episodes_seed=args.seed)
-    if args.json:
+def _print_report(result: dict, as_json: bool) -> int:
+    if as_json:
         print(json.dumps(result))
     else:
         for key, value in result.items():
@@ -136,16 +133,16 @@ def cmd_bench_ars(args) -> int:
     return 0
 
 
+def cmd_bench_ars(args) -> int:
+    from poet.bench import bench_ars
+
+    return _print_report(bench_ars(directions=args.directions, episodes_seed=args.seed), args.json)
+
+
 def cmd_bench_env(args) -> int:
     from poet.bench import bench_env
 
-    result = bench_env(steps=args.steps, rounds=args.rounds)
-    if args.json:
-        print(json.dumps(result))
-    else:
-        for key, value in result.items():
-            print(f"{key:<22}{value}")
-    return 0
+    return _print_report(bench_env(steps=args.steps, rounds=args.rounds), args.json)
 
 
 # --------------------------------------------------------------------- parser
