@@ -18,7 +18,8 @@ TINY = {
     "episode_steps": 60,
     "warmup_episodes": 2,
     "eval_episodes": 1,
-    "ars": {"directions": 3, "top_directions": 2, "step_size": 0.02, "noise": 0.03, "select_first": True},
+    "ars": {"directions": 3, "top_directions": 2, "step_size": 0.02, "noise": 0.03, "select_first": True,
+            "first_directions": 4},
 }
 
 
@@ -77,12 +78,12 @@ def test_pretrain_writes_a_run_and_evaluate_reads_it(tmp_path, tiny_config):
 
 def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config):
     straight = tmp_path / "straight"
-    result = run_poet("pretrain", "--out", str(straight), "--iterations", "6", "--local", "--no-progress",
+    result = run_poet("pretrain", "--out", str(straight), "--iterations", "10", "--local", "--no-progress",
                       "--config", str(tiny_config))
     assert result.returncode == 0, result.stderr
 
     killed = tmp_path / "killed"
-    command = [sys.executable, "-m", "poet", "pretrain", "--out", str(killed), "--iterations", "6", "--local",
+    command = [sys.executable, "-m", "poet", "pretrain", "--out", str(killed), "--iterations", "10", "--local",
                "--no-progress", "--config", str(tiny_config)]
     process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
@@ -94,9 +95,10 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config):
     process.send_signal(signal.SIGKILL)
     process.wait()
     assert process.returncode == -signal.SIGKILL
-    assert not (killed / "final.npz").exists()
+    assert not (killed / "final.npz").exists()  # killed mid-run, not after it
+    assert 2 <= len(metrics_rows(killed)) < 10
 
-    resumed = run_poet("pretrain", "--out", str(killed), "--iterations", "6", "--local", "--no-progress", "--resume")
+    resumed = run_poet("pretrain", "--out", str(killed), "--iterations", "10", "--local", "--no-progress", "--resume")
     assert resumed.returncode == 0, resumed.stderr
     a, a_stats, _ = load_policy(straight / "final.npz")
     b, b_stats, _ = load_policy(killed / "final.npz")
