@@ -124,6 +124,14 @@ def cmd_evaluate(args) -> int:
     return 0
 
 
+def cmd_plot_pretrain(args) -> int:
+    from poet.plots import plot_pretrain_curve
+
+    path = plot_pretrain_curve(args.metrics, args.out, window=args.window)
+    print(f"wrote {path}")
+    return 0
+
+
 def _print_report(result: dict, as_json: bool) -> int:
     if as_json:
         print(json.dumps(result))
@@ -195,6 +203,15 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--frames", help="write PNG frames of every episode under this folder")
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(handler=cmd_evaluate)
+
+    plot = commands.add_parser("plot", help="plots of run outputs").add_subparsers(
+        dest="plot_command", required=True, metavar="SUBCOMMAND"
+    )
+    plot_pretrain = plot.add_parser("pretrain", help="learning curve of a pre-training run")
+    plot_pretrain.add_argument("--metrics", required=True, help="a run's metrics.csv")
+    plot_pretrain.add_argument("--out", required=True, help="PNG file to write")
+    plot_pretrain.add_argument("--window", type=int, default=10, help="rolling-mean window (iterations)")
+    plot_pretrain.set_defaults(handler=cmd_plot_pretrain)
 
     bench = commands.add_parser("bench", help="benchmarks").add_subparsers(
         dest="bench_command", required=True, metavar="SUBCOMMAND"

@@ -69,6 +69,12 @@ def test_pretrain_writes_a_run_and_evaluate_reads_it(tmp_path, tiny_config):
     assert table.returncode == 0, table.stderr
     assert "summary: mean distance" in table.stdout
 
+    plot = run_poet("plot", "pretrain", "--metrics", str(out / "metrics.csv"), "--out", str(tmp_path / "curve.png"))
+    assert plot.returncode == 0, plot.stderr
+    assert (tmp_path / "curve.png").read_bytes()[:4] == b"\x89PNG"
+    bad_plot = run_poet("plot", "pretrain", "--metrics", str(tmp_path / "none.csv"), "--out", str(tmp_path / "x.png"))
+    assert bad_plot.returncode == 2 and "cannot read metrics file" in bad_plot.stderr
+
     # The run directory is never overwritten without --resume.
     before = tree_digest(out)
     again = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--local", "--config", str(tiny_config))
