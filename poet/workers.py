@@ -81,8 +81,10 @@ class RolloutWorker:
         from envs import A1TerrainEnv
 
         self.env = A1TerrainEnv()
-        self._batch_key = None
-        self._policies: list[GRUPolicy] = []
+        # Settings a spec leaves out take these defaults, so an episode never
+        # depends on what this worker ran before.
+        self._default_settings = {name: getattr(self.env, name) for name in self.env.SETTINGS if name != "reward"}
+        self._default_settings["reward"] = self.env.reward_name
 
     def _policy(self, batch: PolicyBatch, spec: EpisodeSpec) -> GRUPolicy:
         params = np.asarray(batch.params[spec.policy], dtype=np.float64)
@@ -94,7 +96,7 @@ class RolloutWorker:
     def run(self, batch: PolicyBatch, spec: EpisodeSpec) -> EpisodeOutcome:
         from poet.rollout import run_episode
 
-        self.env.configure(**dict(spec.settings))
+        self.env.configure(**{**self._default_settings, **dict(spec.settings)})
         result = run_episode(
             self.env,
             self._policy(batch, spec),

@@ -128,3 +128,17 @@ def test_ray_listens_on_loopback_only(ray_session):
     for line in opened:
         address = line.split()[0].rsplit(":", 1)[0]
         assert address.startswith(("127.", "[::ffff:127.", "[::1]")), line
+
+
+def test_an_episode_does_not_depend_on_what_its_worker_ran_before():
+    from poet.workers import EpisodeSpec, PolicyBatch, RolloutWorker
+
+    batch = PolicyBatch(params=(np.zeros(NUM_PARAMETERS),), stats=(RunningStats(),), noise=0.05)
+    plain = EpisodeSpec(policy=0, seed=3, encoding=(0.0,) * 8, terrain_seed=0, direction=1, settings=(("max_steps", 40),))
+    pushed = EpisodeSpec(policy=0, seed=3, encoding=(0.0,) * 8, terrain_seed=0, direction=1,
+                         settings=(("max_steps", 40), ("push_force", 3000.0), ("push_time", 0.1), ("payload", 2.0)))
+    fresh = RolloutWorker(pin_threads=False).run(batch, plain)
+    used = RolloutWorker(pin_threads=False)
+    assert used.run(batch, pushed).distance != fresh.distance
+    again = used.run(batch, plain)
+    assert (again.reward, again.distance, again.steps) == (fresh.reward, fresh.distance, fresh.steps)
