@@ -49,5 +49,8 @@ EPISODE_STEPS = EPISODE_SECONDS * POLICY_HZ  # 420 actions
 
 # Stance: the nominal foot position under each hip (hip frame), metres.
 STANCE_HEIGHT = -0.25
+# A foot touches the ground 0.02 m below its toe frame: the toe sphere (0.01 m)
+# plus PyBullet's contact margin, as getClosestPoints measures it.
+FOOT_CONTACT_RADIUS = 0.02
 SPAWN_CLEARANCE = 0.02  # feet start this far above the highest terrain under the robot
 SPAWN_FOOTPRINT = (0.35, 0.25)  # half-extents (x, y) of the area the robot stands on

@@ -296,7 +296,7 @@ class A1TerrainEnv(gymnasium.Env):
         for toe in self.toe_ids:
             c.changeDynamics(self.robot, toe, lateralFriction=self.episode_friction)
         c.changeDynamics(self.robot, -1, mass=self.base_mass + self.payload)
-        start = [0.0, 0.0, self._spawn_height() - a1.STANCE_HEIGHT + a1.SPAWN_CLEARANCE]
+        start = [0.0, 0.0, self._spawn_height() - a1.STANCE_HEIGHT + a1.FOOT_CONTACT_RADIUS + a1.SPAWN_CLEARANCE]
         c.resetBasePositionAndOrientation(self.robot, start, [0, 0, 0, 1])
         c.resetBaseVelocity(self.robot, [0, 0, 0], [0, 0, 0])
         for joint, angle in zip(self.joint_ids, self.nominal_angles):

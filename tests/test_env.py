@@ -168,7 +168,8 @@ def test_random_pushes_and_payload_change_the_motion():
     heavy_env = A1TerrainEnv(payload=3.0)
     heavy = rollout_observations(heavy_env, seed=4, steps=60)
     assert heavy_env.client.getDynamicsInfo(heavy_env.robot, -1)[0] == pytest.approx(heavy_env.base_mass + 3.0)
-    assert not np.allclose(plain, pushed) and not np.allclose(plain, heavy)
+    common = min(len(plain), len(pushed), len(heavy))
+    assert not np.allclose(plain[:common], pushed[:common]) and not np.allclose(plain[:common], heavy[:common])
 
 
 def test_nan_action_ends_the_episode_as_a_fall(flat_env):
@@ -224,3 +225,16 @@ def test_render_frame(flat_env):
     flat_env.reset(seed=0)
     frame = flat_env.render(width=64, height=48)
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 1
+
+
+def test_spawn_stands_clear_of_the_terrain():
+    from terrains import default_test_set
+
+    env = A1TerrainEnv()
+    for terrain in default_test_set():
+        env.reset(seed=0, options={"encoding": terrain["encoding"], "terrain_seed": terrain["seed"]})
+        touching = env.client.getClosestPoints(env.robot, env.terrain_body, distance=0.0)
+        assert not touching, terrain["name"]
+        near = env.client.getClosestPoints(env.robot, env.terrain_body, distance=0.05)
+        assert near, terrain["name"]  # but close: the robot stands on it, it is not dropped from a height
+    env.close()
