@@ -178,3 +178,6 @@ def test_cluster_on_loopback(tmp_path, tiny_config):
         assert len(metrics_rows(out)) == 1
     finally:
         kill_processes_mentioning(temp_dir)
+        import shutil
+
+        shutil.rmtree(temp_dir, ignore_errors=True)
