@@ -166,11 +166,18 @@ def test_cluster_on_loopback(tmp_path, tiny_config):
     env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0")
     ray = [str(Path(sys.executable).parent / "ray")]
     try:
-        subprocess.run(ray + ["start", "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
-                              "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}"],
-                       check=True, capture_output=True, env=env, timeout=180)
-        subprocess.run(ray + ["start", f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1"],
-                       check=True, capture_output=True, env=env, timeout=180)
+        def ray_start(*args):
+            # A loaded machine can make a node miss its registration deadline: one retry.
+            for attempt in range(2):
+                done = subprocess.run(ray + ["start", *args], capture_output=True, text=True, env=env, timeout=180)
+                if done.returncode == 0:
+                    return
+                time.sleep(5)
+            raise AssertionError(f"ray start {' '.join(args)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
+
+        ray_start("--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
+                  "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}")
+        ray_start(f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1")
         out = tmp_path / "cluster_run"
         result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--no-progress", "--config",
                           str(tiny_config), "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})
