@@ -7,7 +7,9 @@ A run directory holds:
   last finished iteration, replaced atomically after every
   ``checkpoint_every`` iterations;
 * ``metrics.csv``: one row per iteration;
-* ``best.npz`` (best evaluation reward so far) and ``final.npz`` policies.
+* ``best.npz`` (best evaluation reward so far), ``final.npz`` and
+  ``snapshots/iteration_NNNNN.npz`` policies (every ``snapshot_every``
+  iterations, for choosing a policy afterwards on held-out seeds).
 
 Every iteration is a function of (parameters, normaliser, run seed,
 iteration number), so ``--resume`` continues exactly where a killed run
@@ -61,6 +63,7 @@ class PretrainConfig:
     warmup_episodes: int = 4  # zero-policy episodes that initialise the normaliser
     eval_episodes: int = 2
     checkpoint_every: int = 1
+    snapshot_every: int = 25  # also keep the policy of every this many iterations (snapshots/), 0 = never
     episode_steps: int = 420  # shorter only for smoke tests
 
     def __post_init__(self):
@@ -217,6 +220,9 @@ class Pretraining:
             if eval_reward > state["best_eval_reward"]:
                 state["best_eval_reward"] = eval_reward
                 save_policy(self.out / "best.npz", state["params"], state["stats"], self._policy_metadata(state, "best"))
+            if config.snapshot_every and state["iteration"] % config.snapshot_every == 0:
+                save_policy(self.out / "snapshots" / f"iteration_{state['iteration']:05d}.npz", state["params"],
+                            state["stats"], self._policy_metadata(state, "snapshot"))
             if state["iteration"] % config.checkpoint_every == 0 or state["iteration"] == config.iterations:
                 self._checkpoint(state)
             bar.update(1)

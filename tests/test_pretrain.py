@@ -16,6 +16,7 @@ from tests.conftest import ROOT, run_poet
 
 TINY = {
     "episode_steps": 60,
+    "snapshot_every": 2,
     "warmup_episodes": 2,
     "eval_episodes": 1,
     "ars": {"directions": 3, "top_directions": 2, "step_size": 0.02, "noise": 0.03, "select_first": True,
@@ -56,6 +57,7 @@ def test_pretrain_writes_a_run_and_evaluate_reads_it(tmp_path, tiny_config):
     assert metadata["seed"] == 4 and metadata["iteration"] == 3 and metadata["config"]["episode_steps"] == 60
     assert np.linalg.norm(params) > 0
     load_policy(out / "best.npz")
+    assert sorted(p.name for p in (out / "snapshots").iterdir()) == ["iteration_00002.npz"]
 
     evaluation = run_poet("evaluate", "--policy", str(out / "final.npz"), "--episodes", "2", "--json")
     assert evaluation.returncode == 0, evaluation.stderr
