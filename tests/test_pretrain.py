@@ -165,7 +165,9 @@ def test_cluster_on_loopback(tmp_path, tiny_config):
 
     port = "6391"
     temp_dir = tempfile.mkdtemp(prefix="rayt", dir="/tmp")  # short: Ray's socket paths have a length limit
-    env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0")
+    # poet.workers sets RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0 in this process (a local Ray then stays on
+    # 127.0.0.1); `ray start` of a second node refuses to run with it, so the cluster's nodes get 1.
+    env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="1")
     ray = [str(Path(sys.executable).parent / "ray")]
     try:
         def ray_start(*args):
