@@ -329,7 +329,7 @@ class A1TerrainEnv(gymnasium.Env):
         self.physics_step_count += 1
         return float(np.abs(torques).sum()), float(np.abs(torques * velocities).sum())
 
-    def _push_at(self, substep: int, orientation) -> np.ndarray | None:
+    def _push_at(self, orientation) -> np.ndarray | None:
         push = None
         if self._pushes is not None:
             push = self._pushes[self.steps]
@@ -357,13 +357,12 @@ class A1TerrainEnv(gymnasium.Env):
         self._targets = (feet, self._targets[0], self._targets[1])
 
         torque_sum = power = 0.0
-        orientation = None
         needs_orientation = self._pushes is not None or self._push_step is not None
-        for substep in range(a1.PHYSICS_STEPS_PER_ACTION):
+        for _ in range(a1.PHYSICS_STEPS_PER_ACTION):
             push = None
             if needs_orientation:
                 orientation = self.client.getBasePositionAndOrientation(self.robot)[1]
-                push = self._push_at(substep, orientation)
+                push = self._push_at(orientation)
             tau, watts = self.pd_physics_step(joint_targets, push)
             torque_sum += tau
             power += watts

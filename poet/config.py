@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 import typing
 from pathlib import Path
 
@@ -39,11 +38,11 @@ def to_dict(config) -> dict:
 
 
 def load_config(cls, path) -> object:
+    from terrains.test_set import read_json
+
     path = Path(path)
     try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ConfigError(f"config file {path} does not exist") from None
-    except (OSError, json.JSONDecodeError) as error:
-        raise ConfigError(f"config file {path} is not valid JSON: {error}") from None
+        data = read_json(path, "config file")
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
     return from_dict(cls, data, where=f"config {path.name}")

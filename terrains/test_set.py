@@ -11,6 +11,17 @@ RUNS_DIR = Path(__file__).resolve().parent.parent / "runs"
 DEFAULT_TEST_SET = RUNS_DIR / "test_set.json"
 
 
+def read_json(path, what: str):
+    """Parse the JSON file at ``path``; ValueError with a one-line reason naming it as ``what``."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{what} {path} does not exist") from None
+    except (OSError, json.JSONDecodeError) as error:
+        raise ValueError(f"{what} {path} is not valid JSON: {error}") from None
+
+
 def load_encodings(path) -> list[dict]:
     """Read ``{"terrains": [{"name": str, "encoding": [8 floats], "seed": int}, ...]}``.
 
@@ -18,12 +29,7 @@ def load_encodings(path) -> list[dict]:
     ValueError with a one-line reason for a missing, malformed or invalid file.
     """
     path = Path(path)
-    try:
-        document = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"encodings file {path} does not exist") from None
-    except (OSError, json.JSONDecodeError) as error:
-        raise ValueError(f"encodings file {path} is not valid JSON: {error}") from None
+    document = read_json(path, "encodings file")
     if not isinstance(document, dict) or not isinstance(document.get("terrains"), list):
         raise ValueError(f"encodings file {path} must hold an object with a 'terrains' list")
     terrains = []
