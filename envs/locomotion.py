@@ -26,6 +26,12 @@ physics step.
 Randomness: everything random in an episode (pushes, foot friction and, when
 ``terrain_seed`` is None, the terrain) is drawn from the seed given to
 ``reset``, so the same seed and actions give the same trajectory.
+
+Pushes on the base: ``random_pushes`` adds N(0, ``push_std``) N per axis at
+every action; ``push_force``/``push_time`` one push along ``push_direction``
+for one physics step (the thesis's strong-push test); with
+``strong_push_probability`` p an episode gets, with probability p, one
+sideways push of ``strong_push_force`` at a random time (for training).
 """
 
 from __future__ import annotations
@@ -128,6 +134,8 @@ class A1TerrainEnv(gymnasium.Env):
         push_force: float | None = None,
         push_time: float | None = None,
         push_direction=(0.0, 1.0, 0.0),
+        strong_push_probability: float = 0.0,
+        strong_push_force: float = 4000.0,
         payload: float = 0.0,
         max_steps: int = a1.EPISODE_STEPS,
         terrain_cache_size: int = 64,
@@ -151,6 +159,8 @@ class A1TerrainEnv(gymnasium.Env):
         self.push_force = push_force
         self.push_time = push_time
         self.push_direction = np.asarray(push_direction, dtype=np.float64)
+        self.strong_push_probability = strong_push_probability
+        self.strong_push_force = strong_push_force
         self.payload = payload
         self.max_steps = max_steps
         self.render_mode = render_mode
@@ -167,7 +177,8 @@ class A1TerrainEnv(gymnasium.Env):
 
     SETTINGS = (
         "reward", "random_pushes", "push_std", "randomize_friction", "friction_range", "foot_friction",
-        "push_force", "push_time", "push_direction", "payload", "max_steps",
+        "push_force", "push_time", "push_direction", "strong_push_probability",
+        "strong_push_force", "payload", "max_steps",
     )
 
     def configure(self, **settings) -> None:
@@ -282,9 +293,16 @@ class A1TerrainEnv(gymnasium.Env):
         self._pushes = (
             rng.normal(0.0, self.push_std, size=(self.max_steps, 3)) if self.random_pushes else None
         )
-        self._push_step = (
-            None if self.push_time is None else int(round(self.push_time * a1.PHYSICS_HZ))
-        )
+        self._push_step, self._strong_push = None, None
+        if self.push_time is not None:
+            self._push_step = int(round(self.push_time * a1.PHYSICS_HZ))
+            self._strong_push = self.push_force * self.push_direction
+        elif self.strong_push_probability > 0 and rng.random() < self.strong_push_probability:
+            # Training for the strong-push test: one sideways kick at a random
+            # time, left or right, at least 1 s from either end of the episode.
+            episode_s = self.max_steps / a1.POLICY_HZ
+            self._push_step = int(round(rng.uniform(1.0, max(1.0, episode_s - 1.0)) * a1.PHYSICS_HZ))
+            self._strong_push = self.strong_push_force * np.array([0.0, rng.choice((-1.0, 1.0)), 0.0])
 
         c = self.client
         # Clear the contact manifolds (and their warm-start impulses) left by
@@ -334,8 +352,7 @@ class A1TerrainEnv(gymnasium.Env):
         if self._pushes is not None:
             push = self._pushes[self.steps]
         if self._push_step is not None and self.physics_step_count == self._push_step:
-            strong = self.push_force * self.push_direction
-            push = strong if push is None else push + strong
+            push = self._strong_push if push is None else push + self._strong_push
         if push is None:
             return None
         # Forces are given in the world frame; PyBullet's LINK_FRAME applies at the COM.

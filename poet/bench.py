@@ -155,3 +155,36 @@ def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1) 
         "policy": policy_name,
         "rounds": rounds,
     }
+
+
+# The pre-trained policy's acceptance conditions (issue 3), each over ``episodes`` seeds on flat ground.
+POLICY_CONDITIONS = {
+    "flat": {},
+    "random_pushes": {"pushes": True},
+    "strong_push": {"push_force": 4000.0, "push_time": 3.5},
+}
+
+
+def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0) -> dict:
+    """Flat walking, random pushes and the thesis's strong push for one policy file.
+
+    Episodes use seeds ``seed`` .. ``seed + episodes - 1`` and foot friction
+    U(0.4, 0.8); the goals are 1.5 m mean distance with no fall on flat, no
+    fall under random pushes, and survival in 80% of strong-push episodes.
+    Choose a policy on other seeds than the ones it is reported on.
+    """
+    from poet.evaluate import evaluate_policy_file
+    from terrains import FLAT
+
+    flat = [{"name": "flat", "encoding": list(FLAT), "seed": 0}]
+    report = {"policy": str(policy_path), "seeds": [seed, seed + episodes - 1]}
+    for name, options in POLICY_CONDITIONS.items():
+        summary = evaluate_policy_file(policy_path, flat, episodes=episodes, seed=seed, **options)["summary"]
+        report[name] = {key: summary[key] for key in ("mean_distance_m", "falls", "episodes")}
+    report["goals_met"] = {
+        "flat_distance": report["flat"]["mean_distance_m"] >= 1.5,
+        "flat_no_fall": report["flat"]["falls"] == 0,
+        "random_pushes_no_fall": report["random_pushes"]["falls"] == 0,
+        "strong_push_survival": episodes - report["strong_push"]["falls"] >= 0.8 * episodes,
+    }
+    return report

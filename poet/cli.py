@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 
@@ -75,6 +76,10 @@ def cmd_pretrain(args) -> int:
     from poet.workers import make_pool
 
     config = load_config(PretrainConfig, args.config) if args.config else None
+    if args.init:
+        if args.resume:
+            raise UserError("--init starts a new run; a resumed run keeps its own start")
+        config = dataclasses.replace(config or PretrainConfig(), init_policy=args.init)
     run = Pretraining(args.out, config=config, seed=args.seed, iterations=args.iterations, resume=args.resume)
     pool = make_pool(workers=args.workers, address=args.address, local=args.local)
     try:
@@ -147,6 +152,17 @@ def cmd_bench_ars(args) -> int:
     return _print_report(bench_ars(directions=args.directions, episodes_seed=args.seed), args.json)
 
 
+def cmd_bench_policy(args) -> int:
+    from poet.bench import bench_policy
+
+    if args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    from policies import PRETRAINED_FLAT
+
+    policy = args.policy or PRETRAINED_FLAT
+    return _print_report(bench_policy(policy, episodes=args.episodes, seed=args.seed), args.json)
+
+
 def cmd_bench_env(args) -> int:
     from poet.bench import bench_env
 
@@ -185,6 +201,8 @@ def build_parser() -> argparse.ArgumentParser:
     pretrain.add_argument("--address", help="join a Ray cluster at HOST:PORT instead of starting Ray here")
     pretrain.add_argument("--resume", action="store_true", help="continue the run in --out where it stopped")
     pretrain.add_argument("--config", help="JSON file overriding PretrainConfig fields")
+    pretrain.add_argument("--init", metavar="POLICY",
+                          help="start from this policy file instead of zero parameters (a second training phase)")
     pretrain.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
     pretrain.add_argument("--no-progress", action="store_true", help="no progress bar")
     pretrain.set_defaults(handler=cmd_pretrain)
@@ -226,6 +244,14 @@ def build_parser() -> argparse.ArgumentParser:
     bench_ars.add_argument("--seed", type=int, default=0)
     bench_ars.add_argument("--json", action="store_true")
     bench_ars.set_defaults(handler=cmd_bench_ars)
+    bench_policy = bench.add_parser(
+        "policy", help="a policy file on flat ground: walking, random pushes, the 4000 N strong push, against the goals"
+    )
+    bench_policy.add_argument("--policy", default=None, help="a policy .npz file (default: the shipped pre-trained one)")
+    bench_policy.add_argument("--episodes", type=int, default=10, help="episodes (seeds) per condition")
+    bench_policy.add_argument("--seed", type=int, default=0, help="first episode seed")
+    bench_policy.add_argument("--json", action="store_true")
+    bench_policy.set_defaults(handler=cmd_bench_policy)
     return parser
 
 

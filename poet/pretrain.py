@@ -29,7 +29,7 @@ import numpy as np
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
 from poet.workers import EpisodeSpec, PolicyBatch
-from policies.files import atomic_save_npz, save_policy
+from policies.files import atomic_save_npz, load_policy, save_policy
 from policies.network import NUM_PARAMETERS
 from policies.normalizer import RunningStats
 from terrains import FLAT
@@ -55,6 +55,16 @@ class PretrainConfig:
     push_std: float = 30.0  # N per axis, at every action
     push_ramp_iterations: int = 100  # push std grows linearly from 0 over these iterations
     randomize_friction: bool = True
+    # Probability that a training episode gets one strong sideways push
+    # (``strong_push_force`` N for one physics step at a random time): trains
+    # for the strong-push test; evaluation rows never have it.
+    strong_push_probability: float = 0.0
+    strong_push_force: float = 4000.0
+    # Start from this policy file's parameters and normaliser instead of from
+    # zero (a second phase of a run; the file's provenance goes into every
+    # policy this run writes).  ``ars.select_first`` then does not apply.
+    # Empty: from zero parameters.
+    init_policy: str = ""
     # Shaping of the optimised objective (evaluation always reports the plain env reward).
     fall_penalty: float = 2.0
     reward_shift: float = 0.0
@@ -69,6 +79,9 @@ class PretrainConfig:
     def __post_init__(self):
         if self.iterations < 0 or self.checkpoint_every < 1 or self.eval_episodes < 1:
             raise ValueError("iterations >= 0, checkpoint_every >= 1 and eval_episodes >= 1")
+        if not 0.0 <= self.strong_push_probability <= 1.0:
+            raise ValueError("strong_push_probability must be in [0, 1]")
+
 
 
 class RunDirectoryError(ValueError):
@@ -109,25 +122,39 @@ class Pretraining:
             self.config, self.seed = config or PretrainConfig(), 0 if seed is None else seed
         if iterations is not None:
             self.config = dataclasses.replace(self.config, iterations=iterations)
+        self.ars = dataclasses.replace(self.config.ars, select_first=False) if self.config.init_policy else self.config.ars
+        # Read now, so a bad file fails before anything is written; a resumed
+        # run takes it from run.json and no longer needs the file.
+        self.init_policy_metadata = None
+        if resume:
+            self.init_policy_metadata = stored.get("init_policy")
+        elif self.config.init_policy:
+            _, _, init_metadata = load_policy(self.config.init_policy)
+            self.init_policy_metadata = {"path": self.config.init_policy, "metadata": init_metadata}
 
     # ------------------------------------------------------------------ state
     def _settings(self, iteration: int = 0) -> dict:
         ramp = self.config.push_ramp_iterations
         push_std = self.config.push_std * (min(1.0, iteration / ramp) if ramp > 0 else 1.0)
         return {"random_pushes": self.config.random_pushes and push_std > 0, "push_std": push_std,
-                "randomize_friction": self.config.randomize_friction, "max_steps": self.config.episode_steps}
+                "randomize_friction": self.config.randomize_friction, "max_steps": self.config.episode_steps,
+                "strong_push_probability": self.config.strong_push_probability,
+                "strong_push_force": self.config.strong_push_force}
 
     def _start_fresh(self, pool) -> dict:
         from poet import __version__
 
         self.out.mkdir(parents=True, exist_ok=True)
         (self.out / "run.json").write_text(
-            json.dumps({"config": to_dict(self.config), "seed": self.seed, "project_version": __version__}, indent=2)
+            json.dumps({"config": to_dict(self.config), "seed": self.seed, "project_version": __version__,
+                        "init_policy": self.init_policy_metadata}, indent=2)
         )
         params = np.zeros(NUM_PARAMETERS)
         stats = RunningStats()
         steps = 0
-        if self.config.warmup_episodes:
+        if self.config.init_policy:
+            params, stats, _ = load_policy(self.config.init_policy)
+        elif self.config.warmup_episodes:
             settings = tuple(sorted(self._settings().items()))
             specs = [
                 EpisodeSpec(policy=0, seed=_seed(self.seed, 7, i), encoding=FLAT, terrain_seed=0, settings=settings,
@@ -178,8 +205,11 @@ class Pretraining:
         temporary.replace(path)
 
     def _policy_metadata(self, state: dict, kind: str) -> dict:
-        return {"kind": kind, "config": to_dict(self.config), "seed": self.seed, "iteration": state["iteration"],
-                "env_steps": state["env_steps"], "trained_by": "poet pretrain"}
+        metadata = {"kind": kind, "config": to_dict(self.config), "seed": self.seed, "iteration": state["iteration"],
+                    "env_steps": state["env_steps"], "trained_by": "poet pretrain"}
+        if self.init_policy_metadata is not None:
+            metadata["init_policy"] = self.init_policy_metadata
+        return metadata
 
     # ------------------------------------------------------------------ loop
     def run(self, pool, *, progress: bool = True) -> dict:
@@ -196,7 +226,7 @@ class Pretraining:
                 state["params"], state["stats"], FLAT, 0, self._settings(iteration), config.fall_penalty, config.reward_shift,
                 config.progress_weight, config.progress_cap,
             )
-            update = ars_iteration(pool, [pair], config=config.ars, run_seed=self.seed, iteration=iteration)[0]
+            update = ars_iteration(pool, [pair], config=self.ars, run_seed=self.seed, iteration=iteration)[0]
             evaluation = evaluate_policies(
                 pool, [update.params], [update.stats],
                 [{"policy": 0, "seed": _seed(self.seed, 11, iteration, i), "encoding": FLAT, "terrain_seed": 0,
@@ -213,8 +243,8 @@ class Pretraining:
             eval_distance = float(np.mean([e.distance for e in evaluation]))
             row = [iteration, round(state["wall_time"], 2), state["env_steps"], round(update.mean_reward, 4),
                    round(update.max_reward, 4), round(update.mean_objective, 4), update.falls, round(eval_reward, 4),
-                   round(eval_distance, 4), int(sum(e.fell for e in evaluation)), config.ars.step_at(iteration),
-                   config.ars.noise_at(iteration), round(update.reward_std, 4), pair.settings["push_std"]]
+                   round(eval_distance, 4), int(sum(e.fell for e in evaluation)), self.ars.step_at(iteration),
+                   self.ars.noise_at(iteration), round(update.reward_std, 4), pair.settings["push_std"]]
             with open(self.out / "metrics.csv", "a", newline="") as stream:
                 csv.writer(stream).writerow(row)
             if eval_reward > state["best_eval_reward"]:

@@ -7,7 +7,8 @@ from tests.conftest import run_poet
 
 def test_help_on_every_subcommand():
     for args in (["--help"], ["terrain", "--help"], ["terrain", "render", "--help"], ["rollout", "--help"],
-                 ["bench", "--help"], ["bench", "env", "--help"]):
+                 ["bench", "--help"], ["bench", "env", "--help"], ["bench", "policy", "--help"],
+                 ["pretrain", "--help"]):
         result = run_poet(*args)
         assert result.returncode == 0, result.stderr
         assert "usage: poet" in result.stdout
@@ -57,3 +58,28 @@ def test_bench_env_json_small():
     for key in ("env_steps_per_s", "physics_steps_per_s", "ratio", "terrain_switch_ms", "terrain_generate_ms", "rss_mb"):
         assert report[key] > 0
     assert report["ratio"] == pytest.approx(report["env_steps_per_s"] / report["physics_steps_per_s"], rel=1e-2)
+
+
+def test_bench_policy_matches_evaluate(tmp_path):
+    import numpy as np
+
+    from policies import save_policy
+    from policies.network import NUM_PARAMETERS
+    from policies.normalizer import RunningStats
+
+    policy = tmp_path / "p.npz"
+    save_policy(policy, np.random.default_rng(0).normal(0, 0.02, NUM_PARAMETERS), RunningStats(), {"kind": "test"})
+    result = run_poet("bench", "policy", "--policy", str(policy), "--episodes", "2", "--seed", "5", "--json")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["seeds"] == [5, 6]
+    assert set(report["goals_met"]) == {"flat_distance", "flat_no_fall", "random_pushes_no_fall", "strong_push_survival"}
+    # Each condition is exactly `poet evaluate` on the same seeds.
+    for name, extra in (("flat", []), ("random_pushes", ["--pushes"]),
+                        ("strong_push", ["--push-force", "4000", "--push-time", "3.5"])):
+        evaluated = run_poet("evaluate", "--policy", str(policy), "--episodes", "2", "--seed", "5", "--json", *extra)
+        summary = json.loads(evaluated.stdout)["summary"]
+        assert report[name] == {key: summary[key] for key in ("mean_distance_m", "falls", "episodes")}
+    assert report["goals_met"]["flat_no_fall"] == (report["flat"]["falls"] == 0)
+    missing = run_poet("bench", "policy", "--policy", str(tmp_path / "none.npz"))
+    assert missing.returncode == 2 and "does not exist" in missing.stderr

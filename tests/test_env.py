@@ -162,6 +162,33 @@ def test_strong_push_moves_the_robot_sideways():
     pushed.close()
 
 
+def test_random_strong_push_is_drawn_from_the_episode_seed():
+    env = A1TerrainEnv(strong_push_probability=1.0)
+    draws = []
+    for seed in range(6):
+        env.reset(seed=seed)
+        draws.append((env._push_step, tuple(env._strong_push)))
+        # At least 1 s from either end of the 7 s episode, sideways, full force.
+        assert 240 <= env._push_step <= 6 * 240
+        assert env._strong_push[0] == 0 and abs(env._strong_push[1]) == 4000.0 and env._strong_push[2] == 0
+    env.reset(seed=2)
+    assert (env._push_step, tuple(env._strong_push)) == draws[2]
+    assert len({step for step, _ in draws}) > 1 and len({push[1] for _, push in draws}) == 2
+    # The kick happens: the base gets over 1 m/s of sideways speed right after it.
+    env.reset(seed=0)
+    push_action = env._push_step // 4
+    speeds = []
+    for _ in range(push_action + 3):
+        env.step(np.zeros(16))
+        speeds.append(abs(env.client.getBaseVelocity(env.robot)[0][1]))
+    assert max(speeds[:push_action - 1]) < 0.5 and max(speeds[push_action:]) > 1.0
+    # Probability 0 (the default) leaves the episode exactly as before.
+    env.configure(strong_push_probability=0.0)
+    np.testing.assert_array_equal(rollout_observations(env, seed=3, steps=30),
+                                  rollout_observations(A1TerrainEnv(), seed=3, steps=30))
+    env.close()
+
+
 def test_random_pushes_and_payload_change_the_motion():
     plain = rollout_observations(A1TerrainEnv(), seed=4, steps=60)
     pushed = rollout_observations(A1TerrainEnv(random_pushes=True), seed=4, steps=60)

@@ -116,6 +116,39 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config):
     assert drop_time(metrics_rows(straight)) == drop_time(metrics_rows(killed))
 
 
+def test_second_phase_starts_from_a_policy_file(tmp_path, tiny_config):
+    first = tmp_path / "first"
+    assert run_poet("pretrain", "--out", str(first), "--iterations", "2", "--local", "--no-progress",
+                    "--config", str(tiny_config)).returncode == 0
+    start, start_stats, _ = load_policy(first / "final.npz")
+    second = tmp_path / "second"
+    config = tmp_path / "phase2.json"
+    config.write_text(json.dumps({**TINY, "strong_push_probability": 0.5, "snapshot_every": 1}))
+    result = run_poet("pretrain", "--out", str(second), "--iterations", "1", "--local", "--no-progress",
+                      "--config", str(config), "--init", str(first / "final.npz"))
+    assert result.returncode == 0, result.stderr
+    params, stats, metadata = load_policy(second / "final.npz")
+    # One ordinary ARS step away from the start (select_first's jump to a random network does not
+    # apply: that would leave params nearly orthogonal to start), normaliser carried on.
+    cosine = params @ start / (np.linalg.norm(params) * np.linalg.norm(start))
+    assert not np.array_equal(params, start) and cosine > 0.8
+    assert stats.count > start_stats.count
+    assert metadata["init_policy"]["path"] == str(first / "final.npz")
+    assert metadata["init_policy"]["metadata"]["iteration"] == 2
+    assert metadata["config"]["strong_push_probability"] == 0.5
+    # A resumed second phase no longer needs the start file.
+    (first / "final.npz").rename(tmp_path / "moved.npz")
+    resumed = run_poet("pretrain", "--out", str(second), "--iterations", "2", "--local", "--no-progress", "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    assert load_policy(second / "final.npz")[2]["init_policy"]["metadata"]["iteration"] == 2
+
+    missing = run_poet("pretrain", "--out", str(tmp_path / "third"), "--local", "--init", str(tmp_path / "no.npz"))
+    assert missing.returncode == 2 and "does not exist" in missing.stderr and "Traceback" not in missing.stderr
+    assert not (tmp_path / "third").exists()
+    both = run_poet("pretrain", "--out", str(second), "--local", "--resume", "--init", str(tmp_path / "moved.npz"))
+    assert both.returncode == 2 and "--init starts a new run" in both.stderr
+
+
 def test_bad_configs_and_resumes_are_one_line_errors(tmp_path, tiny_config):
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"ars": {"directionz": 4}}))
