@@ -21,6 +21,7 @@ import dataclasses
 
 import numpy as np
 
+from poet.rollout import NO_SHAPING, Shaping
 from poet.workers import EpisodeSpec, PolicyBatch, perturbation
 
 
@@ -77,9 +78,8 @@ class ARSConfig:
 class Pair:
     """A policy and the episodes it is optimised on.
 
-    ``settings`` are env settings (pushes, friction, reward); ``fall_penalty``,
-    ``reward_shift``, ``progress_weight`` and ``progress_cap`` shape the
-    optimised objective (see ``poet.rollout.run_episode``).
+    ``settings`` are env settings (pushes, friction, reward); ``shaping``
+    turns the env reward into the optimised objective (``poet.rollout.Shaping``).
     """
 
     params: np.ndarray
@@ -87,10 +87,7 @@ class Pair:
     encoding: tuple = (0.0,) * 8
     terrain_seed: int | None = 0
     settings: dict = dataclasses.field(default_factory=dict)
-    fall_penalty: float = 0.0
-    reward_shift: float = 0.0
-    progress_weight: float = 0.0
-    progress_cap: float = float("inf")
+    shaping: Shaping = NO_SHAPING
 
 
 @dataclasses.dataclass
@@ -149,9 +146,8 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
                 specs.append(
                     EpisodeSpec(
                         policy=index, seed=seed, encoding=tuple(pair.encoding), terrain_seed=int(terrain_seed),
-                        direction=direction, sign=sign, settings=settings, fall_penalty=pair.fall_penalty,
-                        reward_shift=pair.reward_shift, progress_weight=pair.progress_weight,
-                        progress_cap=pair.progress_cap, collect_stats=True,
+                        direction=direction, sign=sign, settings=settings, shaping=pair.shaping,
+                        collect_stats=True,
                     )
                 )
     outcomes = pool.run(batch, specs)

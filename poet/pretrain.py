@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
+from poet.rollout import Shaping
 from poet.config import ConfigError, from_dict, to_dict
 from poet.workers import EpisodeSpec, PolicyBatch
 from policies.files import atomic_save_npz, load_policy, save_policy
@@ -70,6 +71,7 @@ class PretrainConfig:
     reward_shift: float = 0.0
     progress_weight: float = 10.0
     progress_cap: float = 2.5
+    tilt_weight: float = 0.0  # per step, times roll^2 + pitch^2 (rad^2)
     warmup_episodes: int = 4  # zero-policy episodes that initialise the normaliser
     eval_episodes: int = 2
     checkpoint_every: int = 1
@@ -122,6 +124,11 @@ class Pretraining:
             self.config, self.seed = config or PretrainConfig(), 0 if seed is None else seed
         if iterations is not None:
             self.config = dataclasses.replace(self.config, iterations=iterations)
+        self.shaping = Shaping(
+            fall_penalty=self.config.fall_penalty, reward_shift=self.config.reward_shift,
+            progress_weight=self.config.progress_weight, progress_cap=self.config.progress_cap,
+            tilt_weight=self.config.tilt_weight,
+        )
         self.ars = dataclasses.replace(self.config.ars, select_first=False) if self.config.init_policy else self.config.ars
         # Read now, so a bad file fails before anything is written; a resumed
         # run takes it from run.json and no longer needs the file.
@@ -222,10 +229,7 @@ class Pretraining:
         started = time.perf_counter() - state["wall_time"]
         while state["iteration"] < config.iterations:
             iteration = state["iteration"]
-            pair = Pair(
-                state["params"], state["stats"], FLAT, 0, self._settings(iteration), config.fall_penalty, config.reward_shift,
-                config.progress_weight, config.progress_cap,
-            )
+            pair = Pair(state["params"], state["stats"], FLAT, 0, self._settings(iteration), self.shaping)
             update = ars_iteration(pool, [pair], config=self.ars, run_seed=self.seed, iteration=iteration)[0]
             evaluation = evaluate_policies(
                 pool, [update.params], [update.stats],

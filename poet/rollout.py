@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.observation import ACTION_SIZE
+from envs.observation import ACTION_SIZE, OBSERVATION_SLICES
 
 
 class ZeroPolicy:
@@ -18,6 +18,34 @@ class ZeroPolicy:
 
     def act(self, observation: np.ndarray) -> np.ndarray:
         return np.zeros(ACTION_SIZE)
+
+
+@dataclasses.dataclass(frozen=True)
+class Shaping:
+    """What training optimises on top of the env reward; all zero means the env reward itself.
+
+    objective = reward + ``reward_shift`` * steps - ``fall_penalty`` (if it
+    fell) + ``progress_weight`` * min(distance along x, ``progress_cap``)
+    - ``tilt_weight`` * sum over steps of (roll^2 + pitch^2) (rad^2), the
+    last one to discourage a gait that lunges with large pitch swings.
+    """
+
+    fall_penalty: float = 0.0
+    reward_shift: float = 0.0
+    progress_weight: float = 0.0
+    progress_cap: float = float("inf")
+    tilt_weight: float = 0.0
+
+    def objective(self, reward: float, *, steps: int, fell: bool, distance: float, tilt: float) -> float:
+        """``tilt``: sum over the episode's steps of roll^2 + pitch^2."""
+        value = reward + self.reward_shift * steps - (self.fall_penalty if fell else 0.0)
+        return value + self.progress_weight * min(distance, self.progress_cap) - self.tilt_weight * tilt
+
+
+NO_SHAPING = Shaping()
+
+_ROLL = OBSERVATION_SLICES["roll"].start
+_PITCH = OBSERVATION_SLICES["pitch"].start
 
 
 @dataclasses.dataclass
@@ -53,25 +81,20 @@ def run_episode(
     *,
     seed: int,
     options: dict | None = None,
-    fall_penalty: float = 0.0,
-    reward_shift: float = 0.0,
-    progress_weight: float = 0.0,
-    progress_cap: float = float("inf"),
+    shaping: Shaping = NO_SHAPING,
     keep_observations: bool = False,
     frames_dir=None,
     frame_every: int = 6,
 ) -> EpisodeResult:
     """Run one episode of ``policy`` (with ``reset()`` and ``act(obs) -> action``) in ``env``.
 
-    Shaping of the objective: ``fall_penalty`` is subtracted once if the
-    robot falls; ``reward_shift`` is added at every step; ``progress_weight``
-    times the distance walked along x (at most ``progress_cap`` m) is added
-    at the end.  With ``frames_dir``,
+    ``shaping`` turns the env reward into the optimised objective (see
+    ``Shaping``); ``reward`` is always the env reward.  With ``frames_dir``,
     writes every ``frame_every``-th frame there as ``frame_NNNN.png``.
     """
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
-    total, parts = 0.0, {}
+    total, tilt, parts = 0.0, 0.0, {}
     observations = [observation] if keep_observations else None
     if frames_dir is not None:
         frames_dir = Path(frames_dir)
@@ -81,6 +104,7 @@ def run_episode(
         action = policy.act(observation)
         observation, reward, terminated, truncated, info = env.step(action)
         total += reward
+        tilt += float(observation[_ROLL]) ** 2 + float(observation[_PITCH]) ** 2
         for name, value in info["reward_parts"].items():
             parts[name] = parts.get(name, 0.0) + value
         if keep_observations:
@@ -90,8 +114,7 @@ def run_episode(
         if terminated or truncated:
             break
     fell = bool(info["fell"])
-    objective = total + reward_shift * info["steps"] - (fall_penalty if fell else 0.0)
-    objective += progress_weight * min(float(info["distance"]), progress_cap)
+    objective = shaping.objective(total, steps=int(info["steps"]), fell=fell, distance=float(info["distance"]), tilt=tilt)
     return EpisodeResult(
         seed=int(seed),
         reward=float(total),

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from poet.rollout import NO_SHAPING, Shaping
 from policies.network import NUM_PARAMETERS, GRUPolicy
 from policies.normalizer import Normalizer, RunningStats
 
@@ -54,10 +55,7 @@ class EpisodeSpec:
     direction: int | None = None
     sign: int = 1
     settings: tuple = ()  # env settings as sorted (name, value) pairs
-    fall_penalty: float = 0.0
-    reward_shift: float = 0.0
-    progress_weight: float = 0.0
-    progress_cap: float = float("inf")
+    shaping: Shaping = NO_SHAPING
     collect_stats: bool = False
 
 
@@ -102,10 +100,7 @@ class RolloutWorker:
             self._policy(batch, spec),
             seed=spec.seed,
             options={"encoding": spec.encoding, "terrain_seed": spec.terrain_seed},
-            fall_penalty=spec.fall_penalty,
-            reward_shift=spec.reward_shift,
-            progress_weight=spec.progress_weight,
-            progress_cap=spec.progress_cap,
+            shaping=spec.shaping,
             keep_observations=spec.collect_stats,
         )
         stats = None

@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from poet.ars import ARSConfig, Pair, ars_iteration, ars_step, episode_seed
+from poet.rollout import Shaping
 from poet.workers import LocalPool, perturbation
 from policies import RunningStats
 from policies.network import NUM_PARAMETERS
@@ -46,10 +47,11 @@ def test_perturbations_and_seeds_are_counter_based():
 
 def run_iterations(pool, iterations=2, pairs=1):
     config = ARSConfig(directions=3, top_directions=2, step_size=0.05, noise=0.05)
-    state = [Pair(np.zeros(NUM_PARAMETERS), RunningStats(), settings=SHORT, fall_penalty=1.0) for _ in range(pairs)]
+    state = [Pair(np.zeros(NUM_PARAMETERS), RunningStats(), settings=SHORT, shaping=Shaping(fall_penalty=1.0))
+             for _ in range(pairs)]
     for iteration in range(iterations):
         updates = ars_iteration(pool, state, config=config, run_seed=5, iteration=iteration)
-        state = [Pair(u.params, u.stats, settings=SHORT, fall_penalty=1.0) for u in updates]
+        state = [Pair(u.params, u.stats, settings=SHORT, shaping=Shaping(fall_penalty=1.0)) for u in updates]
     return state, updates
 
 
