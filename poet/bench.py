@@ -188,3 +188,68 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0) -> dict:
         "strong_push_survival": episodes - report["strong_push"]["falls"] >= 0.8 * episodes,
     }
     return report
+
+
+class GaitRecorder:
+    """Collects base pitch and roll and the feet's heights above the ground after every step (a ``run_episode`` observer)."""
+
+    def __init__(self):
+        self.pitch, self.roll, self.foot_heights = [], [], []
+
+    def __call__(self, env, info) -> None:
+        from envs.a1 import FOOT_CONTACT_RADIUS
+
+        client = env.client
+        roll, pitch, _ = client.getEulerFromQuaternion(client.getBasePositionAndOrientation(env.robot)[1])
+        self.roll.append(roll)
+        self.pitch.append(pitch)
+        heights = []
+        for toe in env.toe_ids:
+            x, y, z = client.getLinkState(env.robot, toe)[0]
+            heights.append(z - FOOT_CONTACT_RADIUS - float(env.terrain_height(x, y)))
+        self.foot_heights.append(heights)
+
+
+def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float = 1.0) -> dict:
+    """What the gait looks like on flat ground, in numbers (after the first ``skip_s`` seconds).
+
+    ``pitch_std_deg`` and ``max_abs_pitch_deg``/``max_abs_roll_deg`` say how
+    much the base rocks; per foot (FR, FL, RR, RL), ``air_share`` is the share
+    of time it is more than 2 cm above the ground and ``apex_m`` the median,
+    over 0.8 s gait cycles, of its highest point: a trot lifts each foot
+    about half the time; a shuffle keeps them near the ground.
+    """
+    from envs import A1TerrainEnv
+    from envs.a1 import POLICY_HZ
+    from poet.rollout import run_episode
+    from policies import GRUPolicy, Normalizer, load_policy
+
+    params, stats, _ = load_policy(policy_path)
+    policy = GRUPolicy(params, Normalizer(stats))
+    env = A1TerrainEnv(randomize_friction=True)
+    skip, cycle = int(skip_s * POLICY_HZ), int(0.8 * POLICY_HZ)
+    pitch_std, max_pitch, max_roll, air, apex = [], [], [], [], []
+    try:
+        for index in range(episodes):
+            recorder = GaitRecorder()
+            run_episode(env, policy, seed=seed + index, observer=recorder)
+            pitch = np.degrees(recorder.pitch[skip:])
+            heights = np.array(recorder.foot_heights[skip:])
+            if len(pitch) < cycle:  # fell in the first second: nothing to measure
+                continue
+            pitch_std.append(pitch.std())
+            max_pitch.append(np.abs(pitch).max())
+            max_roll.append(np.degrees(np.abs(recorder.roll[skip:])).max())
+            air.append((heights > 0.02).mean(axis=0))
+            apex.append(np.median([heights[i:i + cycle].max(axis=0) for i in range(0, len(heights) - cycle + 1, cycle)],
+                                  axis=0))
+    finally:
+        env.close()
+    return {
+        "policy": str(policy_path), "episodes_measured": len(pitch_std),
+        "pitch_std_deg": round(float(np.mean(pitch_std)), 2),
+        "max_abs_pitch_deg": round(float(np.mean(max_pitch)), 2),
+        "max_abs_roll_deg": round(float(np.mean(max_roll)), 2),
+        "air_share": [round(float(v), 3) for v in np.mean(air, axis=0)],
+        "apex_m": [round(float(v), 4) for v in np.mean(apex, axis=0)],
+    }

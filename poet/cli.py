@@ -163,6 +163,15 @@ def cmd_bench_policy(args) -> int:
     return _print_report(bench_policy(policy, episodes=args.episodes, seed=args.seed), args.json)
 
 
+def cmd_bench_gait(args) -> int:
+    from poet.bench import bench_gait
+    from policies import PRETRAINED_FLAT
+
+    if args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    return _print_report(bench_gait(args.policy or PRETRAINED_FLAT, episodes=args.episodes, seed=args.seed), args.json)
+
+
 def cmd_bench_env(args) -> int:
     from poet.bench import bench_env
 
@@ -252,6 +261,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench_policy.add_argument("--seed", type=int, default=0, help="first episode seed")
     bench_policy.add_argument("--json", action="store_true")
     bench_policy.set_defaults(handler=cmd_bench_policy)
+    bench_gait = bench.add_parser("gait", help="a policy's gait on flat ground in numbers: base rocking, foot lift")
+    bench_gait.add_argument("--policy", default=None, help="a policy .npz file (default: the shipped pre-trained one)")
+    bench_gait.add_argument("--episodes", type=int, default=5)
+    bench_gait.add_argument("--seed", type=int, default=0, help="first episode seed")
+    bench_gait.add_argument("--json", action="store_true")
+    bench_gait.set_defaults(handler=cmd_bench_gait)
     return parser
 
 

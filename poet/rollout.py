@@ -85,11 +85,13 @@ def run_episode(
     keep_observations: bool = False,
     frames_dir=None,
     frame_every: int = 6,
+    observer=None,
 ) -> EpisodeResult:
     """Run one episode of ``policy`` (with ``reset()`` and ``act(obs) -> action``) in ``env``.
 
     ``shaping`` turns the env reward into the optimised objective (see
-    ``Shaping``); ``reward`` is always the env reward.  With ``frames_dir``,
+    ``Shaping``); ``reward`` is always the env reward.  ``observer(env, info)``,
+    if given, is called after every step (to measure the gait, for example).  With ``frames_dir``,
     writes every ``frame_every``-th frame there as ``frame_NNNN.png``.
     """
     observation, info = env.reset(seed=seed, options=options)
@@ -109,6 +111,8 @@ def run_episode(
             parts[name] = parts.get(name, 0.0) + value
         if keep_observations:
             observations.append(observation)
+        if observer is not None:
+            observer(env, info)
         if frames_dir is not None and (info["steps"] % frame_every == 0 or terminated or truncated):
             _save_frame(env, frames_dir, info["steps"])
         if terminated or truncated:

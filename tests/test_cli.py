@@ -7,7 +7,7 @@ from tests.conftest import run_poet
 
 def test_help_on_every_subcommand():
     for args in (["--help"], ["terrain", "--help"], ["terrain", "render", "--help"], ["rollout", "--help"],
-                 ["bench", "--help"], ["bench", "env", "--help"], ["bench", "policy", "--help"],
+                 ["bench", "--help"], ["bench", "env", "--help"], ["bench", "policy", "--help"], ["bench", "gait", "--help"],
                  ["pretrain", "--help"]):
         result = run_poet(*args)
         assert result.returncode == 0, result.stderr
@@ -83,3 +83,22 @@ def test_bench_policy_matches_evaluate(tmp_path):
     assert report["goals_met"]["flat_no_fall"] == (report["flat"]["falls"] == 0)
     missing = run_poet("bench", "policy", "--policy", str(tmp_path / "none.npz"))
     assert missing.returncode == 2 and "does not exist" in missing.stderr
+
+
+def test_bench_gait_of_the_trajectory_generators_alone(tmp_path):
+    import numpy as np
+
+    from policies import save_policy
+    from policies.network import NUM_PARAMETERS
+    from policies.normalizer import RunningStats
+
+    policy = tmp_path / "zero.npz"
+    save_policy(policy, np.zeros(NUM_PARAMETERS), RunningStats(), {"kind": "test"})
+    result = run_poet("bench", "gait", "--policy", str(policy), "--episodes", "1", "--json")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["episodes_measured"] == 1
+    assert len(report["air_share"]) == 4 and all(0 <= share <= 1 for share in report["air_share"])
+    # Zero parameters are the zero action: the generators step in place, lifting the feet (0.1 m at the hip).
+    assert sum(apex > 0.03 for apex in report["apex_m"]) >= 2 and max(report["air_share"]) > 0.3
+    assert 0 < report["pitch_std_deg"] < report["max_abs_pitch_deg"] < 60
