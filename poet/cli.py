@@ -133,6 +133,11 @@ def cmd_plot_pretrain(args) -> int:
     from poet.plots import plot_pretrain_curve
 
     path = plot_pretrain_curve(args.metrics, args.out, window=args.window)
+    if args.write_csv:
+        from poet.plots import chain_metrics
+
+        chain_metrics(args.metrics).to_csv(args.write_csv, index=False)
+        print(f"wrote {args.write_csv}")
     print(f"wrote {path}")
     return 0
 
@@ -235,7 +240,10 @@ def build_parser() -> argparse.ArgumentParser:
         dest="plot_command", required=True, metavar="SUBCOMMAND"
     )
     plot_pretrain = plot.add_parser("pretrain", help="learning curve of a pre-training run")
-    plot_pretrain.add_argument("--metrics", required=True, help="a run's metrics.csv")
+    plot_pretrain.add_argument("--metrics", required=True, nargs="+", metavar="CSV[:N]",
+                               help="a run's metrics.csv, or the phases of a training in order, each but the last "
+                                    "as PATH:N (N = iterations of the policy the next phase started from)")
+    plot_pretrain.add_argument("--write-csv", help="also write the (chained) metrics to this CSV")
     plot_pretrain.add_argument("--out", required=True, help="PNG file to write")
     plot_pretrain.add_argument("--window", type=int, default=10, help="rolling-mean window (iterations)")
     plot_pretrain.set_defaults(handler=cmd_plot_pretrain)
