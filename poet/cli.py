@@ -164,8 +164,20 @@ def cmd_bench_policy(args) -> int:
         raise UserError("--episodes must be at least 1")
     from policies import PRETRAINED_FLAT
 
-    policy = args.policy or PRETRAINED_FLAT
-    return _print_report(bench_policy(policy, episodes=args.episodes, seed=args.seed), args.json)
+    policies = args.policy or [PRETRAINED_FLAT]
+    if len(policies) == 1:
+        return _print_report(bench_policy(policies[0], episodes=args.episodes, seed=args.seed), args.json)
+    # Several policies (choosing among snapshots): one line each, as they finish.
+    for policy in policies:
+        report = bench_policy(policy, episodes=args.episodes, seed=args.seed)
+        if args.json:
+            print(json.dumps(report), flush=True)
+        else:
+            print(f"{report['policy']}: flat {report['flat']['mean_distance_m']:.2f} m, falls: flat "
+                  f"{report['flat']['falls']}, random pushes {report['random_pushes']['falls']}, strong push "
+                  f"{report['strong_push']['falls']} of {args.episodes}; all goals met: {all(report['goals_met'].values())}",
+                  flush=True)
+    return 0
 
 
 def cmd_bench_gait(args) -> int:
@@ -264,7 +276,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench_policy = bench.add_parser(
         "policy", help="a policy file on flat ground: walking, random pushes, the 4000 N strong push, against the goals"
     )
-    bench_policy.add_argument("--policy", default=None, help="a policy .npz file (default: the shipped pre-trained one)")
+    bench_policy.add_argument("--policy", nargs="+", default=None, metavar="FILE",
+                              help="policy .npz files (default: the shipped pre-trained one); several: one line each")
     bench_policy.add_argument("--episodes", type=int, default=10, help="episodes (seeds) per condition")
     bench_policy.add_argument("--seed", type=int, default=0, help="first episode seed")
     bench_policy.add_argument("--json", action="store_true")

@@ -102,3 +102,20 @@ def test_bench_gait_of_the_trajectory_generators_alone(tmp_path):
     # Zero parameters are the zero action: the generators step in place, lifting the feet (0.1 m at the hip).
     assert sum(apex > 0.03 for apex in report["apex_m"]) >= 2 and max(report["air_share"]) > 0.3
     assert 0 < report["pitch_std_deg"] < report["max_abs_pitch_deg"] < 60
+
+
+def test_bench_policy_several_files_one_line_each(tmp_path):
+    import numpy as np
+
+    from policies import save_policy
+    from policies.network import NUM_PARAMETERS
+    from policies.normalizer import RunningStats
+
+    files = []
+    for index in range(2):
+        files.append(tmp_path / f"p{index}.npz")
+        save_policy(files[-1], np.random.default_rng(index).normal(0, 0.02, NUM_PARAMETERS), RunningStats(), {})
+    result = run_poet("bench", "policy", "--policy", *map(str, files), "--episodes", "1", "--json")
+    assert result.returncode == 0, result.stderr
+    reports = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["policy"] for r in reports] == [str(f) for f in files]
