@@ -172,3 +172,20 @@ def test_nan_policy_output_ends_the_episode_as_a_fall():
     result = run_episode(env, GRUPolicy(params, Normalizer()), seed=0)
     env.close()
     assert result.fell and result.steps == 0 and result.reward == 0.0  # the NaN action is never applied
+
+
+def test_shipped_pretrained_policy_loads_and_walks():
+    from envs import A1TerrainEnv
+    from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, load_policy
+    from poet.rollout import run_episode
+
+    params, stats, metadata = load_policy(PRETRAINED_FLAT)
+    # Its metadata leads back, phase by phase, to a run from zero parameters.
+    phases, entry = 1, metadata
+    while entry.get("init_policy"):
+        entry, phases = entry["init_policy"]["metadata"], phases + 1
+    assert phases == 4 and entry["trained_by"] == "poet pretrain" and not entry["config"].get("init_policy")
+    env = A1TerrainEnv(randomize_friction=True)
+    result = run_episode(env, GRUPolicy(params, Normalizer(stats)), seed=0)
+    env.close()
+    assert not result.fell and result.distance > 1.0
