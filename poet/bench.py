@@ -100,8 +100,43 @@ def bench_env(*, steps: int = 1200, rounds: int = 5, seed: int = 0) -> dict:
     return result
 
 
-def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1) -> dict:
+def _episodes_in_process(params, stats, seeds) -> None:
+    from envs import A1TerrainEnv
+    from poet.rollout import run_episode
+    from policies import GRUPolicy, Normalizer
+
+    env = A1TerrainEnv(random_pushes=True, randomize_friction=True)
+    policy = GRUPolicy(params, Normalizer(stats))
+    for seed in seeds:
+        run_episode(env, policy, seed=seed)
+    env.close()
+
+
+def bare_process_scaling(params, stats, *, episodes: int = 24) -> float:
+    """How much faster two plain processes run ``episodes`` episodes than one (no Ray): the machine's own ceiling."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")
+
+    def timed(splits) -> float:
+        processes = [context.Process(target=_episodes_in_process, args=(params, stats, seeds)) for seeds in splits]
+        start = time.perf_counter()
+        for process in processes:
+            process.start()
+        for process in processes:
+            process.join()
+        return time.perf_counter() - start
+
+    seeds = list(range(episodes))
+    return timed([seeds]) / timed([seeds[0::2], seeds[1::2]])
+
+
+def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1, bare_episodes: int = 24) -> dict:
     """One ARS iteration's wall time: in-process, through Ray with 1 worker, and with 2 workers.
+
+    ``bare_two_process_scaling`` runs ``bare_episodes`` plain episodes in one
+    process and split over two (no Ray): the speedup this machine itself
+    allows, to read ``speedup`` against.
 
     All three run the same rollouts (same policy, seeds and perturbations).
     The policy is the shipped pre-trained one when present (realistic
@@ -143,12 +178,14 @@ def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1) 
     calls = 5000
     policy_step_us = 1e6 * timeit.timeit(lambda: policy.act(observation), number=calls) / calls
     one, two, local_time = (statistics.median(times[k]) for k in ("ray_1", "ray_2", "local"))
+    bare_scaling = statistics.median(bare_process_scaling(params, stats, episodes=bare_episodes) for _ in range(rounds))
     return {
         "iteration_s_1_worker": round(one, 3),
         "iteration_s_2_workers": round(two, 3),
         "speedup": round(one / two, 3),
         "iteration_s_in_process": round(local_time, 3),
         "ray_overhead": round(one / local_time, 3),
+        "bare_two_process_scaling": round(bare_scaling, 3),
         "policy_step_us": round(policy_step_us, 2),
         "directions": directions,
         "episodes_per_iteration": 2 * directions,

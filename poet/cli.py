@@ -154,9 +154,10 @@ def _print_report(result: dict, as_json: bool) -> int:
 def cmd_bench_ars(args) -> int:
     from poet.bench import bench_ars
 
-    if args.rounds < 1 or args.directions < 1:
-        raise UserError("--rounds and --directions must be at least 1")
-    return _print_report(bench_ars(directions=args.directions, episodes_seed=args.seed, rounds=args.rounds), args.json)
+    if args.rounds < 1 or args.directions < 1 or args.bare_episodes < 2:
+        raise UserError("--rounds and --directions must be at least 1, --bare-episodes at least 2")
+    return _print_report(bench_ars(directions=args.directions, episodes_seed=args.seed, rounds=args.rounds,
+                                   bare_episodes=args.bare_episodes), args.json)
 
 
 def cmd_bench_policy(args) -> int:
@@ -273,7 +274,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench_ars = bench.add_parser("ars", help="ARS iteration time with 1 and 2 Ray workers and in-process")
     bench_ars.add_argument("--directions", type=int, default=32)
     bench_ars.add_argument("--seed", type=int, default=0)
-    bench_ars.add_argument("--rounds", type=int, default=1, help="repeat the three timings, report medians")
+    bench_ars.add_argument("--rounds", type=int, default=1, help="repeat the timings, report medians")
+    bench_ars.add_argument("--bare-episodes", type=int, default=24,
+                           help="episodes for the machine's own two-process scaling (no Ray)")
     bench_ars.add_argument("--json", action="store_true")
     bench_ars.set_defaults(handler=cmd_bench_ars)
     bench_policy = bench.add_parser(

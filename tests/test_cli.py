@@ -119,3 +119,16 @@ def test_bench_policy_several_files_one_line_each(tmp_path):
     assert result.returncode == 0, result.stderr
     reports = [json.loads(line) for line in result.stdout.splitlines()]
     assert [r["policy"] for r in reports] == [str(f) for f in files]
+
+
+def test_bench_ars_json_small():
+    result = run_poet("bench", "ars", "--json", "--directions", "1", "--bare-episodes", "2")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["episodes_per_iteration"] == 2
+    for key in ("iteration_s_1_worker", "iteration_s_2_workers", "iteration_s_in_process", "policy_step_us",
+                "bare_two_process_scaling"):
+        assert report[key] > 0
+    assert report["speedup"] == pytest.approx(report["iteration_s_1_worker"] / report["iteration_s_2_workers"], rel=1e-2)
+    bad = run_poet("bench", "ars", "--rounds", "0")
+    assert bad.returncode == 2 and "--rounds" in bad.stderr
