@@ -130,13 +130,12 @@ def cmd_evaluate(args) -> int:
 
 
 def cmd_plot_pretrain(args) -> int:
-    from poet.plots import plot_pretrain_curve
+    from poet.plots import chain_metrics, plot_metrics_frame
 
-    path = plot_pretrain_curve(args.metrics, args.out, window=args.window)
+    frame = chain_metrics(args.metrics)  # read once, for the figure and the CSV
+    path = plot_metrics_frame(frame, args.out, window=args.window)
     if args.write_csv:
-        from poet.plots import chain_metrics
-
-        chain_metrics(args.metrics).to_csv(args.write_csv, index=False)
+        frame.to_csv(args.write_csv, index=False)
         print(f"wrote {args.write_csv}")
     print(f"wrote {path}")
     return 0

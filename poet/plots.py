@@ -55,6 +55,14 @@ def plot_pretrain_curve(metrics_csv, out_png, *, window: int = 10) -> Path:
     """Evaluation distance and reward against wall time and env steps, from one ``metrics.csv`` or a chain.
 
     ``metrics_csv``: a path, or a list of phase specs for ``chain_metrics``.
+    """
+    specs = [str(metrics_csv)] if isinstance(metrics_csv, (str, Path)) else [str(s) for s in metrics_csv]
+    return plot_metrics_frame(chain_metrics(specs), out_png, window=window)
+
+
+def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
+    """The learning-curve figure of a ``chain_metrics`` frame.
+
     Thin lines are per iteration; thick lines are a centred rolling mean over
     ``window`` iterations; dotted lines mark where a phase starts.
     """
@@ -63,8 +71,6 @@ def plot_pretrain_curve(metrics_csv, out_png, *, window: int = 10) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    specs = [str(metrics_csv)] if isinstance(metrics_csv, (str, Path)) else [str(s) for s in metrics_csv]
-    frame = chain_metrics(specs)
     figure, axes = plt.subplots(2, 2, figsize=(10, 6.5))
     for column, (x_name, x_label, scale) in enumerate(
         (("wall_time_s", "wall time (min)", 1 / 60), ("env_steps", "env steps (millions)", 1e-6))

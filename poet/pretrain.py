@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
-from poet.rollout import Shaping
 from poet.config import ConfigError, from_dict, to_dict
+from poet.rollout import Shaping
 from poet.workers import EpisodeSpec, PolicyBatch
 from policies.files import atomic_save_npz, load_policy, save_policy
 from policies.network import NUM_PARAMETERS
@@ -84,8 +84,6 @@ class PretrainConfig:
         if not 0.0 <= self.strong_push_probability <= 1.0:
             raise ValueError("strong_push_probability must be in [0, 1]")
 
-
-
 class RunDirectoryError(ValueError):
     pass
 
@@ -132,11 +130,12 @@ class Pretraining:
         self.ars = dataclasses.replace(self.config.ars, select_first=False) if self.config.init_policy else self.config.ars
         # Read now, so a bad file fails before anything is written; a resumed
         # run takes it from run.json and no longer needs the file.
-        self.init_policy_metadata = None
+        self.init_policy_metadata, self._init_state = None, None
         if resume:
             self.init_policy_metadata = stored.get("init_policy")
         elif self.config.init_policy:
-            _, _, init_metadata = load_policy(self.config.init_policy)
+            params, stats, init_metadata = load_policy(self.config.init_policy)
+            self._init_state = (params, stats)
             self.init_policy_metadata = {"path": self.config.init_policy, "metadata": init_metadata}
 
     # ------------------------------------------------------------------ state
@@ -159,8 +158,8 @@ class Pretraining:
         params = np.zeros(NUM_PARAMETERS)
         stats = RunningStats()
         steps = 0
-        if self.config.init_policy:
-            params, stats, _ = load_policy(self.config.init_policy)
+        if self._init_state is not None:
+            params, stats = self._init_state
         elif self.config.warmup_episodes:
             settings = tuple(sorted(self._settings().items()))
             specs = [
