@@ -12,7 +12,15 @@ fall with zero reward.
 Observation space: ``Box(-inf, inf, (43,))``, laid out in
 ``envs.observation`` (version ``OBSERVATION_VERSION``): joint angles and
 velocities, roll, pitch and body rates (the 29 proprioceptive values), phase
-features, body-frame base velocity and the command.
+features, body-frame base velocity, the command and the target direction in
+the base's heading frame (so the policy sees its heading error).
+
+Heading: the robot should walk along ``target_heading`` (rad, world frame,
+default 0 = +x).  It starts facing yaw 0, or the ``yaw`` reset option, or a
+yaw drawn from U(-``start_yaw_range``, ``start_yaw_range``).
+``info["heading_error"]`` is the signed yaw minus the target heading,
+wrapped to [-pi, pi); ``info["distance"]`` is the displacement along the
+target heading (along world x by default).
 
 Reward: per action, the sum of named parts returned in ``info["reward_parts"]``
 (``reward="thesis"``, the default, is equation 4.1; ``"energy"`` is the
@@ -100,7 +108,10 @@ with _quiet_stdout():
 
 from envs import a1
 from envs.kinematics import inverse_kinematics
-from envs.observation import ACTION_SIZE, FORWARD_COMMAND, OBSERVATION_SIZE, OBSERVATION_VERSION
+from envs.observation import (
+    ACTION_SIZE, FORWARD_COMMAND, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, target_direction,
+    wrap_angle,
+)
 from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
 from envs.rewards import REWARDS
 from terrains import CELL_SIZE, COLS, FLAT, ROWS, TerrainCache, validate_encoding
@@ -114,6 +125,7 @@ FALL_ANGLE = 1.0  # rad, roll or pitch
 HEIGHT_BOUND = 2.0
 PUSH_STD = 30.0  # N, per axis
 _COMMAND = list(FORWARD_COMMAND)
+_DIRECTION = OBSERVATION_SLICES["target_direction"]
 
 
 class A1TerrainEnv(gymnasium.Env):
@@ -137,6 +149,8 @@ class A1TerrainEnv(gymnasium.Env):
         strong_push_probability: float = 0.0,
         strong_push_force: float = 4000.0,
         payload: float = 0.0,
+        target_heading: float = 0.0,
+        start_yaw_range: float = 0.0,
         max_steps: int = a1.EPISODE_STEPS,
         terrain_cache_size: int = 64,
         render_mode: str | None = None,
@@ -162,6 +176,8 @@ class A1TerrainEnv(gymnasium.Env):
         self.strong_push_probability = strong_push_probability
         self.strong_push_force = strong_push_force
         self.payload = payload
+        self.target_heading = float(target_heading)
+        self.start_yaw_range = float(start_yaw_range)
         self.max_steps = max_steps
         self.render_mode = render_mode
 
@@ -178,7 +194,7 @@ class A1TerrainEnv(gymnasium.Env):
     SETTINGS = (
         "reward", "random_pushes", "push_std", "randomize_friction", "friction_range", "foot_friction",
         "push_force", "push_time", "push_direction", "strong_push_probability",
-        "strong_push_force", "payload", "max_steps",
+        "strong_push_force", "payload", "target_heading", "start_yaw_range", "max_steps",
     )
 
     def configure(self, **settings) -> None:
@@ -267,6 +283,8 @@ class A1TerrainEnv(gymnasium.Env):
 
     def _spawn_height(self) -> float:
         half_x, half_y = a1.SPAWN_FOOTPRINT
+        if self.start_yaw != 0.0:  # a turned robot stands on a turned footprint: take a square that holds it
+            half_x = half_y = math.hypot(half_x, half_y)
         cols = slice(int((COLS - 1) / 2 - half_x / CELL_SIZE), int((COLS - 1) / 2 + half_x / CELL_SIZE) + 2)
         rows = slice(int((ROWS - 1) / 2 - half_y / CELL_SIZE), int((ROWS - 1) / 2 + half_y / CELL_SIZE) + 2)
         return float(self._heights[rows, cols].max())
@@ -275,7 +293,7 @@ class A1TerrainEnv(gymnasium.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         options = dict(options or {})
-        unknown = set(options) - {"encoding", "terrain_seed", "foot_friction"}
+        unknown = set(options) - {"encoding", "terrain_seed", "foot_friction", "yaw"}
         if unknown:
             raise ValueError(f"unknown reset options {sorted(unknown)}")
         rng = self.np_random
@@ -303,6 +321,12 @@ class A1TerrainEnv(gymnasium.Env):
             episode_s = self.max_steps / a1.POLICY_HZ
             self._push_step = int(round(rng.uniform(1.0, max(1.0, episode_s - 1.0)) * a1.PHYSICS_HZ))
             self._strong_push = self.strong_push_force * np.array([0.0, rng.choice((-1.0, 1.0)), 0.0])
+        # Drawn last and only when asked for, so episodes without it keep the
+        # random streams (and trajectories) they had before.
+        yaw = options.get("yaw")
+        if yaw is None:
+            yaw = rng.uniform(-self.start_yaw_range, self.start_yaw_range) if self.start_yaw_range > 0 else 0.0
+        self.start_yaw = float(yaw)
 
         c = self.client
         # Clear the contact manifolds (and their warm-start impulses) left by
@@ -315,7 +339,7 @@ class A1TerrainEnv(gymnasium.Env):
             c.changeDynamics(self.robot, toe, lateralFriction=self.episode_friction)
         c.changeDynamics(self.robot, -1, mass=self.base_mass + self.payload)
         start = [0.0, 0.0, self._spawn_height() - a1.STANCE_HEIGHT + a1.FOOT_CONTACT_RADIUS + a1.SPAWN_CLEARANCE]
-        c.resetBasePositionAndOrientation(self.robot, start, [0, 0, 0, 1])
+        c.resetBasePositionAndOrientation(self.robot, start, c.getQuaternionFromEuler([0.0, 0.0, self.start_yaw]))
         c.resetBaseVelocity(self.robot, [0, 0, 0], [0, 0, 0])
         for joint, angle in zip(self.joint_ids, self.nominal_angles):
             c.resetJointState(self.robot, joint, angle, 0.0)
@@ -327,6 +351,7 @@ class A1TerrainEnv(gymnasium.Env):
         self._previous_position = np.array(start)
         self._targets = (NOMINAL_FEET, NOMINAL_FEET, NOMINAL_FEET)  # this and the two previous foot targets
         self.fell = False
+        self.heading_error = wrap_angle(self.start_yaw - self.target_heading)
         observation, _ = self._observe(np.zeros(3))
         return observation, self._info({})
 
@@ -409,7 +434,7 @@ class A1TerrainEnv(gymnasium.Env):
             orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[1]
         # getMatrixFromQuaternion gives R (body to world); body-frame vectors are R^T v.
         rotation_t = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3).T
-        roll, pitch, _ = pybullet.getEulerFromQuaternion(orientation)
+        roll, pitch, yaw = pybullet.getEulerFromQuaternion(orientation)
         angular = rotation_t @ pybullet.getBaseVelocity(self.robot, physicsClientId=cid)[1]
         velocity = rotation_t @ world_velocity
         states = pybullet.getJointStates(self.robot, self.joint_ids, physicsClientId=cid)
@@ -419,17 +444,26 @@ class A1TerrainEnv(gymnasium.Env):
             + [roll, pitch, angular[0], angular[1], angular[2]]
             + [0.0] * 8
             + [velocity[0], velocity[1], velocity[2]]
-            + _COMMAND,
+            + _COMMAND
+            + [0.0, 0.0],
             dtype=np.float32,
         )
         observation[29:37] = self.tg.features()
+        observation[_DIRECTION] = target_direction(yaw, self.target_heading)
+        self.heading_error = wrap_angle(yaw - self.target_heading)
         return observation, {"velocity": velocity, "angular_velocity": angular, "roll": roll, "pitch": pitch}
 
     def _info(self, parts: dict) -> dict:
         position = self._previous_position
+        displacement = position - self.start_position
+        if self.target_heading == 0.0:
+            distance = float(displacement[0])  # exactly the x displacement, as before headings existed
+        else:
+            distance = float(displacement[0] * math.cos(self.target_heading) + displacement[1] * math.sin(self.target_heading))
         return {
             "base_position": position.copy(),
-            "distance": float(position[0] - self.start_position[0]),
+            "distance": distance,
+            "heading_error": float(self.heading_error),
             "fell": bool(self.fell),
             "steps": self.steps,
             "reward_parts": parts,

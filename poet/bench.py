@@ -207,7 +207,9 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0) -> dict:
 
     Episodes use seeds ``seed`` .. ``seed + episodes - 1`` and foot friction
     U(0.4, 0.8); the goals are 1.5 m mean distance with no fall on flat, no
-    fall under random pushes, and survival in 80% of strong-push episodes.
+    fall under random pushes, survival in 80% of strong-push episodes, and on
+    flat ground a final heading error (|yaw| at the end) of at most 8 degrees
+    in the median and 20 at most.
     Choose a policy on other seeds than the ones it is reported on.
     """
     from poet.evaluate import evaluate_policy_file
@@ -216,13 +218,19 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0) -> dict:
     flat = [{"name": "flat", "encoding": list(FLAT), "seed": 0}]
     report = {"policy": str(policy_path), "seeds": [seed, seed + episodes - 1]}
     for name, options in POLICY_CONDITIONS.items():
-        summary = evaluate_policy_file(policy_path, flat, episodes=episodes, seed=seed, **options)["summary"]
-        report[name] = {key: summary[key] for key in ("mean_distance_m", "falls", "episodes")}
+        evaluation = evaluate_policy_file(policy_path, flat, episodes=episodes, seed=seed, **options)
+        summary = evaluation["summary"]
+        report[name] = {key: summary[key] for key in ("mean_distance_m", "falls", "episodes", "median_abs_heading_deg",
+                                                      "max_abs_heading_deg")}
+        if name == "strong_push":  # how far the kick turned it, against where it ended (it should turn back)
+            report[name]["median_peak_abs_heading_deg"] = round(
+                float(np.median([row["max_abs_heading_deg"] for row in evaluation["episodes"]])), 2)
     report["goals_met"] = {
         "flat_distance": report["flat"]["mean_distance_m"] >= 1.5,
         "flat_no_fall": report["flat"]["falls"] == 0,
         "random_pushes_no_fall": report["random_pushes"]["falls"] == 0,
         "strong_push_survival": episodes - report["strong_push"]["falls"] >= 0.8 * episodes,
+        "flat_heading": report["flat"]["median_abs_heading_deg"] <= 8.0 and report["flat"]["max_abs_heading_deg"] <= 20.0,
     }
     return report
 

@@ -119,13 +119,23 @@ def cmd_evaluate(args) -> int:
     if args.json:
         print(json.dumps(report))
         return 0
-    print(f"{'terrain':<16}{'seed':>6}{'distance_m':>12}{'fell':>7}{'steps':>7}{'reward':>10}")
+    print(f"{'terrain':<16}{'seed':>6}{'distance_m':>12}{'fell':>7}{'steps':>7}{'reward':>10}{'heading_deg':>13}")
     for row in report["episodes"]:
         print(f"{row['terrain'][:15]:<16}{row['seed']:>6}{row['distance_m']:>12.3f}{str(row['fell']):>7}"
-              f"{row['steps']:>7}{row['reward']:>10.3f}")
+              f"{row['steps']:>7}{row['reward']:>10.3f}{row['final_heading_deg']:>13.1f}")
     summary = report["summary"]
     print(f"summary: mean distance {summary['mean_distance_m']:.3f} m, falls {summary['falls']}/{summary['episodes']}, "
-          f"mean reward {summary['mean_reward']:.3f}")
+          f"mean reward {summary['mean_reward']:.3f}, final |heading| median {summary['median_abs_heading_deg']:.1f} "
+          f"max {summary['max_abs_heading_deg']:.1f} deg")
+    return 0
+
+
+def cmd_policy_migrate(args) -> int:
+    from policies.migrate import migrate_policy_file
+
+    metadata = migrate_policy_file(args.policy, args.out)
+    print(f"wrote {args.out}: {metadata['observation_version']}, acts as {args.policy} did "
+          "(zero weights on the new target-direction inputs)")
     return 0
 
 
@@ -177,8 +187,9 @@ def cmd_bench_policy(args) -> int:
         else:
             print(f"{report['policy']}: flat {report['flat']['mean_distance_m']:.2f} m, falls: flat "
                   f"{report['flat']['falls']}, random pushes {report['random_pushes']['falls']}, strong push "
-                  f"{report['strong_push']['falls']} of {args.episodes}; all goals met: {all(report['goals_met'].values())}",
-                  flush=True)
+                  f"{report['strong_push']['falls']} of {args.episodes}; flat |heading| median "
+                  f"{report['flat']['median_abs_heading_deg']:.1f} max {report['flat']['max_abs_heading_deg']:.1f} deg; "
+                  f"all goals met: {all(report['goals_met'].values())}", flush=True)
     return 0
 
 
@@ -249,6 +260,14 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--frames", help="write PNG frames of every episode under this folder")
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(handler=cmd_evaluate)
+
+    policy = commands.add_parser("policy", help="policy files").add_subparsers(
+        dest="policy_command", required=True, metavar="SUBCOMMAND"
+    )
+    migrate = policy.add_parser("migrate", help="turn a policy of the old observation layout (v1) into today's (v2)")
+    migrate.add_argument("policy", help="a policy .npz file of layout a1-pmtg-obs-v1")
+    migrate.add_argument("--out", required=True, help="the new policy file (must not exist)")
+    migrate.set_defaults(handler=cmd_policy_migrate)
 
     plot = commands.add_parser("plot", help="plots of run outputs").add_subparsers(
         dest="plot_command", required=True, metavar="SUBCOMMAND"

@@ -12,6 +12,13 @@ from policies.network import GRUPolicy
 from policies.normalizer import Normalizer
 
 
+def heading_summary(final_heading_deg) -> dict:
+    """Median and max of |final heading error| (degrees) over episodes."""
+    magnitudes = np.abs(np.asarray(final_heading_deg, dtype=np.float64))
+    return {"median_abs_heading_deg": round(float(np.median(magnitudes)), 2),
+            "max_abs_heading_deg": round(float(magnitudes.max()), 2)}
+
+
 def evaluate_policy_file(
     policy_path,
     terrains: list[dict],
@@ -59,6 +66,8 @@ def evaluate_policy_file(
                     "terrain": terrain["name"], "seed": episode_seed, "distance_m": round(result.distance, 4),
                     "fell": result.fell, "steps": result.steps, "reward": round(result.reward, 4),
                     "foot_friction": round(result.foot_friction, 4),
+                    "final_heading_deg": round(result.final_heading_deg, 2),
+                    "max_abs_heading_deg": round(result.max_abs_heading_deg, 2),
                 })
     finally:
         env.close()
@@ -67,6 +76,7 @@ def evaluate_policy_file(
         "falls": int(sum(r["fell"] for r in rows)),
         "episodes": len(rows),
         "mean_reward": round(float(np.mean([r["reward"] for r in rows])), 4),
+        **heading_summary([r["final_heading_deg"] for r in rows]),
     }
     if len(terrains) > 1:
         summary["per_terrain"] = {
@@ -74,6 +84,7 @@ def evaluate_policy_file(
                 "mean_distance_m": round(float(np.mean([r["distance_m"] for r in rows if r["terrain"] == t["name"]])), 4),
                 "falls": int(sum(r["fell"] for r in rows if r["terrain"] == t["name"])),
                 "mean_reward": round(float(np.mean([r["reward"] for r in rows if r["terrain"] == t["name"]])), 4),
+                **heading_summary([r["final_heading_deg"] for r in rows if r["terrain"] == t["name"]]),
             }
             for t in terrains
         }

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
 from poet.rollout import Shaping
@@ -38,6 +39,7 @@ from terrains import FLAT
 METRICS_COLUMNS = (
     "iteration", "wall_time_s", "env_steps", "mean_rollout_reward", "max_rollout_reward", "mean_objective",
     "rollout_falls", "eval_reward", "eval_distance_m", "eval_falls", "step_size", "noise", "reward_std", "push_std",
+    "eval_abs_heading_deg",
 )
 
 
@@ -72,6 +74,10 @@ class PretrainConfig:
     progress_weight: float = 10.0
     progress_cap: float = 2.5
     tilt_weight: float = 0.0  # per step, times roll^2 + pitch^2 (rad^2)
+    heading_weight: float = 0.0  # per step, times 1 - cos(heading error)
+    # Training episodes start facing a yaw drawn from U(-r, r) (rad), so the
+    # policy learns to turn to its heading; evaluation episodes start at 0.
+    start_yaw_range: float = 0.0
     warmup_episodes: int = 4  # zero-policy episodes that initialise the normaliser
     eval_episodes: int = 2
     checkpoint_every: int = 1
@@ -83,6 +89,8 @@ class PretrainConfig:
             raise ValueError("iterations >= 0, checkpoint_every >= 1 and eval_episodes >= 1")
         if not 0.0 <= self.strong_push_probability <= 1.0:
             raise ValueError("strong_push_probability must be in [0, 1]")
+        if not 0.0 <= self.start_yaw_range <= 3.14159 or self.heading_weight < 0:
+            raise ValueError("start_yaw_range must be in [0, pi] and heading_weight >= 0")
 
 class RunDirectoryError(ValueError):
     pass
@@ -106,10 +114,16 @@ class Pretraining:
                 raise RunDirectoryError(f"{self.out} holds no run to resume (no run.json)")
             try:
                 stored = json.loads(run_file.read_text())
+                # Runs from before the layout was recorded are of the first one.
+                layout = stored.get("observation_version", PREVIOUS_OBSERVATION_VERSIONS[0])
                 stored_config = from_dict(PretrainConfig, stored["config"], where="stored config")
                 stored_seed = int(stored["seed"])
-            except (json.JSONDecodeError, KeyError, TypeError, ConfigError) as error:
+            except (json.JSONDecodeError, KeyError, TypeError, AttributeError, ConfigError) as error:
                 raise RunDirectoryError(f"{run_file} is unreadable ({error})") from None
+            if layout != OBSERVATION_VERSION:
+                raise RunDirectoryError(
+                    f"{self.out} was trained on observation layout {layout!r}, this code has {OBSERVATION_VERSION!r}: "
+                    "it cannot be resumed; start a new run with --init from a migrated policy (poet policy migrate)")
             # Only the iteration budget may change on resume.
             if config is not None and dataclasses.replace(config, iterations=stored_config.iterations) != stored_config:
                 raise RunDirectoryError(f"{self.out} was started with another config; resume without --config")
@@ -125,7 +139,7 @@ class Pretraining:
         self.shaping = Shaping(
             fall_penalty=self.config.fall_penalty, reward_shift=self.config.reward_shift,
             progress_weight=self.config.progress_weight, progress_cap=self.config.progress_cap,
-            tilt_weight=self.config.tilt_weight,
+            tilt_weight=self.config.tilt_weight, heading_weight=self.config.heading_weight,
         )
         self.ars = dataclasses.replace(self.config.ars, select_first=False) if self.config.init_policy else self.config.ars
         # Read now, so a bad file fails before anything is written; a resumed
@@ -145,7 +159,7 @@ class Pretraining:
         return {"random_pushes": self.config.random_pushes and push_std > 0, "push_std": push_std,
                 "randomize_friction": self.config.randomize_friction, "max_steps": self.config.episode_steps,
                 "strong_push_probability": self.config.strong_push_probability,
-                "strong_push_force": self.config.strong_push_force}
+                "strong_push_force": self.config.strong_push_force, "start_yaw_range": self.config.start_yaw_range}
 
     def _start_fresh(self, pool) -> dict:
         from poet import __version__
@@ -153,7 +167,7 @@ class Pretraining:
         self.out.mkdir(parents=True, exist_ok=True)
         (self.out / "run.json").write_text(
             json.dumps({"config": to_dict(self.config), "seed": self.seed, "project_version": __version__,
-                        "init_policy": self.init_policy_metadata}, indent=2)
+                        "observation_version": OBSERVATION_VERSION, "init_policy": self.init_policy_metadata}, indent=2)
         )
         params = np.zeros(NUM_PARAMETERS)
         stats = RunningStats()
@@ -247,7 +261,8 @@ class Pretraining:
             row = [iteration, round(state["wall_time"], 2), state["env_steps"], round(update.mean_reward, 4),
                    round(update.max_reward, 4), round(update.mean_objective, 4), update.falls, round(eval_reward, 4),
                    round(eval_distance, 4), int(sum(e.fell for e in evaluation)), self.ars.step_at(iteration),
-                   self.ars.noise_at(iteration), round(update.reward_std, 4), pair.settings["push_std"]]
+                   self.ars.noise_at(iteration), round(update.reward_std, 4), pair.settings["push_std"],
+                   round(float(np.mean([abs(e.final_heading_deg) for e in evaluation])), 2)]
             with open(self.out / "metrics.csv", "a", newline="") as stream:
                 csv.writer(stream).writerow(row)
             if eval_reward > state["best_eval_reward"]:

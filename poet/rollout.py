@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -26,8 +27,13 @@ class Shaping:
 
     objective = reward + ``reward_shift`` * steps - ``fall_penalty`` (if it
     fell) + ``progress_weight`` * min(distance along x, ``progress_cap``)
-    - ``tilt_weight`` * sum over steps of (roll^2 + pitch^2) (rad^2), the
-    last one to discourage a gait that lunges with large pitch swings.
+    - ``tilt_weight`` * sum over steps of (roll^2 + pitch^2) (rad^2), to
+    discourage a gait that lunges with large pitch swings, - ``heading_weight``
+    * sum over steps of (1 - cos e), e the heading error (yaw minus target
+    heading), to keep the robot on its course: about e^2 / 2 for small
+    errors, at most 2 per step (facing backwards).  The distance is measured
+    along the target heading, so an arc already earns less progress, but
+    only while the progress is below its cap.
     """
 
     fall_penalty: float = 0.0
@@ -35,11 +41,14 @@ class Shaping:
     progress_weight: float = 0.0
     progress_cap: float = float("inf")
     tilt_weight: float = 0.0
+    heading_weight: float = 0.0
 
-    def objective(self, reward: float, *, steps: int, fell: bool, distance: float, tilt: float) -> float:
-        """``tilt``: sum over the episode's steps of roll^2 + pitch^2."""
+    def objective(self, reward: float, *, steps: int, fell: bool, distance: float, tilt: float,
+                  heading_cost: float = 0.0) -> float:
+        """``tilt``: sum over the episode's steps of roll^2 + pitch^2; ``heading_cost``: of 1 - cos(heading error)."""
         value = reward + self.reward_shift * steps - (self.fall_penalty if fell else 0.0)
-        return value + self.progress_weight * min(distance, self.progress_cap) - self.tilt_weight * tilt
+        value += self.progress_weight * min(distance, self.progress_cap)
+        return value - self.tilt_weight * tilt - self.heading_weight * heading_cost
 
 
 NO_SHAPING = Shaping()
@@ -55,7 +64,11 @@ class EpisodeResult:
     ``reward`` is the env's reward summed over the episode (the thesis reward
     by default) and ``reward_parts`` its named terms; ``objective`` is what
     training optimises: ``reward`` plus the shaping terms (a per-step shift,
-    a fall penalty, a progress bonus), equal to ``reward`` without shaping.
+    a fall penalty, a progress bonus, tilt and heading costs), equal to
+    ``reward`` without shaping.  ``final_heading_deg`` is the heading error
+    (yaw minus target heading, signed, degrees) at the episode's end and
+    ``heading_cost`` the sum over steps of 1 - cos(heading error);
+    ``max_abs_heading_deg`` the largest |heading error| after any step.
     ``observations`` (steps + 1, 43) is kept only when asked for.
     """
 
@@ -67,6 +80,9 @@ class EpisodeResult:
     steps: int
     reward_parts: dict
     foot_friction: float
+    final_heading_deg: float = 0.0
+    max_abs_heading_deg: float = 0.0
+    heading_cost: float = 0.0
     observations: np.ndarray | None = None
 
     def to_dict(self) -> dict:
@@ -96,7 +112,7 @@ def run_episode(
     """
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
-    total, tilt, parts = 0.0, 0.0, {}
+    total, tilt, heading_cost, max_heading, parts = 0.0, 0.0, 0.0, 0.0, {}
     observations = [observation] if keep_observations else None
     if frames_dir is not None:
         frames_dir = Path(frames_dir)
@@ -107,6 +123,8 @@ def run_episode(
         observation, reward, terminated, truncated, info = env.step(action)
         total += reward
         tilt += float(observation[_ROLL]) ** 2 + float(observation[_PITCH]) ** 2
+        heading_cost += 1.0 - math.cos(info["heading_error"])
+        max_heading = max(max_heading, abs(info["heading_error"]))
         for name, value in info["reward_parts"].items():
             parts[name] = parts.get(name, 0.0) + value
         if keep_observations:
@@ -118,7 +136,8 @@ def run_episode(
         if terminated or truncated:
             break
     fell = bool(info["fell"])
-    objective = shaping.objective(total, steps=int(info["steps"]), fell=fell, distance=float(info["distance"]), tilt=tilt)
+    objective = shaping.objective(total, steps=int(info["steps"]), fell=fell, distance=float(info["distance"]), tilt=tilt,
+                                  heading_cost=heading_cost)
     return EpisodeResult(
         seed=int(seed),
         reward=float(total),
@@ -128,6 +147,9 @@ def run_episode(
         steps=int(info["steps"]),
         reward_parts=parts,
         foot_friction=float(info["foot_friction"]),
+        final_heading_deg=math.degrees(info["heading_error"]),
+        max_abs_heading_deg=math.degrees(max_heading),
+        heading_cost=heading_cost,
         observations=np.array(observations) if keep_observations else None,
     )
 

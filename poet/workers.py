@@ -67,6 +67,7 @@ class EpisodeOutcome:
     fell: bool
     steps: int
     stats: RunningStats | None
+    final_heading_deg: float = 0.0
 
 
 class RolloutWorker:
@@ -107,7 +108,8 @@ class RolloutWorker:
         if spec.collect_stats:
             stats = RunningStats()
             stats.push_batch(result.observations)
-        return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats)
+        return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats,
+                              result.final_heading_deg)
 
     def pid(self) -> int:
         return os.getpid()

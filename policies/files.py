@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.observation import OBSERVATION_SIZE, OBSERVATION_VERSION
+from envs.observation import OBSERVATION_SIZE, OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from policies.network import NUM_PARAMETERS, layout_as_json
 from policies.normalizer import RunningStats
 
@@ -25,6 +25,12 @@ FILE_FORMAT = "poet-policy-v1"
 
 class PolicyFileError(ValueError):
     """A policy file that is missing, corrupt or does not fit this code; the message is one line."""
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def atomic_save_npz(path, **arrays) -> None:
@@ -37,6 +43,7 @@ def atomic_save_npz(path, **arrays) -> None:
             np.savez(stream, **arrays)
             stream.flush()
             os.fsync(stream.fileno())
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it owner-only; give it a normal file's mode
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):
@@ -67,8 +74,11 @@ def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -
     )
 
 
-def load_policy(path) -> tuple[np.ndarray, RunningStats, dict]:
-    """Read a policy file: (params, observation statistics, metadata); PolicyFileError if it is not usable."""
+def load_policy(path, *, observation_version: str = OBSERVATION_VERSION) -> tuple[np.ndarray, RunningStats, dict]:
+    """Read a policy file: (params, observation statistics, metadata); PolicyFileError if it is not usable.
+
+    ``observation_version`` other than this code's is for ``policies.migrate`` only.
+    """
     path = Path(path)
     if not path.is_file():
         raise PolicyFileError(f"policy file {path} does not exist")
@@ -86,10 +96,16 @@ def load_policy(path) -> tuple[np.ndarray, RunningStats, dict]:
         raise PolicyFileError(f"policy file {path} has unreadable metadata ({error})") from None
     if metadata.get("format") != FILE_FORMAT:
         raise PolicyFileError(f"policy file {path} has format {metadata.get('format')!r}, expected {FILE_FORMAT!r}")
-    if metadata.get("observation_version") != OBSERVATION_VERSION:
+    found = metadata.get("observation_version")
+    if found != observation_version and found in PREVIOUS_OBSERVATION_VERSIONS and observation_version == OBSERVATION_VERSION:
+        raise PolicyFileError(
+            f"policy file {path} has the old observation layout {found!r} (it cannot see its heading); "
+            f"migrate it with 'poet policy migrate {path} --out NEW.npz' or retrain it"
+        )
+    if found != observation_version:
         raise PolicyFileError(
             f"policy file {path} was trained on observation layout {metadata.get('observation_version')!r}, "
-            f"this code has {OBSERVATION_VERSION!r}"
+            f"this code has {observation_version!r}"
         )
     if metadata.get("layout") != layout_as_json():
         raise PolicyFileError(f"policy file {path} has parameter layout {metadata.get('layout')}, this code has {layout_as_json()}")

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from envs.observation import OBSERVATION_SIZE, OBSERVATION_SLICES
-
-PASS_THROUGH = OBSERVATION_SLICES["command"]
+from envs.observation import OBSERVATION_SIZE, PASS_THROUGH
 
 VARIANCE_FLOOR = 1e-4  # std at least 0.01: constant inputs (the command) normalise to 0, not inf
 
@@ -52,9 +50,12 @@ class RunningStats:
 class Normalizer:
     """A frozen snapshot of running statistics that maps observations to (obs - mean) / std.
 
-    The command (the last 3 values) passes through unchanged: it is constant
-    (1, 0, 0) while walking forward, so normalising would turn it into zeros,
-    and unnormalised it gives the bias-free network a constant input.
+    The command and the target direction (the last 3 values,
+    ``envs.observation.PASS_THROUGH``) pass through unchanged: the command is
+    constant (1) while walking forward, so normalising would turn it into a
+    zero, and unnormalised it gives the bias-free network a constant input;
+    the target direction is a unit vector already, and its statistics from a
+    policy migrated from an older layout would be those of a constant.
 
     Workers use a frozen ``Normalizer`` for a whole iteration (so a +delta
     and a -delta rollout see the same one) and report the observations they

@@ -8,7 +8,7 @@ from tests.conftest import run_poet
 def test_help_on_every_subcommand():
     for args in (["--help"], ["terrain", "--help"], ["terrain", "render", "--help"], ["rollout", "--help"],
                  ["bench", "--help"], ["bench", "env", "--help"], ["bench", "policy", "--help"], ["bench", "gait", "--help"],
-                 ["pretrain", "--help"]):
+                 ["pretrain", "--help"], ["policy", "--help"], ["policy", "migrate", "--help"]):
         result = run_poet(*args)
         assert result.returncode == 0, result.stderr
         assert "usage: poet" in result.stdout
@@ -73,13 +73,19 @@ def test_bench_policy_matches_evaluate(tmp_path):
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)
     assert report["seeds"] == [5, 6]
-    assert set(report["goals_met"]) == {"flat_distance", "flat_no_fall", "random_pushes_no_fall", "strong_push_survival"}
+    assert set(report["goals_met"]) == {"flat_distance", "flat_no_fall", "random_pushes_no_fall", "strong_push_survival",
+                                        "flat_heading"}
     # Each condition is exactly `poet evaluate` on the same seeds.
     for name, extra in (("flat", []), ("random_pushes", ["--pushes"]),
                         ("strong_push", ["--push-force", "4000", "--push-time", "3.5"])):
         evaluated = run_poet("evaluate", "--policy", str(policy), "--episodes", "2", "--seed", "5", "--json", *extra)
-        summary = json.loads(evaluated.stdout)["summary"]
-        assert report[name] == {key: summary[key] for key in ("mean_distance_m", "falls", "episodes")}
+        evaluation = json.loads(evaluated.stdout)
+        summary = evaluation["summary"]
+        keys = ("mean_distance_m", "falls", "episodes", "median_abs_heading_deg", "max_abs_heading_deg")
+        assert {key: report[name][key] for key in keys} == {key: summary[key] for key in keys}
+        headings = [abs(row["final_heading_deg"]) for row in evaluation["episodes"]]
+        assert summary["max_abs_heading_deg"] == pytest.approx(max(headings), abs=0.01)
+        assert summary["median_abs_heading_deg"] == pytest.approx(float(np.median(headings)), abs=0.01)
     assert report["goals_met"]["flat_no_fall"] == (report["flat"]["falls"] == 0)
     missing = run_poet("bench", "policy", "--policy", str(tmp_path / "none.npz"))
     assert missing.returncode == 2 and "does not exist" in missing.stderr
@@ -132,3 +138,34 @@ def test_bench_ars_json_small():
     assert report["speedup"] == pytest.approx(report["iteration_s_1_worker"] / report["iteration_s_2_workers"], rel=1e-2)
     bad = run_poet("bench", "ars", "--rounds", "0")
     assert bad.returncode == 2 and "--rounds" in bad.stderr
+
+
+def test_old_layout_policy_is_refused_by_every_command_and_migrates(tmp_path):
+    import numpy as np
+
+    from policies import save_policy
+    from policies.network import NUM_PARAMETERS
+    from policies.normalizer import RunningStats
+    from tests.test_policies import rewrite
+
+    old = tmp_path / "old.npz"
+    save_policy(old, np.random.default_rng(0).normal(0, 0.02, NUM_PARAMETERS), RunningStats(), {"kind": "test"})
+    rewrite(old, observation_version="a1-pmtg-obs-v1")
+    for args in (["evaluate", "--policy", str(old), "--episodes", "1"], ["bench", "policy", "--policy", str(old)],
+                 ["bench", "gait", "--policy", str(old)],
+                 ["pretrain", "--out", str(tmp_path / "run"), "--init", str(old), "--local"]):
+        result = run_poet(*args)
+        lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+        assert result.returncode == 2 and len(lines) == 1, (args, result.stderr)
+        assert "poet policy migrate" in lines[0] and "Traceback" not in result.stderr
+    assert not (tmp_path / "run").exists()
+
+    new = tmp_path / "new.npz"
+    migrated = run_poet("policy", "migrate", str(old), "--out", str(new))
+    assert migrated.returncode == 0, migrated.stderr
+    evaluated = run_poet("evaluate", "--policy", str(new), "--episodes", "1", "--json")
+    assert evaluated.returncode == 0, evaluated.stderr
+    row = json.loads(evaluated.stdout)["episodes"][0]
+    assert isinstance(row["final_heading_deg"], float)
+    again = run_poet("policy", "migrate", str(old), "--out", str(new))
+    assert again.returncode == 2 and "exists" in again.stderr

@@ -40,15 +40,17 @@ def test_registered_with_gymnasium():
 
 
 def test_observation_layout_and_version(flat_env):
-    assert OBSERVATION_VERSION == "a1-pmtg-obs-v1"
+    assert OBSERVATION_VERSION == "a1-pmtg-obs-v2"
     assert OBSERVATION_SIZE == 43 and PROPRIOCEPTIVE_SIZE == 29
     sizes = {name: s.stop - s.start for name, s in OBSERVATION_SLICES.items()}
     assert sizes == {
         "joint_angles": 12, "joint_velocities": 12, "roll": 1, "pitch": 1, "roll_rate": 1,
-        "pitch_rate": 1, "yaw_rate": 1, "phase": 8, "base_velocity": 3, "command": 3,
+        "pitch_rate": 1, "yaw_rate": 1, "phase": 8, "base_velocity": 3, "command": 1,
+        "target_direction": 2,
     }
     observation, _ = flat_env.reset(seed=0)
-    np.testing.assert_allclose(observation[OBSERVATION_SLICES["command"]], [1, 0, 0])
+    np.testing.assert_allclose(observation[OBSERVATION_SLICES["command"]], [1])
+    np.testing.assert_allclose(observation[OBSERVATION_SLICES["target_direction"]], [1, 0])  # facing the target
     np.testing.assert_allclose(observation[OBSERVATION_SLICES["joint_angles"]], flat_env.nominal_angles, atol=1e-6)
     phase = observation[OBSERVATION_SLICES["phase"]].reshape(4, 2)
     np.testing.assert_allclose(np.hypot(phase[:, 0], phase[:, 1]), 1.0, atol=1e-6)
@@ -265,3 +267,47 @@ def test_spawn_stands_clear_of_the_terrain():
         near = env.client.getClosestPoints(env.robot, env.terrain_body, distance=0.05)
         assert near, terrain["name"]  # but close: the robot stands on it, it is not dropped from a height
     env.close()
+
+
+@pytest.mark.parametrize("yaw,target", [(0.4, 0.0), (-1.2, 0.0), (0.3, 0.5), (3.0, -3.0)])
+def test_heading_observation_at_a_yaw_set_at_reset(flat_env, yaw, target):
+    flat_env.configure(target_heading=target)
+    try:
+        observation, info = flat_env.reset(seed=0, options={"yaw": yaw})
+        client = flat_env.client
+        assert client.getEulerFromQuaternion(client.getBasePositionAndOrientation(flat_env.robot)[1])[2] == pytest.approx(yaw)
+        # The target direction in the base's heading frame: the target is at angle (target - yaw) from its nose.
+        np.testing.assert_allclose(observation[OBSERVATION_SLICES["target_direction"]],
+                                   [np.cos(target - yaw), np.sin(target - yaw)], atol=1e-6)
+        error = (yaw - target + np.pi) % (2 * np.pi) - np.pi  # (3.0, -3.0): 6 rad wraps to 6 - 2 pi
+        assert info["heading_error"] == pytest.approx(error, abs=1e-9)
+        assert abs(info["heading_error"]) <= np.pi
+    finally:
+        flat_env.configure(target_heading=0.0)
+
+
+def test_distance_is_measured_along_the_target_heading(flat_env):
+    heading = 0.7
+    flat_env.configure(target_heading=heading)
+    try:
+        flat_env.reset(seed=0)
+        for _ in range(40):
+            _, _, _, _, info = flat_env.step(np.full(16, 0.2))
+    finally:
+        flat_env.configure(target_heading=0.0)
+    moved = info["base_position"][:2] - flat_env.start_position[:2]
+    assert info["distance"] == pytest.approx(moved[0] * np.cos(heading) + moved[1] * np.sin(heading))
+
+
+def test_start_yaw_range_draws_from_the_episode_seed_and_leaves_other_episodes_alone(flat_env):
+    plain = rollout_observations(flat_env, seed=5, steps=20)
+    flat_env.configure(start_yaw_range=0.5)
+    try:
+        yaws = []
+        for seed in (1, 2, 1):
+            flat_env.reset(seed=seed)
+            yaws.append(flat_env.start_yaw)
+    finally:
+        flat_env.configure(start_yaw_range=0.0)
+    assert yaws[0] == yaws[2] != yaws[1] and all(abs(y) <= 0.5 for y in yaws)
+    np.testing.assert_array_equal(rollout_observations(flat_env, seed=5, steps=20), plain)

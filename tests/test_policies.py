@@ -82,7 +82,8 @@ def test_normaliser_floors_the_variance():
     out = normalizer.normalize(observation)
     assert np.all(np.isfinite(out)) and np.all(out[1:40] == 0.0)
     assert normalizer.std[1] == pytest.approx(0.01)
-    # The command passes through as it is: a constant input for the bias-free network.
+    # The command and the target direction pass through as they are: the command is a constant input
+    # for the bias-free network, and the target direction is a unit vector already.
     np.testing.assert_array_equal(out[40:], observation[40:])
 
 
@@ -103,7 +104,7 @@ def test_policy_file_round_trip(tmp_path):
     np.testing.assert_array_equal(loaded_stats.mean, stats.mean)
     np.testing.assert_array_equal(loaded_stats.m2, stats.m2)
     assert loaded_stats.count == stats.count
-    assert metadata["observation_version"] == "a1-pmtg-obs-v1"
+    assert metadata["observation_version"] == "a1-pmtg-obs-v2"
     assert metadata["seed"] == 3 and metadata["config"] == {"a": 1}
     assert "project_version" in metadata and metadata["layout"][0] == ["gru_input", [24, 29]]
     assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary file
@@ -180,12 +181,81 @@ def test_shipped_pretrained_policy_loads_and_walks():
     from poet.rollout import run_episode
 
     params, stats, metadata = load_policy(PRETRAINED_FLAT)
-    # Its metadata leads back, phase by phase, to a run from zero parameters.
-    phases, entry = 1, metadata
-    while entry.get("init_policy"):
-        entry, phases = entry["init_policy"]["metadata"], phases + 1
-    assert phases == 4 and entry["trained_by"] == "poet pretrain" and not entry["config"].get("init_policy")
+    assert metadata["observation_version"] == "a1-pmtg-obs-v2"
+    # Its metadata leads back, phase by phase and through the migration from
+    # the first observation layout, to a run from zero parameters.
+    phases, migrations, entry = 1, 0, metadata
+    while entry.get("init_policy") or entry.get("migrated_from"):
+        if entry.get("migrated_from"):
+            entry, migrations = entry["migrated_from"]["metadata"], migrations + 1
+            assert entry["observation_version"] == "a1-pmtg-obs-v1"
+        else:
+            entry, phases = entry["init_policy"]["metadata"], phases + 1
+    assert migrations == 1 and phases == 5
+    assert entry["trained_by"] == "poet pretrain" and not entry["config"].get("init_policy")
     env = A1TerrainEnv(randomize_friction=True)
     result = run_episode(env, GRUPolicy(params, Normalizer(stats)), seed=0)
     env.close()
     assert not result.fell and result.distance > 1.0
+
+
+def make_v1_file(tmp_path, name="old.npz"):
+    """A policy file as the first observation layout wrote it (random weights on every input)."""
+    path, params, stats = make_file(tmp_path, name)
+    rewrite(path, observation_version="a1-pmtg-obs-v1")
+    return path, params, stats
+
+
+def test_old_observation_layout_is_refused_with_what_to_do(tmp_path):
+    path, _, _ = make_v1_file(tmp_path)
+    with pytest.raises(PolicyFileError) as error:
+        load_policy(path)
+    message = str(error.value)
+    assert "'a1-pmtg-obs-v1'" in message and "poet policy migrate" in message and "retrain" in message
+    assert "\n" not in message
+
+
+def test_migration_acts_exactly_as_before_at_zero_heading_error(tmp_path):
+    from envs import OBSERVATION_SLICES
+    from policies.migrate import migrate_policy_file
+
+    old, params, stats = make_v1_file(tmp_path)
+    new = tmp_path / "new.npz"
+    metadata = migrate_policy_file(old, new)
+    assert metadata["observation_version"] == "a1-pmtg-obs-v2"
+    assert metadata["migrated_from"]["metadata"]["seed"] == 3 and metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v1"
+    new_params, new_stats, _ = load_policy(new)
+    np.testing.assert_array_equal(new_stats.mean, stats.mean)
+    changed = np.flatnonzero(new_params != params)
+    assert 0 < len(changed) <= 2 * 64  # only mlp_0's two target-direction columns
+    assert np.all(new_params[changed] == 0.0)
+
+    rng = np.random.default_rng(9)
+    old_policy, new_policy = GRUPolicy(params, Normalizer(stats)), GRUPolicy(new_params, Normalizer(new_stats))
+    direction = OBSERVATION_SLICES["target_direction"]
+    for step in range(20):
+        observation = rng.normal(size=OBSERVATION_SIZE)
+        observation[OBSERVATION_SLICES["command"]] = 1.0
+        v1_observation = observation.copy()
+        v1_observation[direction] = 0.0  # what v1 saw there: the lateral and yaw-rate commands, 0
+        observation[direction] = (1.0, 0.0)  # v2 at zero heading error
+        np.testing.assert_array_equal(new_policy.act(observation), old_policy.act(v1_observation))
+    # The old policy's weights on those inputs were not zero, so without the migration it would act otherwise.
+    assert np.any(unflatten(params)["mlp_0"][:, 8 + direction.start : 8 + direction.stop] != 0.0)
+
+
+def test_migration_refuses_what_it_cannot_migrate(tmp_path):
+    from policies.migrate import migrate_policy_file
+
+    old, _, _ = make_v1_file(tmp_path)
+    current, _, _ = make_file(tmp_path, "current.npz")
+    with pytest.raises(PolicyFileError, match="already has observation layout"):
+        migrate_policy_file(current, tmp_path / "out.npz")
+    with pytest.raises(PolicyFileError, match="exists"):
+        migrate_policy_file(old, current)
+    assert load_policy(current)[2]["observation_version"] == "a1-pmtg-obs-v2"  # untouched
+    broken = tmp_path / "broken.npz"
+    broken.write_bytes(b"not a policy")
+    with pytest.raises(PolicyFileError, match="not a readable"):
+        migrate_policy_file(broken, tmp_path / "out.npz")
+    assert not (tmp_path / "out.npz").exists()

@@ -168,6 +168,20 @@ def test_bad_configs_and_resumes_are_one_line_errors(tmp_path, tiny_config):
     assert not (tmp_path / "a").exists()
 
 
+def test_run_of_the_old_observation_layout_is_not_resumed(tmp_path, tiny_config):
+    out = tmp_path / "run"
+    assert run_poet("pretrain", "--out", str(out), "--iterations", "1", "--local", "--no-progress",
+                    "--config", str(tiny_config)).returncode == 0
+    run = json.loads((out / "run.json").read_text())
+    assert run["observation_version"] == "a1-pmtg-obs-v2"
+    del run["observation_version"]  # as runs from before it was recorded
+    (out / "run.json").write_text(json.dumps(run))
+    before = tree_digest(out)
+    result = run_poet("pretrain", "--out", str(out), "--iterations", "2", "--local", "--no-progress", "--resume")
+    assert result.returncode == 2 and "'a1-pmtg-obs-v1'" in result.stderr and "poet policy migrate" in result.stderr
+    assert tree_digest(out) == before
+
+
 def test_pretrain_through_ray(tmp_path, tiny_config):
     out = tmp_path / "ray_run"
     result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--workers", "2", "--no-progress",

@@ -24,14 +24,18 @@ class SwayPolicy(ZeroPolicy):
 def test_shaping_terms_add_up(flat_env):
     plain = run_episode(flat_env, SwayPolicy(), seed=3, keep_observations=True)
     assert plain.objective == plain.reward  # no shaping: the env reward itself
-    shaping = Shaping(fall_penalty=5.0, reward_shift=0.01, progress_weight=2.0, progress_cap=0.05, tilt_weight=3.0)
+    shaping = Shaping(fall_penalty=5.0, reward_shift=0.01, progress_weight=2.0, progress_cap=0.05, tilt_weight=3.0,
+                      heading_weight=0.5)
     shaped = run_episode(flat_env, SwayPolicy(), seed=3, shaping=shaping)
     assert shaped.reward == plain.reward and shaped.distance == plain.distance
     observations = plain.observations[1:].astype(np.float64)  # the ones seen after each step
     tilt = float(np.sum(observations[:, OBSERVATION_SLICES["roll"]] ** 2 + observations[:, OBSERVATION_SLICES["pitch"]] ** 2))
     assert tilt > 1e-4
+    direction = observations[:, OBSERVATION_SLICES["target_direction"]]
+    heading_cost = float(np.sum(1.0 - direction[:, 0]))  # 1 - cos(heading error), from what the policy saw
+    assert heading_cost > 1e-3 and shaped.heading_cost == pytest.approx(heading_cost, rel=1e-5)
     expected = (plain.reward + 0.01 * plain.steps - (5.0 if plain.fell else 0.0)
-                + 2.0 * min(plain.distance, 0.05) - 3.0 * tilt)
+                + 2.0 * min(plain.distance, 0.05) - 3.0 * tilt - 0.5 * shaped.heading_cost)
     assert shaped.objective == pytest.approx(expected, rel=1e-9, abs=1e-9)
 
 
@@ -40,3 +44,28 @@ def test_a_fall_costs_the_fall_penalty(flat_env):
     nan_policy.act = lambda observation: np.full(16, np.nan)
     result = run_episode(flat_env, nan_policy, seed=0, shaping=Shaping(fall_penalty=7.0))
     assert result.fell and result.reward == 0.0 and result.objective == pytest.approx(-7.0)
+
+
+@pytest.mark.parametrize("yaw", [0.5, -0.9])
+def test_final_heading_is_the_yaw_the_test_set(flat_env, yaw):
+    # One action: the base has had no time to turn, so the final heading is the yaw set at reset.
+    flat_env.configure(max_steps=1)
+    try:
+        result = run_episode(flat_env, ZeroPolicy(), seed=0, options={"yaw": yaw})
+    finally:
+        flat_env.configure(max_steps=420)
+    assert result.steps == 1
+    assert result.final_heading_deg == pytest.approx(np.degrees(yaw), abs=0.5)
+    client = flat_env.client
+    actual = client.getEulerFromQuaternion(client.getBasePositionAndOrientation(flat_env.robot)[1])[2]
+    assert result.final_heading_deg == pytest.approx(np.degrees(actual), abs=1e-9)
+    assert result.max_abs_heading_deg >= abs(result.final_heading_deg) - 1e-9
+
+
+def test_final_heading_follows_a_turning_episode(flat_env):
+    # The zero action turns the base a little on its own: the final heading is wherever it ended, signed.
+    result = run_episode(flat_env, ZeroPolicy(), seed=0, options={"yaw": 0.3})
+    client = flat_env.client
+    actual = client.getEulerFromQuaternion(client.getBasePositionAndOrientation(flat_env.robot)[1])[2]
+    assert result.final_heading_deg == pytest.approx(np.degrees(actual), abs=1e-9)
+    assert abs(result.final_heading_deg - np.degrees(0.3)) > 0.1  # it did turn, so this is not the start yaw again
