@@ -110,18 +110,19 @@ def cmd_evaluate(args) -> int:
 
     if (args.push_force is None) != (args.push_time is None):
         raise UserError("--push-force and --push-time go together")
-    if args.episodes < 1:
-        raise UserError("--episodes must be at least 1")
+    if args.episodes < 1 or args.terrain_seeds < 1:
+        raise UserError("--episodes and --terrain-seeds must be at least 1")
     report = evaluate_policy_file(
         args.policy, _terrains_from_args(args), episodes=args.episodes, seed=args.seed, pushes=args.pushes,
         push_force=args.push_force, push_time=args.push_time, friction=args.friction, frames_dir=args.frames,
+        terrain_seeds=args.terrain_seeds,
     )
     if args.json:
         print(json.dumps(report))
         return 0
-    print(f"{'terrain':<16}{'seed':>6}{'distance_m':>12}{'fell':>7}{'steps':>7}{'reward':>10}{'heading_deg':>13}")
+    print(f"{'terrain':<16}{'t_seed':>7}{'seed':>6}{'distance_m':>12}{'fell':>7}{'steps':>7}{'reward':>10}{'heading_deg':>13}")
     for row in report["episodes"]:
-        print(f"{row['terrain'][:15]:<16}{row['seed']:>6}{row['distance_m']:>12.3f}{str(row['fell']):>7}"
+        print(f"{row['terrain'][:15]:<16}{row['terrain_seed']:>7}{row['seed']:>6}{row['distance_m']:>12.3f}{str(row['fell']):>7}"
               f"{row['steps']:>7}{row['reward']:>10.3f}{row['final_heading_deg']:>13.1f}")
     summary = report["summary"]
     print(f"summary: mean distance {summary['mean_distance_m']:.3f} m, falls {summary['falls']}/{summary['episodes']}, "
@@ -257,6 +258,8 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--push-force", type=float, help="one sideways (+y) push of this many newtons ...")
     evaluate.add_argument("--push-time", type=float, help="... for one physics step at this time (s)")
     evaluate.add_argument("--friction", type=float, help="fixed foot friction (default U(0.4, 0.8) per episode)")
+    evaluate.add_argument("--terrain-seeds", type=int, default=1, metavar="K",
+                          help="run each terrain on its terrain seed and the K-1 after it (default 1)")
     evaluate.add_argument("--frames", help="write PNG frames of every episode under this folder")
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(handler=cmd_evaluate)

@@ -30,12 +30,15 @@ def evaluate_policy_file(
     push_time: float | None = None,
     friction: float | None = None,
     payload: float = 0.0,
+    terrain_seeds: int = 1,
     frames_dir=None,
 ) -> dict:
     """Run ``episodes`` episodes on each terrain (dicts with name, encoding, seed).
 
     Foot friction is drawn from U(0.4, 0.8) per episode unless ``friction``
-    is given.  Returns ``{"episodes": [...], "summary": {...}}``.
+    is given.  With ``terrain_seeds`` K > 1 each terrain is run on its own
+    terrain seed and the K - 1 after it (one height map decides a lot), and
+    its summary pools them.  Returns ``{"episodes": [...], "summary": {...}}``.
     """
     from envs import A1TerrainEnv
 
@@ -49,21 +52,23 @@ def evaluate_policy_file(
         push_time=push_time,
         payload=payload,
     )
+    if terrain_seeds < 1:
+        raise ValueError("terrain_seeds must be at least 1")
     rows = []
     try:
-        for terrain in terrains:
+        for terrain in [dict(t, seed=t["seed"] + k) for t in terrains for k in range(terrain_seeds)]:
             for index in range(episodes):
                 episode_seed = seed + index
                 frames = None
                 if frames_dir is not None:
-                    frames = Path(frames_dir) / f"{terrain['name']}_seed{episode_seed}"
+                    frames = Path(frames_dir) / f"{terrain['name']}_terrain{terrain['seed']}_seed{episode_seed}"
                 result = run_episode(
                     env, policy, seed=episode_seed,
                     options={"encoding": terrain["encoding"], "terrain_seed": terrain["seed"]},
                     frames_dir=frames,
                 )
                 rows.append({
-                    "terrain": terrain["name"], "seed": episode_seed, "distance_m": round(result.distance, 4),
+                    "terrain": terrain["name"], "terrain_seed": terrain["seed"], "seed": episode_seed, "distance_m": round(result.distance, 4),
                     "fell": result.fell, "steps": result.steps, "reward": round(result.reward, 4),
                     "foot_friction": round(result.foot_friction, 4),
                     "final_heading_deg": round(result.final_heading_deg, 2),
