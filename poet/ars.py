@@ -13,6 +13,14 @@ One iteration for a pair with parameters theta:
 
 All pairs' rollouts go out in one batch, so POET can optimise all its pairs
 at once.  Only seeds, indices and rewards cross the wire.
+
+A pair may train on a list of envs (``Pair.envs``): each direction draws one
+env (a seeded permutation, cycled, so a step with at least as many
+directions as envs sees every env) and both of its rollouts run there.  The
+rewards of each direction are then centred on its env's baseline (the mean
+of all rollouts on that env in this step) before ranking and sigma_R, so the
+kept directions are the ones that did well for their env, not the ones that
+drew an easy env.
 """
 
 from __future__ import annotations
@@ -88,6 +96,25 @@ class Pair:
     terrain_seed: int | None = 0
     settings: dict = dataclasses.field(default_factory=dict)
     shaping: Shaping = NO_SHAPING
+    # Train on these envs instead of (encoding, terrain_seed): (encoding (8,),
+    # terrain seeds) each; a direction's terrain seed is one of its env's.
+    envs: tuple = ()
+
+    def direction_terrains(self, run_seed: int, iteration: int, index: int, directions: int):
+        """(env index, encoding, terrain seed or None) of each direction; env index 0 without ``envs``."""
+        if not self.envs:
+            return [(0, tuple(self.encoding), self.terrain_seed)] * directions
+        order = np.arange(len(self.envs))
+        if len(self.envs) > 1:
+            order = np.random.default_rng([run_seed, iteration, index, 0xE4F]).permutation(len(self.envs))
+        chosen = []
+        for direction in range(directions):
+            env = int(order[direction % len(order)])
+            encoding, seeds = self.envs[env]
+            # Which of the env's terrain seeds: its turn in the cycle over this env's directions.
+            seed = int(seeds[(direction // len(order)) % len(seeds)]) if len(seeds) else None
+            chosen.append((env, tuple(encoding), seed))
+        return chosen
 
 
 @dataclasses.dataclass
@@ -122,6 +149,18 @@ def ars_step(params, deltas, rewards_plus, rewards_minus, *, top: int, step_size
     return np.asarray(params, dtype=np.float64) + step, sigma
 
 
+def center_per_env(rewards_plus, rewards_minus, envs):
+    """Subtract from both rewards of each direction the mean of all rollouts on its env.  Arrays (N,)."""
+    envs = np.asarray(envs)
+    plus, minus = np.array(rewards_plus, dtype=np.float64), np.array(rewards_minus, dtype=np.float64)
+    for env in np.unique(envs):
+        mine = envs == env
+        baseline = 0.5 * (plus[mine].mean() + minus[mine].mean())
+        plus[mine] -= baseline
+        minus[mine] -= baseline
+    return plus, minus
+
+
 def _settings_tuple(settings: dict) -> tuple:
     return tuple(sorted((name, tuple(v) if isinstance(v, list) else v) for name, v in settings.items()))
 
@@ -136,16 +175,18 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         iteration=iteration,
         noise=noise,
     )
-    specs = []
+    specs, assignments = [], []
     for index, pair in enumerate(pairs):
         settings = _settings_tuple(pair.settings)
-        for direction in range(config.directions_at(iteration)):
+        terrains = pair.direction_terrains(run_seed, iteration, index, config.directions_at(iteration))
+        assignments.append([env for env, _, _ in terrains])
+        for direction, (_, encoding, terrain_seed) in enumerate(terrains):
             seed = episode_seed(run_seed, iteration, index, direction)
-            terrain_seed = pair.terrain_seed if pair.terrain_seed is not None else seed
+            terrain_seed = terrain_seed if terrain_seed is not None else seed
             for sign in (1, -1):
                 specs.append(
                     EpisodeSpec(
-                        policy=index, seed=seed, encoding=tuple(pair.encoding), terrain_seed=int(terrain_seed),
+                        policy=index, seed=seed, encoding=encoding, terrain_seed=int(terrain_seed),
                         direction=direction, sign=sign, settings=settings, shaping=pair.shaping,
                         collect_stats=True,
                     )
@@ -157,8 +198,10 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
     per_pair = 2 * directions
     for index, pair in enumerate(pairs):
         mine = outcomes[index * per_pair : (index + 1) * per_pair]
-        objective_plus = [o.objective for o in mine[0::2]]
-        objective_minus = [o.objective for o in mine[1::2]]
+        objective_plus = np.array([o.objective for o in mine[0::2]])
+        objective_minus = np.array([o.objective for o in mine[1::2]])
+        if len(pair.envs) > 1:
+            objective_plus, objective_minus = center_per_env(objective_plus, objective_minus, assignments[index])
         deltas = np.stack([perturbation(run_seed, iteration, index, d) for d in range(directions)])
         new_params, sigma = ars_step(
             pair.params, deltas, objective_plus, objective_minus,

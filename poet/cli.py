@@ -91,6 +91,45 @@ def cmd_pretrain(args) -> int:
     return 0
 
 
+def cmd_run(args) -> int:
+    from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
+    from poet.curricula.engine import BUDGETS, SECONDS_PER_MILLION_STEPS, CurriculumRun, budget_config
+
+    if args.list:
+        print("algorithms:")
+        for name in ALGORITHMS:
+            print(f"  {name:<17}{DESCRIPTIONS[name]}")
+        print("budgets (charged env steps; time on this machine's 2 workers, from docs/curricula.md):")
+        for name in BUDGETS:
+            steps = budget_config(name).budget_env_steps
+            print(f"  {name:<8}{steps:>13,} steps  about {steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.0f} min")
+        return 0
+    if args.algorithm is None or args.out is None:
+        raise UserError("give ALGORITHM and --out (or --list)")
+    if args.algorithm not in ALGORITHMS:
+        raise UserError(f"unknown algorithm {args.algorithm!r}; choose from {', '.join(ALGORITHMS)}")
+    overrides = None
+    if args.config:
+        from terrains.test_set import read_json
+
+        overrides = read_json(args.config, "config file")
+        if not isinstance(overrides, dict):
+            raise UserError(f"config file {args.config} must hold a JSON object")
+    from poet.workers import make_pool
+
+    run = CurriculumRun(ALGORITHMS[args.algorithm], args.out, budget=args.budget, config_overrides=overrides,
+                        seed=args.seed, init_policy=args.init, resume=args.resume)
+    pool = make_pool(workers=args.workers, address=args.address, local=args.local)
+    try:
+        state = run.run(pool, progress=not args.no_progress)
+    finally:
+        pool.close()
+    test = state.last_test
+    print(f"done: {args.algorithm}, {state.iteration} iterations, {state.budget.charged:,} env steps; "
+          f"test set: {test.get('distance', float('nan')):.3f} m, {test.get('falls', '?')} falls; run in {args.out}")
+    return 0
+
+
 def _terrains_from_args(args) -> list[dict]:
     from terrains import default_test_set, load_encodings
 
@@ -246,6 +285,21 @@ def build_parser() -> argparse.ArgumentParser:
     pretrain.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
     pretrain.add_argument("--no-progress", action="store_true", help="no progress bar")
     pretrain.set_defaults(handler=cmd_pretrain)
+
+    run = commands.add_parser("run", help="run a curriculum (an outer loop of the thesis) from the pre-trained policy")
+    run.add_argument("algorithm", nargs="?", help="specialists, generalist, open-poet, close-poet or open-generalist")
+    run.add_argument("--out", help="run directory (never overwritten without --resume)")
+    run.add_argument("--budget", default="quick", help="smoke, quick, long or thesis (see --list)")
+    run.add_argument("--config", help="JSON file overriding the budget's settings (docs/curricula.md)")
+    run.add_argument("--seed", type=int, help="run seed (default 0)")
+    run.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
+    run.add_argument("--address", help="join a Ray cluster at HOST:PORT instead of starting Ray here")
+    run.add_argument("--init", metavar="POLICY", help="start from this policy file (default: the shipped pre-trained one)")
+    run.add_argument("--resume", action="store_true", help="continue the run in --out where it stopped")
+    run.add_argument("--list", action="store_true", help="list the algorithms and budgets")
+    run.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.set_defaults(handler=cmd_run)
 
     evaluate = commands.add_parser("evaluate", help="run a policy file's episodes without learning")
     evaluate.add_argument("--policy", required=True, help="a policy .npz file")

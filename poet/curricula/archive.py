@@ -1,0 +1,101 @@
+"""Every env ever admitted, active or retired, with what was measured when it came in."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import os
+from pathlib import Path
+
+import numpy as np
+
+from poet.curricula.environment import Environment
+from poet.curricula.sources import dominant_type
+from terrains import ENCODING_NAMES
+
+ARCHIVE_COLUMNS = ("env_id", "name", *ENCODING_NAMES, "dominant_type", "parent", "created", "novelty",
+                   "criterion_score", "status", "best_agent", "best_score")
+
+
+@dataclasses.dataclass
+class ArchiveEntry:
+    env: Environment
+    novelty: float = float("nan")
+    criterion_score: float = float("nan")
+    status: str = "active"
+    best_agent: str = ""
+    best_score: float = float("nan")
+
+    def to_json(self) -> dict:
+        return {"env": self.env.to_json(), "novelty": self.novelty, "criterion_score": self.criterion_score,
+                "status": self.status, "best_agent": self.best_agent, "best_score": self.best_score}
+
+    @classmethod
+    def from_json(cls, data: dict) -> "ArchiveEntry":
+        return cls(Environment.from_json(data["env"]), float(data["novelty"]), float(data["criterion_score"]),
+                   str(data["status"]), str(data["best_agent"]), float(data["best_score"]))
+
+
+class Archive:
+    """Envs by id in admission order.  Retiring an env keeps it here (and in the novelty reference set)."""
+
+    def __init__(self, entries=()):
+        self.entries: dict[int, ArchiveEntry] = {}
+        for entry in entries:
+            self.entries[entry.env.id] = entry
+
+    def __len__(self) -> int:
+        return len(self.entries)
+
+    def __contains__(self, env_id: int) -> bool:
+        return env_id in self.entries
+
+    def add(self, env: Environment, *, novelty: float = float("nan"), criterion_score: float = float("nan")) -> None:
+        if env.id in self.entries:
+            raise ValueError(f"env {env.id} is already in the archive")
+        self.entries[env.id] = ArchiveEntry(env, float(novelty), float(criterion_score))
+
+    def env(self, env_id: int) -> Environment:
+        return self.entries[env_id].env
+
+    def retire(self, env_id: int) -> None:
+        self.entries[env_id].status = "retired"
+
+    def record_best(self, env_id: int, agent: str, score: float) -> None:
+        entry = self.entries[env_id]
+        entry.best_agent, entry.best_score = agent, float(score)
+
+    def encodings(self) -> np.ndarray:
+        """(n, 8): every archived encoding, active or retired."""
+        return np.array([e.env.encoding for e in self.entries.values()]).reshape(-1, len(ENCODING_NAMES))
+
+    def active_ids(self) -> list[int]:
+        return [i for i, e in self.entries.items() if e.status == "active"]
+
+    def next_id(self) -> int:
+        return max(self.entries, default=-1) + 1
+
+    def to_json(self) -> list:
+        return [e.to_json() for e in self.entries.values()]
+
+    @classmethod
+    def from_json(cls, data: list) -> "Archive":
+        return cls(ArchiveEntry.from_json(d) for d in data)
+
+    def write_csv(self, path) -> None:
+        """``archive.csv``, replaced atomically."""
+        path = Path(path)
+        temporary = path.with_name(f".{path.name}.tmp")
+        with open(temporary, "w", newline="") as stream:
+            writer = csv.writer(stream)
+            writer.writerow(ARCHIVE_COLUMNS)
+            for entry in self.entries.values():
+                env = entry.env
+                writer.writerow([env.id, env.name, *(round(v, 6) for v in env.encoding), dominant_type(env.encoding),
+                                 "" if env.parent is None else env.parent, env.created, _round(entry.novelty),
+                                 _round(entry.criterion_score), entry.status, entry.best_agent, _round(entry.best_score)])
+        os.replace(temporary, path)
+
+
+def _round(value: float):
+    return "" if not np.isfinite(value) else round(float(value), 4)

@@ -1,0 +1,456 @@
+"""The curriculum engine: config, budgets, the run directory, checkpoints, the test set, the loop.
+
+An algorithm (``poet/curricula/<name>.py``) provides ``initialise(run, pool)``
+and ``iteration(run, pool, rng) -> dict``; everything else is here.
+
+A run directory holds:
+
+* ``run.json``: algorithm, budget, config, seed, project and observation
+  versions, the init policy's provenance (written once);
+* ``metrics.csv``: a row per outer iteration (env steps by purpose, wall
+  time, scores, falls, active envs, admissions, transfers, last test score);
+* ``test.csv``: every test-set episode (iteration, env steps, agent,
+  terrain, terrain seed, episode, reward, distance, fell, final heading);
+* ``archive.csv``: every env admitted, active or retired;
+* ``agents/*.npz``: the current agents, policy files with provenance;
+* ``checkpoint.npz``: everything needed to resume (agents' arrays plus one
+  JSON document: population, archive, counters), replaced atomically after
+  every iteration.
+
+Every random choice of iteration i comes from ``(run seed, i)``, and ARS's
+from ``(run seed, ARS step)``, so a resumed run repeats exactly what the
+killed one would have done.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
+from poet.ars import ARSConfig, Pair, ars_iteration
+from poet.config import ConfigError, from_dict, to_dict
+from poet.curricula.archive import Archive
+from poet.curricula.budget import PURPOSES, Budget
+from poet.curricula.criterion import MinimalCriterion
+from poet.curricula.environment import Environment, derived_seed
+from poet.curricula.population import Agent, Member, Population
+from poet.curricula.scoring import EpisodeJob, run_jobs, score_agents
+from poet.curricula.sources import DEFAULT_GRID, Mutation, load_grid
+from poet.rollout import Shaping
+from policies.files import PolicyFileError, atomic_save_npz, load_policy, save_policy
+from policies.normalizer import RunningStats
+from terrains import load_encodings
+from terrains.test_set import DEFAULT_TEST_SET
+
+
+class RunDirectoryError(ValueError):
+    """A run directory that cannot be used as asked; the message is one line."""
+
+
+@dataclasses.dataclass
+class CurriculumConfig:
+    """Every setting of a curriculum run; ``docs/curricula.md`` says which algorithm reads which."""
+
+    budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
+    ars: ARSConfig = dataclasses.field(
+        default_factory=lambda: ARSConfig(directions=8, top_directions=4, step_size=0.003, noise=0.01))
+    ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
+    population: int = 8  # pairs (POET) or env-list length (open generalist); close-POET takes this many grid cells
+    grid_file: str = ""  # "" = runs/grid.json
+    test_set_file: str = ""  # "" = runs/test_set.json
+    terrain_seeds_per_env: int = 4
+    eval_episodes: int = 2  # per (agent, env): criterion, transfers, grid scores
+    # Open-ended generation.
+    children: int = 8
+    mutation_probability: float = 0.5
+    mutation_scale: float = 0.15
+    mc_lower: float = 20.0
+    mc_upper: float = 40.0
+    novelty_k: int = 5
+    # Transfers (POET).
+    transfer_every: int = 3
+    transfer_margin: float = 2.0
+    # Grid sampling (specialists, generalist).
+    sampling: str = "uniform"
+    samples_per_iteration: int = 1
+    # The open generalist's ARS step over its env list: "batched" (each
+    # direction on one env of the list) or "sequential" (one step per env in turn).
+    generalist_step: str = "batched"
+    # The test set: every ``test_every`` iterations, not charged to the budget.
+    test_every: int = 5
+    test_episodes: int = 1
+    test_terrain_seeds: int = 2
+    # Env settings and shaping of training, as the pre-trained policy's last phase.
+    reward: str = "thesis"
+    random_pushes: bool = True
+    push_std: float = 30.0
+    randomize_friction: bool = True
+    strong_push_probability: float = 0.5
+    strong_push_force: float = 4000.0
+    start_yaw_range: float = 0.5
+    fall_penalty: float = 10.0
+    progress_weight: float = 10.0
+    progress_cap: float = 2.5
+    tilt_weight: float = 0.2
+    heading_weight: float = 0.8
+    episode_steps: int = 420  # shorter only for tests
+
+    def __post_init__(self):
+        if self.budget_env_steps < 1 or self.ars_steps < 1 or self.population < 1 or self.eval_episodes < 1:
+            raise ValueError("budget_env_steps, ars_steps, population and eval_episodes must be at least 1")
+        if self.test_every < 1 or self.test_episodes < 1 or self.test_terrain_seeds < 1 or self.children < 1:
+            raise ValueError("test_every, test_episodes, test_terrain_seeds and children must be at least 1")
+        if self.generalist_step not in ("batched", "sequential"):
+            raise ValueError("generalist_step must be 'batched' or 'sequential'")
+        if self.sampling not in ("uniform", "weighted"):
+            raise ValueError("sampling must be 'uniform' or 'weighted'")
+        if self.transfer_every < 1 or self.transfer_margin < 0 or self.samples_per_iteration < 1:
+            raise ValueError("transfer_every >= 1, transfer_margin >= 0, samples_per_iteration >= 1")
+        if self.episode_steps < 1 or self.terrain_seeds_per_env < 1 or self.novelty_k < 1:
+            raise ValueError("episode_steps, terrain_seeds_per_env and novelty_k must be at least 1")
+        MinimalCriterion(self.mc_lower, self.mc_upper)
+        Mutation(self.mutation_probability, self.mutation_scale)
+
+    # -- what the parts are made of
+    def shaping(self) -> Shaping:
+        return Shaping(fall_penalty=self.fall_penalty, progress_weight=self.progress_weight,
+                       progress_cap=self.progress_cap, tilt_weight=self.tilt_weight,
+                       heading_weight=self.heading_weight)
+
+    def training_settings(self) -> dict:
+        return {"reward": self.reward, "random_pushes": self.random_pushes, "push_std": self.push_std,
+                "randomize_friction": self.randomize_friction, "strong_push_probability": self.strong_push_probability,
+                "strong_push_force": self.strong_push_force, "start_yaw_range": self.start_yaw_range,
+                "max_steps": self.episode_steps}
+
+    def evaluation_settings(self) -> dict:
+        """Evaluation, criterion, transfers and the test set: no pushes, facing the target, random friction."""
+        return {"reward": self.reward, "random_pushes": False, "randomize_friction": True,
+                "strong_push_probability": 0.0, "start_yaw_range": 0.0, "max_steps": self.episode_steps}
+
+    def criterion(self) -> MinimalCriterion:
+        return MinimalCriterion(self.mc_lower, self.mc_upper)
+
+    def mutation(self) -> Mutation:
+        return Mutation(self.mutation_probability, self.mutation_scale)
+
+
+# Budgets: what a run may spend, and the scale of the algorithms that fits it.
+# ``seconds_per_million`` is this machine's measured cost (docs/curricula.md).
+BUDGETS = {
+    "smoke": {"budget_env_steps": 60_000, "population": 2, "children": 4, "ars_steps": 1, "eval_episodes": 1,
+              "ars": {"directions": 4, "top_directions": 2}, "test_every": 2, "test_episodes": 1,
+              "test_terrain_seeds": 1, "transfer_every": 2},
+    "quick": {"budget_env_steps": 1_300_000},
+    "long": {"budget_env_steps": 20_000_000, "population": 16, "children": 16, "ars_steps": 3,
+             "ars": {"directions": 16, "top_directions": 8}, "test_every": 5, "test_episodes": 2},
+    "thesis": {"budget_env_steps": 900_000_000, "population": 32, "children": 32, "ars_steps": 10,
+               "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
+               "transfer_every": 1},
+}
+SECONDS_PER_MILLION_STEPS = 650.0  # both workers of this machine, rough terrain (docs/curricula.md)
+
+
+def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:
+    """The config of budget ``name`` with a config file's ``overrides`` on top (unknown keys refused)."""
+    if name not in BUDGETS:
+        raise ConfigError(f"unknown budget {name!r}; choose from {sorted(BUDGETS)}")
+    merged = _merge(to_dict(CurriculumConfig()), BUDGETS[name])
+    merged = _merge(merged, overrides or {}, check=True)
+    return from_dict(CurriculumConfig, merged, where="config")
+
+
+def _merge(base: dict, extra: dict, check: bool = False) -> dict:
+    out = dict(base)
+    for key, value in extra.items():
+        if check and key not in base:
+            raise ConfigError(f"unknown config key {key!r}; known: {sorted(base)}")
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            unknown = sorted(set(value) - set(base[key])) if check else []
+            if unknown:
+                raise ConfigError(f"unknown config key(s) {key}.{unknown}; known: {sorted(base[key])}")
+            out[key] = {**base[key], **value}
+        else:
+            out[key] = value
+    return out
+
+
+@dataclasses.dataclass
+class RunState:
+    """What a checkpoint holds.  ``population`` members carry agents (POET, specialists) or not (generalists)."""
+
+    iteration: int
+    ars_step: int
+    budget: Budget
+    archive: Archive
+    population: Population
+    generalist: Agent | None = None
+    extras: dict = dataclasses.field(default_factory=dict)  # algorithm-specific, JSON-able
+    wall_time: float = 0.0
+    last_test: dict = dataclasses.field(default_factory=dict)
+
+    def agents(self) -> list[Agent]:
+        """Every agent of the run: the generalist, or the members' agents."""
+        return [self.generalist] if self.generalist is not None else self.population.agents()
+
+
+METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p in PURPOSES], "mean_score",
+                   "max_score", "rollout_falls", "active_envs", "archive_size", "admitted", "transfers",
+                   "test_distance_m", "test_falls")
+TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
+                "fell", "final_heading_deg")
+
+
+class CurriculumRun:
+    """One run of one algorithm in one directory; ``run(pool)`` goes until the budget is spent."""
+
+    def __init__(self, algorithm, out_dir, *, budget: str = "quick", config_overrides: dict | None = None,
+                 seed: int | None = None, init_policy: str | None = None, resume: bool = False):
+        from policies import PRETRAINED_FLAT
+
+        self.algorithm, self.out, self.resume = algorithm, Path(out_dir), resume
+        if resume:
+            stored = self._read_run_json()
+            if stored.get("algorithm") != algorithm.name:
+                raise RunDirectoryError(f"{self.out} holds a {stored.get('algorithm')!r} run, not {algorithm.name!r}")
+            if config_overrides or init_policy or (seed is not None and seed != stored["seed"]):
+                raise RunDirectoryError(f"{self.out}: a resumed run keeps its config, seed and init policy; "
+                                        "resume without --config, --seed and --init")
+            self.budget_name, self.seed = stored["budget"], int(stored["seed"])
+            self.config = from_dict(CurriculumConfig, stored["config"], where="stored config")
+            self.init_metadata = stored["init_policy"]
+            self._init_agent = None
+        else:
+            if self.out.exists() and (not self.out.is_dir() or any(self.out.iterdir())):
+                raise RunDirectoryError(f"{self.out} is not empty (it holds another run); use --resume or another --out")
+            self.budget_name, self.seed = budget, 0 if seed is None else int(seed)
+            self.config = budget_config(budget, config_overrides)
+            path = str(init_policy or PRETRAINED_FLAT)
+            params, stats, metadata = load_policy(path)
+            self._init_agent = Agent("init", params, stats, origin=f"init policy {path}")
+            self.init_metadata = {"path": path, "metadata": metadata}
+        # Read the grid and test set now: a bad file fails before anything is written.
+        self.grid = load_grid(self.config.grid_file or DEFAULT_GRID) if algorithm.uses_grid else []
+        self.test_set = load_encodings(self.config.test_set_file or DEFAULT_TEST_SET)
+        self.shaping = self.config.shaping()
+        self.training_settings = self.config.training_settings()
+        self.evaluation_settings = self.config.evaluation_settings()
+
+    # ------------------------------------------------------------ run.json
+    def _read_run_json(self) -> dict:
+        path = self.out / "run.json"
+        if not path.is_file():
+            raise RunDirectoryError(f"{self.out} holds no run to resume (no run.json)")
+        try:
+            stored = json.loads(path.read_text())
+            layout = stored.get("observation_version", PREVIOUS_OBSERVATION_VERSIONS[0])
+            stored["seed"], stored["budget"], stored["config"]  # noqa: B018 - presence check
+        except (json.JSONDecodeError, KeyError, TypeError, AttributeError) as error:
+            raise RunDirectoryError(f"{path} is unreadable ({error})") from None
+        if layout != OBSERVATION_VERSION:
+            raise RunDirectoryError(f"{self.out} was trained on observation layout {layout!r}; this code has "
+                                    f"{OBSERVATION_VERSION!r}: it cannot be resumed")
+        return stored
+
+    def _write_run_json(self) -> None:
+        from poet import __version__
+
+        self.out.mkdir(parents=True, exist_ok=True)
+        (self.out / "run.json").write_text(json.dumps({
+            "algorithm": self.algorithm.name, "budget": self.budget_name, "seed": self.seed,
+            "config": to_dict(self.config), "project_version": __version__,
+            "observation_version": OBSERVATION_VERSION, "init_policy": self.init_metadata}, indent=2))
+
+    # ------------------------------------------------------------ helpers for algorithms
+    def new_state(self, population: Population, *, generalist: Agent | None = None) -> RunState:
+        return RunState(0, 0, Budget(self.config.budget_env_steps), Archive(), population, generalist)
+
+    def init_agent(self, name: str) -> Agent:
+        return self._init_agent.copy(name=name)
+
+    def make_env(self, state: RunState, encoding, *, parent=None, name: str = "") -> Environment:
+        return Environment.make(state.archive.next_id(), encoding, run_seed=self.seed, parent=parent,
+                                created=state.iteration, name=name, seeds_per_env=self.config.terrain_seeds_per_env)
+
+    def rng(self, state: RunState, purpose: int = 0) -> np.random.Generator:
+        """The generator of this iteration's random choices (a pure function of seed, iteration, purpose)."""
+        return np.random.default_rng([self.seed, state.iteration, purpose, 0xC0DE])
+
+    def score(self, pool, state: RunState, agents, envs, *, purpose: str):
+        """``scoring.score_agents`` with this run's settings; charges the steps to ``purpose``."""
+        code = PURPOSES.index(purpose)
+        table = score_agents(pool, agents, envs, episodes=self.config.eval_episodes, run_seed=self.seed,
+                             purpose=code, settings=self.evaluation_settings, shaping=self.shaping)
+        state.budget.add(purpose, table.steps)
+        return table
+
+    def pair(self, agent: Agent, envs: list[Environment]) -> Pair:
+        return Pair(agent.params, agent.stats, settings=self.training_settings, shaping=self.shaping,
+                    envs=tuple((env.encoding, env.terrain_seeds) for env in envs))
+
+    def ars_steps(self, pool, state: RunState, agents: list[Agent], env_lists: list[list[Environment]],
+                  steps: int | None = None) -> dict:
+        """``steps`` ARS steps (default ``ars_steps``) for every (agent, env list), all in one batch per step.
+
+        Updates the agents in place; returns the last step's mean objective, its falls and the steps taken.
+        """
+        falls = 0
+        updates = []
+        for _ in range(self.config.ars_steps if steps is None else steps):
+            pairs = [self.pair(agent, envs) for agent, envs in zip(agents, env_lists)]
+            updates = ars_iteration(pool, pairs, config=self.config.ars, run_seed=self.seed, iteration=state.ars_step)
+            state.ars_step += 1
+            for agent, update in zip(agents, updates):
+                agent.params, agent.stats = update.params, update.stats
+                state.budget.add("optimisation", update.env_steps)
+            falls = sum(u.falls for u in updates)
+        return {"rollout_falls": falls,
+                "mean_score": float(np.mean([u.mean_objective for u in updates])) if updates else float("nan"),
+                "max_score": float(np.max([u.mean_objective for u in updates])) if updates else float("nan")}
+
+    # ------------------------------------------------------------ the loop
+    def run(self, pool, *, progress: bool = True) -> RunState:
+        from tqdm import tqdm
+
+        if self.resume:
+            state = self._load_checkpoint()
+        else:
+            self._write_run_json()
+            for name, columns in (("metrics.csv", METRICS_COLUMNS), ("test.csv", TEST_COLUMNS)):
+                with open(self.out / name, "w", newline="") as stream:
+                    csv.writer(stream).writerow(columns)
+            state = self.algorithm.initialise(self, pool)
+            self._test(pool, state)
+            self._save(state)
+        started = time.perf_counter() - state.wall_time
+        bar = tqdm(total=self.config.budget_env_steps, initial=min(state.budget.charged, self.config.budget_env_steps),
+                   disable=not progress, unit="step", unit_scale=True, dynamic_ncols=True,
+                   desc=f"{self.algorithm.name}")
+        while not state.budget.exhausted:
+            before = state.budget.charged
+            row = self.algorithm.iteration(self, pool, state, self.rng(state))
+            state.iteration += 1
+            state.wall_time = time.perf_counter() - started
+            if state.iteration % self.config.test_every == 0 or state.budget.exhausted:
+                self._test(pool, state)
+            self._append_metrics(state, row)
+            self._save(state)
+            bar.update(min(state.budget.charged, self.config.budget_env_steps) - min(before, self.config.budget_env_steps))
+            if state.last_test:
+                bar.set_postfix(test_m=f"{state.last_test['distance']:.2f}", falls=state.last_test["falls"])
+        bar.close()
+        return state
+
+    def _test(self, pool, state: RunState) -> None:
+        """Every distinct agent on every test terrain and terrain seed; rows in test.csv (not charged)."""
+        agents = state.agents()
+        jobs = []
+        for a, agent in enumerate(agents):
+            for terrain in self.test_set:
+                for k in range(self.config.test_terrain_seeds):
+                    for episode in range(self.config.test_episodes):
+                        jobs.append(EpisodeJob(a, tuple(terrain["encoding"]), terrain["seed"] + k,
+                                               derived_seed(self.seed, 0x7E57, episode),
+                                               (agent.name, terrain["name"], terrain["seed"] + k, episode)))
+        outcomes, steps = run_jobs(pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
+        state.budget.add("test", steps)
+        with open(self.out / "test.csv", "a", newline="") as stream:
+            writer = csv.writer(stream)
+            for job, outcome in zip(jobs, outcomes):
+                writer.writerow([state.iteration, state.budget.charged, *job.label, round(outcome.reward, 4),
+                                 round(outcome.distance, 4), int(outcome.fell), round(outcome.final_heading_deg, 2)])
+        # The run's test score: per terrain the best agent's mean (one agent: its own), then over terrains.
+        distance = np.array([o.distance for o in outcomes]).reshape(len(agents), len(self.test_set), -1).mean(axis=2)
+        fell = np.array([o.fell for o in outcomes]).reshape(len(agents), len(self.test_set), -1)
+        best = distance.argmax(axis=0)
+        state.last_test = {"iteration": state.iteration, "distance": float(distance.max(axis=0).mean()),
+                           "falls": int(sum(fell[best[t], t].sum() for t in range(len(self.test_set))))}
+
+    def _append_metrics(self, state: RunState, row: dict) -> None:
+        steps = state.budget.steps
+        values = [state.iteration - 1, round(state.wall_time, 2), state.budget.charged, *[steps[p] for p in PURPOSES],
+                  _round(row.get("mean_score")), _round(row.get("max_score")), row.get("rollout_falls", 0),
+                  len(state.population), len(state.archive), row.get("admitted", 0), row.get("transfers", 0),
+                  _round(state.last_test.get("distance")), state.last_test.get("falls", "")]
+        with open(self.out / "metrics.csv", "a", newline="") as stream:
+            csv.writer(stream).writerow(values)
+
+    # ------------------------------------------------------------ checkpoints
+    def _save(self, state: RunState) -> None:
+        """archive.csv, agents/ and the checkpoint, the checkpoint last (it is what a resume trusts)."""
+        state.archive.write_csv(self.out / "archive.csv")
+        agents = state.agents()
+        for agent in agents:
+            save_policy(self.out / "agents" / f"{agent.name}.npz", agent.params, agent.stats, {
+                "kind": "curriculum agent", "trained_by": f"poet run {self.algorithm.name}", "seed": self.seed,
+                "budget": self.budget_name, "iteration": state.iteration, "env_steps": state.budget.charged,
+                "origin": agent.origin, "init_policy": self.init_metadata})
+        names = {a.name for a in agents}
+        for stale in (self.out / "agents").glob("*.npz"):
+            if stale.stem not in names:
+                stale.unlink()
+        arrays, slots = {}, []
+        for index, agent in enumerate(self._checkpoint_agents(state)):
+            arrays.update({f"params_{index}": agent.params, f"count_{index}": np.float64(agent.stats.count),
+                           f"mean_{index}": agent.stats.mean, f"m2_{index}": agent.stats.m2})
+            slots.append({"name": agent.name, "origin": agent.origin})
+        document = {"iteration": state.iteration, "ars_step": state.ars_step, "budget": state.budget.to_json(),
+                    "archive": state.archive.to_json(), "capacity": state.population.capacity,
+                    "members": [{"env_id": m.env_id, "agent": m.agent is not None} for m in state.population.members],
+                    "generalist": state.generalist is not None, "agents": slots, "extras": state.extras,
+                    "wall_time": state.wall_time, "last_test": state.last_test}
+        atomic_save_npz(self.out / "checkpoint.npz", state=np.array(json.dumps(document)), **arrays)
+
+    @staticmethod
+    def _checkpoint_agents(state: RunState) -> list[Agent]:
+        return ([state.generalist] if state.generalist is not None else []) + state.population.agents()
+
+    def _load_checkpoint(self) -> RunState:
+        path = self.out / "checkpoint.npz"
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {key: data[key] for key in data.files}
+            document = json.loads(str(arrays["state"]))
+        except (OSError, ValueError, KeyError, EOFError) as error:
+            raise RunDirectoryError(f"checkpoint {path} is missing or unreadable ({error})") from None
+        agents = [Agent(slot["name"], arrays[f"params_{i}"],
+                        RunningStats(count=float(arrays[f"count_{i}"]), mean=arrays[f"mean_{i}"], m2=arrays[f"m2_{i}"]),
+                        slot["origin"]) for i, slot in enumerate(document["agents"])]
+        generalist = agents.pop(0) if document["generalist"] else None
+        members = []
+        for member in document["members"]:
+            members.append(Member(int(member["env_id"]), agents.pop(0) if member["agent"] else None))
+        state = RunState(int(document["iteration"]), int(document["ars_step"]), Budget.from_json(document["budget"]),
+                         Archive.from_json(document["archive"]), Population(int(document["capacity"]), members),
+                         generalist, document["extras"], float(document["wall_time"]), document["last_test"])
+        self._truncate(state.iteration)
+        return state
+
+    def _truncate(self, iteration: int) -> None:
+        """Drop rows written after the checkpoint: they will be written again."""
+        for name, keep in (("metrics.csv", lambda i: i < iteration), ("test.csv", lambda i: i <= iteration)):
+            path = self.out / name
+            with open(path, newline="") as stream:
+                rows = list(csv.reader(stream))
+            kept = [rows[0]] + [row for row in rows[1:] if row and keep(int(row[0]))]
+            temporary = path.with_name(f".{name}.tmp")
+            with open(temporary, "w", newline="") as stream:
+                csv.writer(stream).writerows(kept)
+            os.replace(temporary, path)
+
+
+def _round(value):
+    if value is None or (isinstance(value, float) and not np.isfinite(value)):
+        return ""
+    return round(float(value), 4)
+
+
+__all__ = ["BUDGETS", "CurriculumConfig", "CurriculumRun", "PolicyFileError", "RunDirectoryError", "RunState",
+           "budget_config"]

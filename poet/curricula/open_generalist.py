@@ -1,0 +1,46 @@
+"""Open-ended generalist (the thesis's Algorithm 5): one agent, POET-style terrain generation.
+
+Start: the pre-trained agent and an env list of ``population`` copies of
+flat ground.  Each iteration: mutate the list's envs into children, admit
+the most novel child the agent passes the minimal criterion on, drop the
+oldest env when the list is over capacity, then train the agent on the
+list: ``ars_steps`` batched ARS steps (each direction on one env of the
+list, rewards centred per env) or, with ``generalist_step = "sequential"``,
+one ARS step on each env in turn, ``ars_steps`` times.
+"""
+
+from __future__ import annotations
+
+from poet.curricula.open_ended import admit_child, retire_if_unused
+from poet.curricula.population import Member, Population
+from terrains import FLAT
+
+name = "open-generalist"
+uses_grid = False
+
+
+def initialise(run, pool):
+    state = run.new_state(Population(run.config.population), generalist=run.init_agent("generalist"))
+    flat = run.make_env(state, FLAT, name="flat")
+    state.archive.add(flat)
+    for _ in range(run.config.population):
+        state.population.add(Member(flat.id, None))
+    return state
+
+
+def iteration(run, pool, state, rng) -> dict:
+    agent = state.generalist
+    child, _ = admit_child(run, pool, state, rng, [agent])
+    if child is not None:
+        retire_if_unused(state, state.population.add(Member(child.id, None)))
+    envs = [state.archive.env(i) for i in state.population.env_ids()]
+    if run.config.generalist_step == "batched":
+        row = run.ars_steps(pool, state, [agent], [envs])
+    else:
+        falls = 0
+        for _ in range(run.config.ars_steps):
+            for env in envs:
+                row = run.ars_steps(pool, state, [agent], [[env]], steps=1)
+                falls += row["rollout_falls"]
+        row["rollout_falls"] = falls
+    return {**row, "admitted": int(child is not None)}

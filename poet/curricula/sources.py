@@ -1,0 +1,80 @@
+"""Where envs come from: the hand-made grid (a file in ``runs/``) and mutation of eligible parents."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from terrains import ENCODING_SIZE, validate_encoding
+from terrains.test_set import RUNS_DIR, read_json
+
+DEFAULT_GRID = RUNS_DIR / "grid.json"
+TERRAIN_TYPES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
+
+
+def load_grid(path=DEFAULT_GRID) -> list[dict]:
+    """The grid's cells: dicts with ``name``, ``type``, ``level`` and ``encoding`` (8,); ValueError (one line) if bad."""
+    path = Path(path)
+    document = read_json(path, "grid file")
+    cells = document.get("cells") if isinstance(document, dict) else None
+    if not isinstance(cells, list) or not cells:
+        raise ValueError(f"grid file {path} must hold an object with a non-empty 'cells' list")
+    grid = []
+    for index, cell in enumerate(cells):
+        if not isinstance(cell, dict) or "encoding" not in cell:
+            raise ValueError(f"grid file {path}: cell {index} has no 'encoding'")
+        unknown = set(cell) - {"name", "type", "level", "encoding"}
+        if unknown:
+            raise ValueError(f"grid file {path}: cell {index} has unknown keys {sorted(unknown)}")
+        try:
+            encoding = validate_encoding(cell["encoding"])
+        except ValueError as error:
+            raise ValueError(f"grid file {path}: cell {index}: {error}") from None
+        grid.append({"name": str(cell.get("name", f"cell_{index}")), "type": str(cell.get("type", "")),
+                     "level": int(cell.get("level", 0)), "encoding": tuple(float(v) for v in encoding)})
+    return grid
+
+
+def dominant_type(encoding) -> str:
+    """The terrain type whose first (height or amplitude) parameter is largest; "flat" if all are zero."""
+    encoding = np.asarray(encoding, dtype=np.float64)
+    heights = encoding[0::2]
+    if not np.any(heights > 0):
+        return "flat"
+    return TERRAIN_TYPES[int(np.argmax(heights))]
+
+
+@dataclasses.dataclass(frozen=True)
+class Mutation:
+    """Each entry moves with ``probability`` by U(-``scale``, ``scale``), then is clipped to [0, 1].
+
+    A child equal to its parent (no entry moved, or every move clipped away)
+    is drawn again, up to ``max_tries`` times.
+    """
+
+    probability: float = 0.5
+    scale: float = 0.15
+    max_tries: int = 20
+
+    def __post_init__(self):
+        if not 0.0 < self.probability <= 1.0 or not 0.0 < self.scale <= 1.0:
+            raise ValueError("mutation probability and scale must be in (0, 1]")
+
+    def mutate(self, encoding, rng: np.random.Generator) -> tuple:
+        parent = np.asarray(encoding, dtype=np.float64)
+        child = parent
+        for _ in range(self.max_tries):
+            moved = rng.random(ENCODING_SIZE) < self.probability
+            child = np.clip(parent + moved * rng.uniform(-self.scale, self.scale, ENCODING_SIZE), 0.0, 1.0)
+            if np.any(child != parent):
+                break
+        return tuple(float(v) for v in child)
+
+    def children(self, parents: list, count: int, rng: np.random.Generator) -> list[tuple[int, tuple]]:
+        """``count`` (parent index, child encoding) pairs, parents drawn uniformly from ``parents`` (encodings)."""
+        if not parents:
+            return []
+        chosen = rng.integers(0, len(parents), size=count)
+        return [(int(i), self.mutate(parents[int(i)], rng)) for i in chosen]

@@ -1,0 +1,44 @@
+"""Transfers: an env takes another agent only if that agent beats the incumbent by a margin.
+
+Scores are means over several evaluation episodes (``scoring.score_agents``),
+and the margin keeps noise from swapping agents back and forth.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def choose_transfers(scores, incumbents, *, margin: float) -> list[int]:
+    """New incumbent per env.  ``scores`` (n_agents, n_envs); ``incumbents`` (n_envs,) agent index per env.
+
+    Env j takes the best agent i only if scores[i, j] > scores[incumbents[j], j] + margin.
+    """
+    scores = np.asarray(scores, dtype=np.float64)
+    chosen = []
+    for env, incumbent in enumerate(incumbents):
+        best = int(np.argmax(scores[:, env]))
+        chosen.append(best if scores[best, env] > scores[incumbent, env] + margin else int(incumbent))
+    return chosen
+
+
+def attempt_transfers(run, pool, state) -> int:
+    """POET's transfer step: every agent on every active env in one batch; returns how many envs changed agent.
+
+    An env that changes agent gets a copy of the winner (its pair keeps its
+    own agent name); the archive records each env's best agent and score.
+    """
+    members = state.population.members
+    agents = [m.agent for m in members]
+    envs = [state.archive.env(m.env_id) for m in members]
+    table = run.score(pool, state, agents, envs, purpose="transfer")
+    chosen = choose_transfers(table.score, list(range(len(members))), margin=run.config.transfer_margin)
+    winners = [agents[c].copy() for c in chosen]  # copies first: a winner may itself be replaced
+    changed = 0
+    for index, (member, winner, c) in enumerate(zip(members, winners, chosen)):
+        state.archive.record_best(member.env_id, agents[c].name, float(table.score[c, index]))
+        if c != index:
+            member.agent = winner.copy(name=member.agent.name,
+                                       origin=f"transfer from {agents[c].name} at iteration {state.iteration}")
+            changed += 1
+    return changed
