@@ -26,11 +26,25 @@ def from_dict(cls, data: dict, where: str = "config"):
         if dataclasses.is_dataclass(kind):
             values[name] = from_dict(kind, value, f"{where}.{name}")
         else:
-            values[name] = value
+            values[name] = _checked(value, kind, f"{where} key {name!r}")
     try:
         return cls(**values)
     except (TypeError, ValueError) as error:
         raise ConfigError(f"bad {where}: {error}") from None
+
+
+def _checked(value, kind, where: str):
+    """``value`` if it is of the simple type ``kind`` (an int may stand for a float); ConfigError if not."""
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if kind in (int, float, str, bool) and (not isinstance(value, kind) or (kind is int and isinstance(value, bool))):
+        raise ConfigError(f"{where} must be {kind.__name__}, got {json_type(value)} {value!r}")
+    return value
+
+
+def json_type(value) -> str:
+    return {bool: "boolean", int: "integer", float: "number", str: "string", list: "array", dict: "object"}.get(
+        type(value), type(value).__name__)
 
 
 def to_dict(config) -> dict:

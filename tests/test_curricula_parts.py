@@ -1,0 +1,179 @@
+"""Each shared part of the curricula alone."""
+
+import json
+
+import numpy as np
+import pytest
+
+from poet.ars import center_per_env
+from poet.config import ConfigError
+from poet.curricula.archive import Archive
+from poet.curricula.budget import Budget
+from poet.curricula.criterion import MinimalCriterion
+from poet.curricula.engine import BUDGETS, budget_config
+from poet.curricula.environment import Environment
+from poet.curricula.grid_sampling import cell_probabilities, sample_start_and_destination
+from poet.curricula.novelty import novelties, novelty
+from poet.curricula.population import Agent, Member, Population
+from poet.curricula.sources import Mutation, dominant_type, load_grid
+from poet.curricula.transfers import choose_transfers
+from policies.normalizer import RunningStats
+
+
+def test_novelty_on_a_known_set():
+    archive = np.zeros((6, 8))
+    archive[:, 0] = [0.0, 0.1, 0.2, 0.3, 0.4, 0.9]
+    candidate = np.zeros(8)
+    # Its 5 nearest are at 0, 0.1, 0.2, 0.3, 0.4: mean 0.2; the one at 0.9 is not among them.
+    assert novelty(candidate, archive, k=5) == pytest.approx(0.2)
+    assert novelty(candidate, archive, k=1) == pytest.approx(0.0)
+    assert novelty(candidate, archive[:2], k=5) == pytest.approx(0.05)  # fewer than k: all of them
+    assert novelty(candidate, np.zeros((0, 8))) == float("inf")
+    far = np.zeros(8)
+    far[3], far[4] = 0.3, 0.4  # distance 0.5 from every archived point's (0-axis) projection at 0
+    np.testing.assert_allclose(novelties([candidate, far], archive[:1], k=5), [0.0, 0.5])
+
+
+def test_minimal_criterion_bounds():
+    criterion = MinimalCriterion(10.0, 30.0)
+    assert criterion.admits(10.0) and criterion.admits(30.0) and criterion.admits(20.0)
+    assert not criterion.admits(9.99) and not criterion.admits(30.01)
+    np.testing.assert_array_equal(criterion.filter([5, 15, 35, np.nan]), [False, True, False, False])
+    for lower, upper in ((30.0, 10.0), (5.0, 5.0), (np.nan, 1.0)):
+        with pytest.raises(ValueError):
+            MinimalCriterion(lower, upper)
+
+
+def test_mutation_is_seeded_and_stays_inside_the_unit_box():
+    mutation = Mutation(probability=0.5, scale=0.3)
+    parents = [tuple([0.0] * 8), tuple([1.0] * 8), tuple(np.linspace(0, 1, 8))]
+    first = mutation.children(parents, 50, np.random.default_rng(3))
+    again = mutation.children(parents, 50, np.random.default_rng(3))
+    other = mutation.children(parents, 50, np.random.default_rng(4))
+    assert first == again and first != other
+    for parent, child in first:
+        child = np.array(child)
+        assert child.shape == (8,) and np.all((child >= 0) & (child <= 1))
+        assert np.any(child != np.array(parents[parent]))  # never a copy of its parent
+        assert np.all(np.abs(child - np.array(parents[parent])) <= 0.3 + 1e-12)
+    with pytest.raises(ValueError):
+        Mutation(probability=0.0)
+
+
+def test_transfer_only_by_a_margin():
+    scores = np.array([[10.0, 5.0, 7.0],
+                       [11.0, 9.0, 7.5],
+                       [9.0, 4.0, 20.0]])
+    # env 0: agent 1 beats agent 0 by 1 < margin 2, no swap; env 1: agent 1 beats agent 1 (itself);
+    # env 2: agent 2 is its own best.  With env 1's incumbent agent 0: agent 1 wins by 4 > 2.
+    assert choose_transfers(scores, [0, 1, 2], margin=2.0) == [0, 1, 2]
+    assert choose_transfers(scores, [0, 0, 0], margin=2.0) == [0, 1, 2]
+    assert choose_transfers(scores, [0, 0, 0], margin=0.5) == [1, 1, 2]
+    assert choose_transfers(scores, [2, 0, 1], margin=100.0) == [2, 0, 1]
+
+
+def agent(name, value=0.0):
+    return Agent(name, np.full(4, value), RunningStats(3))
+
+
+def test_capacity_retires_the_oldest_and_the_archive_keeps_it():
+    archive = Archive()
+    population = Population(2)
+    for env_id in range(3):
+        archive.add(Environment.make(env_id, [0.1 * env_id] * 8, run_seed=0))
+        left = population.add(Member(env_id, agent(f"a{env_id}")))
+        if left is not None:
+            archive.retire(left.env_id)
+    assert population.env_ids() == [1, 2] and [a.name for a in population.agents()] == ["a1", "a2"]
+    assert len(archive) == 3 and archive.active_ids() == [1, 2]
+    assert archive.entries[0].status == "retired"
+    assert len(archive.encodings()) == 3  # novelty still counts the retired env
+    restored = Archive.from_json(json.loads(json.dumps(archive.to_json())))
+    assert json.dumps(restored.to_json()) == json.dumps(archive.to_json())
+    with pytest.raises(ValueError):
+        archive.add(Environment.make(1, [0.0] * 8, run_seed=0))
+
+
+def test_budget_adds_up_and_does_not_charge_the_test_set():
+    budget = Budget(1000)
+    for purpose, steps in (("optimisation", 600), ("evaluation", 100), ("criterion", 150), ("transfer", 50)):
+        budget.add(purpose, steps)
+    budget.add("test", 5000)
+    assert budget.charged == 900 and not budget.exhausted
+    budget.add("criterion", 100)
+    assert budget.charged == 1000 and budget.exhausted
+    assert Budget.from_json(budget.to_json()) == budget
+    with pytest.raises(ValueError):
+        budget.add("fun", 1)
+
+
+def test_environment_seeds_are_fixed_and_evaluation_episodes_cycle_them():
+    env = Environment.make(7, [0.5] * 8, run_seed=3)
+    assert env == Environment.make(7, [0.5] * 8, run_seed=3)
+    assert len(env.terrain_seeds) == 4 and len(set(env.terrain_seeds)) == 4
+    assert env.terrain_seeds != Environment.make(8, [0.5] * 8, run_seed=3).terrain_seeds
+    episodes = env.evaluation_episodes(3, 6)
+    assert [t for _, t in episodes] == list(env.terrain_seeds) + list(env.terrain_seeds[:2])
+    assert episodes == env.evaluation_episodes(3, 6) and episodes != env.evaluation_episodes(3, 6, purpose=1)
+    assert Environment.from_json(json.loads(json.dumps(env.to_json()))) == env
+    with pytest.raises(ValueError, match="outside"):
+        Environment.make(0, [2.0] + [0.0] * 7, run_seed=0)
+
+
+def test_shipped_grid_is_four_types_by_eight_levels():
+    grid = load_grid()
+    assert len(grid) == 32
+    for kind in ("steps", "stairs", "hills", "mountains"):
+        cells = [c for c in grid if c["type"] == kind]
+        assert [c["level"] for c in cells] == list(range(1, 9))
+        assert all(dominant_type(c["encoding"]) == kind for c in cells)
+        heights = [max(c["encoding"]) if kind != "mountains" else c["encoding"][0] for c in cells]
+        assert heights == sorted(heights)
+
+
+def test_bad_grid_files_are_one_line_errors(tmp_path):
+    path = tmp_path / "grid.json"
+    for document, message in (({"cells": [{"encoding": [0.1] * 7}]}, "must have 8 values"),
+                              ({"cells": [{"encoding": [0.1] * 7 + [float("nan")]}]}, "not a finite number"),
+                              ({"cells": []}, "non-empty 'cells'"),
+                              ({"cells": [{"encoding": [0.1] * 8, "colour": 1}]}, "unknown keys")):
+        path.write_text(json.dumps(document))
+        with pytest.raises(ValueError, match=message.replace("(", r"\(")) as error:
+            load_grid(path)
+        assert "\n" not in str(error.value)
+
+
+def test_weighted_sampling_favours_room_to_improve():
+    scores = [40.0, 30.0, 10.0, 45.0]
+    uniform = cell_probabilities(scores, mode="uniform", ceiling=40.0)
+    np.testing.assert_allclose(uniform, 0.25)
+    weighted = cell_probabilities(scores, mode="weighted", ceiling=40.0)
+    assert weighted.sum() == pytest.approx(1.0) and np.all(weighted > 0)
+    assert weighted[2] > weighted[1] > weighted[0] == pytest.approx(weighted[3])
+    draws = [sample_start_and_destination(np.random.default_rng(s), scores, mode="weighted", ceiling=40.0)[1]
+             for s in range(400)]
+    assert np.bincount(draws, minlength=4)[2] > 200
+    with pytest.raises(ValueError):
+        cell_probabilities(scores, mode="greedy", ceiling=1.0)
+
+
+def test_centring_per_env_removes_what_the_env_adds():
+    # Two envs, one 100 easier: centring makes the directions' rewards comparable across envs.
+    plus = np.array([101.0, 103.0, 1.0, 4.0])
+    minus = np.array([99.0, 100.0, 2.0, 1.0])
+    centred_plus, centred_minus = center_per_env(plus, minus, [0, 0, 1, 1])
+    np.testing.assert_allclose(centred_plus - centred_minus, plus - minus)  # the step direction is unchanged
+    np.testing.assert_allclose(centred_plus, [0.25, 2.25, -1.0, 2.0])  # env 0 mean 100.75, env 1 mean 2
+    assert abs(np.mean(np.r_[centred_plus[:2], centred_minus[:2]])) < 1e-12
+
+
+def test_budget_configs_and_unknown_keys():
+    for name in BUDGETS:
+        assert budget_config(name).budget_env_steps == BUDGETS[name]["budget_env_steps"]
+    assert budget_config("quick", {"population": 3, "ars": {"directions": 6}}).ars.directions == 6
+    for overrides, message in (({"populaton": 3}, "populaton"), ({"ars": {"direction": 3}}, "direction"),
+                               ({"population": 0}, "at least 1"), ({"mc_lower": 50.0, "mc_upper": 40.0}, "lower < upper")):
+        with pytest.raises(ConfigError, match=message):
+            budget_config("quick", overrides)
+    with pytest.raises(ConfigError, match="unknown budget"):
+        budget_config("huge")

@@ -1,0 +1,155 @@
+"""Each curriculum end to end in a subprocess at a tiny budget; resume after a kill; bad input."""
+
+import csv
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from tests.conftest import ROOT, run_poet
+
+ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist")
+# Short episodes and tiny populations; the criterion's bounds fit 30-step episodes (scores ~1-3).
+TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "children": 3, "ars_steps": 1,
+        "eval_episodes": 1, "ars": {"directions": 2, "top_directions": 1}, "test_every": 2, "test_episodes": 1,
+        "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0}
+
+
+@pytest.fixture
+def tiny_config(tmp_path):
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(TINY))
+    return path
+
+
+def rows(path):
+    with open(path, newline="") as stream:
+        return list(csv.DictReader(stream))
+
+
+def run_outcome(run_dir) -> dict:
+    """Everything a run produced except wall-clock times."""
+    metrics = [{k: v for k, v in row.items() if k != "wall_time_s"} for row in rows(run_dir / "metrics.csv")]
+    with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as data:
+        state = json.loads(str(data["state"]))
+        arrays = {k: data[k].tobytes() for k in data.files if k != "state"}
+    state.pop("wall_time")
+    agents = {}
+    for path in sorted((run_dir / "agents").glob("*.npz")):
+        with np.load(path, allow_pickle=False) as data:
+            agents[path.name] = data["params"].tobytes()
+    return {"metrics": metrics, "test": rows(run_dir / "test.csv"), "archive": rows(run_dir / "archive.csv"),
+            "state": json.dumps(state, sort_keys=True), "arrays": arrays, "agents": agents}
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config, algorithm):
+    out = tmp_path / algorithm
+    result = run_poet("run", algorithm, "--out", str(out), "--config", str(tiny_config), "--local", "--no-progress",
+                      "--seed", "3")
+    assert result.returncode == 0, result.stderr
+    assert {p.name for p in out.iterdir()} >= {"run.json", "metrics.csv", "test.csv", "archive.csv", "agents",
+                                               "checkpoint.npz"}
+    run = json.loads((out / "run.json").read_text())
+    assert run["algorithm"] == algorithm and run["seed"] == 3 and run["observation_version"] == "a1-pmtg-obs-v2"
+    assert run["init_policy"]["path"].endswith("a1_flat.npz")
+    metrics = rows(out / "metrics.csv")
+    assert metrics and int(metrics[-1]["env_steps"]) >= TINY["budget_env_steps"]
+    # The charged steps are the sum of the purposes; the test set is counted apart.
+    last = metrics[-1]
+    assert int(last["env_steps"]) == sum(int(last[f"steps_{p}"]) for p in ("optimisation", "evaluation", "criterion",
+                                                                            "transfer"))
+    assert int(last["steps_test"]) > 0 and int(last["steps_optimisation"]) > 0
+    test = rows(out / "test.csv")
+    agents = sorted(p.stem for p in (out / "agents").glob("*.npz"))
+    last_test = [row for row in test if row["iteration"] == test[-1]["iteration"]]
+    assert agents and {row["agent"] for row in last_test} == set(agents)  # the last test: the agents left
+    assert {row["terrain"] for row in test} == {"steps", "stairs", "hills", "mountains", "gentle_mix",
+                                               "rolling_blocks", "stepped_stairs", "rough_mix"}
+    archive = rows(out / "archive.csv")
+    assert archive and all(row["status"] in ("active", "retired") for row in archive)
+    if algorithm in ("open-poet", "open-generalist"):
+        assert int(last["archive_size"]) == len(archive) > 1  # the wide criterion admitted children
+        assert any(row["parent"] != "" and row["novelty"] != "" for row in archive)
+    else:
+        assert len(archive) == (2 if algorithm == "close-poet" else 32)
+    from policies import load_policy
+
+    _, _, metadata = load_policy(out / "agents" / f"{agents[0]}.npz")
+    assert metadata["trained_by"] == f"poet run {algorithm}" and metadata["init_policy"]["metadata"]["kind"]
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, algorithm):
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    assert run_poet("run", algorithm, "--out", str(whole), "--config", str(tiny_config), "--local",
+                    "--no-progress").returncode == 0
+    command = [sys.executable, "-m", "poet", "run", algorithm, "--out", str(killed), "--config", str(tiny_config),
+               "--local", "--no-progress"]
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and process.poll() is None:
+        if (killed / "metrics.csv").exists() and len(rows(killed / "metrics.csv")) >= 2:
+            break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    resumed = run_poet("run", algorithm, "--out", str(killed), "--local", "--no-progress", "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    assert run_outcome(killed) == run_outcome(whole)
+
+
+def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):
+    from tests.test_policies import rewrite
+
+    bad_type = tmp_path / "bad_type.json"
+    bad_type.write_text(json.dumps({"population": "many"}))
+    unknown = tmp_path / "unknown.json"
+    unknown.write_text(json.dumps({"populaton": 3}))
+    not_policy = tmp_path / "policy.npz"
+    not_policy.write_bytes(b"nope")
+    bad_grid = tmp_path / "grid.json"
+    bad_grid.write_text(json.dumps({"cells": [{"encoding": [0.1] * 7 + [float("nan")]}]}))
+    grid_config = tmp_path / "grid_config.json"
+    grid_config.write_text(json.dumps({"grid_file": str(bad_grid)}))
+    bad_test_set = tmp_path / "test_set.json"
+    bad_test_set.write_text(json.dumps({"terrains": [{"encoding": [0.1] * 9}]}))
+    test_config = tmp_path / "test_config.json"
+    test_config.write_text(json.dumps({"test_set_file": str(bad_test_set)}))
+    out = tmp_path / "out"
+    cases = [
+        (["run", "open-poets", "--out", str(out)], "unknown algorithm"),
+        (["run", "open-poet", "--out", str(out), "--budget", "huge"], "unknown budget"),
+        (["run", "open-poet", "--out", str(out), "--config", str(unknown)], "populaton"),
+        (["run", "open-poet", "--out", str(out), "--config", str(bad_type)], "population"),
+        (["run", "open-poet", "--out", str(out), "--init", str(not_policy)], "not a readable .npz"),
+        (["run", "close-poet", "--out", str(out), "--config", str(grid_config)], "not a finite number"),
+        (["run", "open-poet", "--out", str(out), "--config", str(test_config)], "must have 8 values"),
+        (["run", "open-poet", "--out", str(tmp_path / "none"), "--resume"], "no run to resume"),
+        (["run", "open-poet", "--out", str(tmp_path)], "not empty"),
+    ]
+    for args, message in cases:
+        result = run_poet(*args, "--local")
+        lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+        assert result.returncode == 2 and len(lines) == 1 and message in lines[0], (args, result.stderr)
+        assert "Traceback" not in result.stderr
+        assert not out.exists() and not (tmp_path / "none").exists()
+    # A v1 policy as --init: the migrate line.
+    old = tmp_path / "old.npz"
+    from policies import PRETRAINED_FLAT
+
+    old.write_bytes(PRETRAINED_FLAT.read_bytes())
+    rewrite(old, observation_version="a1-pmtg-obs-v1")
+    result = run_poet("run", "open-poet", "--out", str(out), "--init", str(old), "--local")
+    assert result.returncode == 2 and "poet policy migrate" in result.stderr and not out.exists()
+
+
+def test_list_names_every_algorithm_and_budget():
+    result = run_poet("run", "--list")
+    assert result.returncode == 0, result.stderr
+    for name in (*ALGORITHMS, "smoke", "quick", "long", "thesis"):
+        assert name in result.stdout
