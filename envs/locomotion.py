@@ -48,6 +48,7 @@ import math
 
 import contextlib
 import os
+import time
 
 import gymnasium
 import numpy as np
@@ -190,6 +191,7 @@ class A1TerrainEnv(gymnasium.Env):
         self._build_simulation()
         self._terrain_key = None
         self._heights = None
+        self.terrain_switch_seconds = 0.0
 
     SETTINGS = (
         "reward", "random_pushes", "push_std", "randomize_friction", "friction_range", "foot_friction",
@@ -261,6 +263,7 @@ class A1TerrainEnv(gymnasium.Env):
         key = TerrainCache.key(encoding, seed)
         if key == self._terrain_key:
             return
+        started = time.perf_counter()
         heights = self.terrain_cache.get(encoding, seed)
         if float(np.abs(heights).max()) >= HEIGHT_BOUND:
             raise ValueError(f"terrain heights exceed +-{HEIGHT_BOUND} m")
@@ -274,6 +277,7 @@ class A1TerrainEnv(gymnasium.Env):
         )
         self._terrain_key = key
         self._heights = heights
+        self.terrain_switch_seconds += time.perf_counter() - started  # generation (on a cache miss) and swap
 
     def terrain_height(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Heightfield value (m) of the grid point nearest to world (x, y)."""

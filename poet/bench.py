@@ -298,3 +298,50 @@ def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float =
         "air_share": [round(float(v), 3) for v in np.mean(air, axis=0)],
         "apex_m": [round(float(v), 4) for v in np.mean(apex, axis=0)],
     }
+
+
+def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 0) -> dict:
+    """One ``open-poet`` iteration with ``pairs`` pairs (mutation, criterion, optimisation, transfers).
+
+    The pairs are the pre-trained agent on ``pairs`` grid cells of middle
+    difficulty (as a run is after its first admissions), at the ``quick``
+    budget's scale with transfers in this iteration.  ``episode_share`` is
+    the workers' time in episodes over their wall time during the
+    iteration; ``terrain_switch_share`` their time in terrain changes over
+    their time in episodes.
+    """
+    import tempfile
+
+    from poet.curricula import open_poet
+    from poet.curricula.engine import CurriculumRun
+    from poet.curricula.population import Member, Population
+    from poet.curricula.sources import load_grid
+    from poet.workers import make_pool
+
+    cells = [c for c in load_grid() if c["level"] in (3, 4)][:pairs]
+    with tempfile.TemporaryDirectory() as folder:
+        run = CurriculumRun(open_poet, folder, budget="quick", seed=seed,
+                            config_overrides={"population": len(cells), "transfer_every": 1})
+        pool = make_pool(workers=workers)
+        try:
+            state = run.new_state(Population(len(cells)))
+            for index, cell in enumerate(cells):
+                env = run.make_env(state, cell["encoding"], name=cell["name"])
+                state.archive.add(env)
+                state.population.add(Member(env.id, run.init_agent(f"agent_{index:03d}")))
+            state.extras["next_agent"] = len(cells)
+            pool.reset_timings()
+            start = time.perf_counter()
+            row = open_poet.iteration(run, pool, state, run.rng(state))
+            elapsed = time.perf_counter() - start
+            timings = pool.timings()
+        finally:
+            pool.close()
+    episode_s = sum(t["episode_s"] for t in timings)
+    return {
+        "pairs": len(cells), "workers": len(timings), "iteration_s": round(elapsed, 2),
+        "env_steps": state.budget.charged, "steps_by_purpose": dict(state.budget.steps),
+        "episode_share": round(episode_s / (elapsed * len(timings)), 3),
+        "terrain_switch_share": round(sum(t["terrain_switch_s"] for t in timings) / episode_s, 4),
+        "admitted": row["admitted"], "transfers": row["transfers"],
+    }

@@ -242,6 +242,14 @@ def cmd_bench_gait(args) -> int:
     return _print_report(bench_gait(args.policy or PRETRAINED_FLAT, episodes=args.episodes, seed=args.seed), args.json)
 
 
+def cmd_bench_curriculum(args) -> int:
+    from poet.bench import bench_curriculum
+
+    if args.pairs < 1:
+        raise UserError("--pairs must be at least 1")
+    return _print_report(bench_curriculum(pairs=args.pairs, workers=args.workers, seed=args.seed), args.json)
+
+
 def cmd_bench_env(args) -> int:
     from poet.bench import bench_env
 
@@ -363,6 +371,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench_policy.add_argument("--seed", type=int, default=0, help="first episode seed")
     bench_policy.add_argument("--json", action="store_true")
     bench_policy.set_defaults(handler=cmd_bench_policy)
+    bench_curriculum = bench.add_parser("curriculum", help="one open-poet iteration: worker time in episodes and terrain changes")
+    bench_curriculum.add_argument("--pairs", type=int, default=8)
+    bench_curriculum.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
+    bench_curriculum.add_argument("--seed", type=int, default=0)
+    bench_curriculum.add_argument("--json", action="store_true")
+    bench_curriculum.set_defaults(handler=cmd_bench_curriculum)
     bench_gait = bench.add_parser("gait", help="a policy's gait on flat ground in numbers: base rocking, foot lift")
     bench_gait.add_argument("--policy", default=None, help="a policy .npz file (default: the shipped pre-trained one)")
     bench_gait.add_argument("--episodes", type=int, default=5)

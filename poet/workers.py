@@ -84,6 +84,16 @@ class RolloutWorker:
         # depends on what this worker ran before.
         self._default_settings = {name: getattr(self.env, name) for name in self.env.SETTINGS if name != "reward"}
         self._default_settings["reward"] = self.env.reward_name
+        self.reset_timings()
+
+    def reset_timings(self) -> None:
+        self._timing_start, self._episode_seconds = time.perf_counter(), 0.0
+        self.env.terrain_switch_seconds = 0.0
+
+    def timings(self) -> dict:
+        """Seconds since ``reset_timings``: in all, in episodes, and in terrain changes (within episodes)."""
+        return {"wall_s": time.perf_counter() - self._timing_start, "episode_s": self._episode_seconds,
+                "terrain_switch_s": self.env.terrain_switch_seconds}
 
     def _policy(self, batch: PolicyBatch, spec: EpisodeSpec) -> GRUPolicy:
         params = np.asarray(batch.params[spec.policy], dtype=np.float64)
@@ -95,6 +105,7 @@ class RolloutWorker:
     def run(self, batch: PolicyBatch, spec: EpisodeSpec) -> EpisodeOutcome:
         from poet.rollout import run_episode
 
+        started = time.perf_counter()
         self.env.configure(**{**self._default_settings, **dict(spec.settings)})
         result = run_episode(
             self.env,
@@ -108,6 +119,7 @@ class RolloutWorker:
         if spec.collect_stats:
             stats = RunningStats()
             stats.push_batch(result.observations)
+        self._episode_seconds += time.perf_counter() - started
         return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats,
                               result.final_heading_deg)
 
@@ -124,6 +136,12 @@ class LocalPool:
 
     def run(self, batch: PolicyBatch, specs: list[EpisodeSpec]) -> list[EpisodeOutcome]:
         return [self.worker.run(batch, spec) for spec in specs]
+
+    def reset_timings(self) -> None:
+        self.worker.reset_timings()
+
+    def timings(self) -> list[dict]:
+        return [self.worker.timings()]
 
     def close(self) -> None:
         self.worker.env.close()
@@ -191,6 +209,13 @@ class RayPool:
             if queue:
                 submit(slot)
         return results
+
+    def reset_timings(self) -> None:
+        self._ray.get([actor.reset_timings.remote() for actor in self.actors])
+
+    def timings(self) -> list[dict]:
+        """Each actor's ``RolloutWorker.timings``."""
+        return self._ray.get([actor.timings.remote() for actor in self.actors])
 
     def close(self) -> None:
         for actor in self.actors:
