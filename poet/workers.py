@@ -223,6 +223,25 @@ class RayPool:
         self.actors = []
 
 
+def check_cluster_address(address: str, *, timeout: float = 5.0) -> None:
+    """ValueError (one line) unless something accepts connections at ``address`` (HOST:PORT).
+
+    Without this, ``ray.init`` waits for minutes on an address where no
+    cluster runs, printing its internal log lines.  "auto" is left to Ray.
+    """
+    import socket
+
+    if address == "auto":
+        return
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit():
+        raise ValueError(f"--address {address!r} must be HOST:PORT")
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout).close()
+    except OSError as error:
+        raise ValueError(f"no Ray cluster answers at {address} ({error.strerror or error})") from None
+
+
 def start_ray(*, address: str | None = None, num_workers: int | None = None) -> int:
     """Start Ray on this machine (loopback only, no dashboard) or join ``address``; returns the worker count.
 
@@ -237,6 +256,7 @@ def start_ray(*, address: str | None = None, num_workers: int | None = None) -> 
     thread_env = {name: "1" for name in THREAD_VARIABLES}
     common = dict(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": thread_env})
     if address:
+        check_cluster_address(address)
         ray.init(address=address, **common)
         return num_workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
     num_workers = num_workers or os.cpu_count() or 1

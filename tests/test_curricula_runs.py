@@ -153,3 +153,15 @@ def test_list_names_every_algorithm_and_budget():
     assert result.returncode == 0, result.stderr
     for name in (*ALGORITHMS, "smoke", "quick", "long", "thesis"):
         assert name in result.stdout
+
+
+def test_an_address_where_no_cluster_answers_fails_fast(tmp_path):
+    for command in ("run", "pretrain"):
+        out = tmp_path / command
+        args = ["run", "open-poet"] if command == "run" else ["pretrain"]
+        started = time.time()
+        result = run_poet(*args, "--out", str(out), "--address", "127.0.0.9:6399", timeout=60)
+        assert time.time() - started < 15
+        lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+        assert result.returncode == 2 and len(lines) == 1 and "no Ray cluster answers at 127.0.0.9:6399" in lines[0]
+        assert not out.exists()
