@@ -345,3 +345,38 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
         "terrain_switch_share": round(sum(t["terrain_switch_s"] for t in timings) / episode_s, 4),
         "admitted": row["admitted"], "transfers": row["transfers"],
     }
+
+
+def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = None, seed: int = 0,
+               grid_file=None) -> dict:
+    """A policy (default: the shipped pre-trained one) on every grid cell and on flat ground.
+
+    Per cell: the curricula's score (the mean optimised objective over
+    ``episodes`` fixed evaluation episodes on the cell's 4 terrain seeds),
+    mean distance and falls.  What the minimal criterion's bounds and the
+    grid's levels are calibrated from (docs/curricula.md).
+    """
+    import tempfile
+
+    from poet.curricula import specialists
+    from poet.curricula.engine import CurriculumRun
+    from poet.curricula.environment import Environment
+    from poet.curricula.scoring import score_agents
+    from poet.workers import make_pool
+
+    with tempfile.TemporaryDirectory() as folder:
+        overrides = {"grid_file": str(grid_file)} if grid_file else None
+        run = CurriculumRun(specialists, folder, budget="quick", seed=seed, init_policy=policy_path,
+                            config_overrides=overrides)
+    cells = [{"name": "flat", "type": "flat", "level": 0, "encoding": (0.0,) * 8}] + run.grid
+    envs = [Environment.make(index, cell["encoding"], run_seed=seed) for index, cell in enumerate(cells)]
+    pool = make_pool(workers=workers)
+    try:
+        table = score_agents(pool, [run.init_agent("policy")], envs, episodes=episodes, run_seed=seed, purpose=1,
+                             settings=run.evaluation_settings, shaping=run.shaping)
+    finally:
+        pool.close()
+    rows = [{"name": cell["name"], "type": cell["type"], "level": cell["level"],
+             "score": round(float(table.score[0, i]), 2), "distance_m": round(float(table.distance[0, i]), 3),
+             "falls": int(round(table.fell[0, i] * episodes))} for i, cell in enumerate(cells)]
+    return {"policy": run.init_metadata["path"], "episodes_per_cell": episodes, "cells": rows}

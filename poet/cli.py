@@ -250,6 +250,22 @@ def cmd_bench_curriculum(args) -> int:
     return _print_report(bench_curriculum(pairs=args.pairs, workers=args.workers, seed=args.seed), args.json)
 
 
+def cmd_bench_grid(args) -> int:
+    from poet.bench import bench_grid
+
+    if args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    report = bench_grid(policy_path=args.policy, episodes=args.episodes, workers=args.workers, seed=args.seed,
+                        grid_file=args.grid)
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(f"{'cell':<14}{'score':>8}{'distance_m':>12}{'falls':>7}")
+    for row in report["cells"]:
+        print(f"{row['name']:<14}{row['score']:>8.2f}{row['distance_m']:>12.3f}{row['falls']:>4}/{report['episodes_per_cell']}")
+    return 0
+
+
 def cmd_bench_env(args) -> int:
     from poet.bench import bench_env
 
@@ -377,6 +393,14 @@ def build_parser() -> argparse.ArgumentParser:
     bench_curriculum.add_argument("--seed", type=int, default=0)
     bench_curriculum.add_argument("--json", action="store_true")
     bench_curriculum.set_defaults(handler=cmd_bench_curriculum)
+    bench_grid = bench.add_parser("grid", help="a policy on every grid cell: the curricula's score, distance, falls")
+    bench_grid.add_argument("--policy", help="a policy .npz file (default: the shipped pre-trained one)")
+    bench_grid.add_argument("--grid", help="a grid file (default runs/grid.json)")
+    bench_grid.add_argument("--episodes", type=int, default=4, help="episodes per cell (one per terrain seed)")
+    bench_grid.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
+    bench_grid.add_argument("--seed", type=int, default=0)
+    bench_grid.add_argument("--json", action="store_true")
+    bench_grid.set_defaults(handler=cmd_bench_grid)
     bench_gait = bench.add_parser("gait", help="a policy's gait on flat ground in numbers: base rocking, foot lift")
     bench_gait.add_argument("--policy", default=None, help="a policy .npz file (default: the shipped pre-trained one)")
     bench_gait.add_argument("--episodes", type=int, default=5)
