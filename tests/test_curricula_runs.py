@@ -165,3 +165,14 @@ def test_an_address_where_no_cluster_answers_fails_fast(tmp_path):
         lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
         assert result.returncode == 2 and len(lines) == 1 and "no Ray cluster answers at 127.0.0.9:6399" in lines[0]
         assert not out.exists()
+
+
+def test_one_and_two_ray_workers_give_the_same_run(tmp_path, tiny_config):
+    outcomes = []
+    for workers in ("1", "2"):
+        out = tmp_path / f"workers_{workers}"
+        result = run_poet("run", "open-poet", "--out", str(out), "--config", str(tiny_config), "--workers", workers,
+                          "--no-progress", "--seed", "1")
+        assert result.returncode == 0, result.stderr
+        outcomes.append(run_outcome(out))
+    assert outcomes[0] == outcomes[1]
