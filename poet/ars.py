@@ -53,12 +53,18 @@ class ARSConfig:
     select_first: bool = False
     first_noise: float = 0.06
     first_directions: int = 64
+    # Which parameters ARS perturbs and steps: "all", "target_direction" or
+    # layer names (``policies.network.parameter_mask``).
+    trainable: str = "all"
 
     def __post_init__(self):
         if not 1 <= self.top_directions <= self.directions:
             raise ValueError("top_directions must be between 1 and directions")
         if self.step_size <= 0 or self.noise <= 0:
             raise ValueError("step_size and noise must be positive")
+        from policies.network import parameter_mask
+
+        parameter_mask(self.trainable)  # ValueError for an unknown part
 
     def step_size_at(self, iteration: int) -> float:
         return max(self.min_step_size, self.step_size * self.step_size_decay**iteration)
@@ -174,6 +180,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         run_seed=run_seed,
         iteration=iteration,
         noise=noise,
+        trainable=config.trainable,
     )
     specs, assignments = [], []
     for index, pair in enumerate(pairs):
@@ -202,7 +209,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         objective_minus = np.array([o.objective for o in mine[1::2]])
         if len(pair.envs) > 1:
             objective_plus, objective_minus = center_per_env(objective_plus, objective_minus, assignments[index])
-        deltas = np.stack([perturbation(run_seed, iteration, index, d) for d in range(directions)])
+        deltas = np.stack([perturbation(run_seed, iteration, index, d, config.trainable) for d in range(directions)])
         new_params, sigma = ars_step(
             pair.params, deltas, objective_plus, objective_minus,
             top=config.top_at(iteration), step_size=config.step_at(iteration),

@@ -28,9 +28,26 @@ os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
 os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 
 
-def perturbation(run_seed: int, iteration: int, pair: int, direction: int) -> np.ndarray:
-    """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (NUM_PARAMETERS,)."""
-    return np.random.default_rng([run_seed, iteration, pair, direction, 0xA55]).standard_normal(NUM_PARAMETERS)
+def perturbation(run_seed: int, iteration: int, pair: int, direction: int, trainable: str = "all") -> np.ndarray:
+    """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (NUM_PARAMETERS,).
+
+    Zero outside the ``trainable`` parameters (``policies.network.parameter_mask``).
+    """
+    delta = np.random.default_rng([run_seed, iteration, pair, direction, 0xA55]).standard_normal(NUM_PARAMETERS)
+    if trainable != "all":
+        delta *= _mask(trainable)
+    return delta
+
+
+_MASKS: dict = {}
+
+
+def _mask(trainable: str) -> np.ndarray:
+    if trainable not in _MASKS:
+        from policies.network import parameter_mask
+
+        _MASKS[trainable] = parameter_mask(trainable)
+    return _MASKS[trainable]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,6 +59,7 @@ class PolicyBatch:
     run_seed: int = 0
     iteration: int = 0
     noise: float = 0.0
+    trainable: str = "all"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,7 +116,7 @@ class RolloutWorker:
     def _policy(self, batch: PolicyBatch, spec: EpisodeSpec) -> GRUPolicy:
         params = np.asarray(batch.params[spec.policy], dtype=np.float64)
         if spec.direction is not None:
-            delta = perturbation(batch.run_seed, batch.iteration, spec.policy, spec.direction)
+            delta = perturbation(batch.run_seed, batch.iteration, spec.policy, spec.direction, batch.trainable)
             params = params + spec.sign * batch.noise * delta
         return GRUPolicy(params, Normalizer(batch.stats[spec.policy]))
 

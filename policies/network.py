@@ -30,6 +30,34 @@ POLICY_LAYOUT = (
 NUM_PARAMETERS = sum(int(np.prod(shape)) for _, shape in POLICY_LAYOUT)
 
 
+TRAINABLE_CHOICES = ("all", "target_direction", *[name for name, _ in POLICY_LAYOUT])
+
+
+def parameter_mask(trainable: str = "all") -> np.ndarray:
+    """Which parameters (bool, (NUM_PARAMETERS,)) ARS may change.
+
+    ``"all"``; ``"target_direction"``: only the first MLP layer's weights on
+    the target-direction inputs (128 values: fine-tuning a migrated policy to
+    use its heading while the rest stays as it was); or comma-separated layer
+    names of ``POLICY_LAYOUT``.
+    """
+    from envs.observation import OBSERVATION_SLICES
+
+    mask = np.zeros(NUM_PARAMETERS, dtype=bool)
+    views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
+    for part in (p.strip() for p in trainable.split(",")):
+        if part == "all":
+            mask[:] = True
+        elif part == "target_direction":
+            direction = OBSERVATION_SLICES["target_direction"]
+            mask[views["mlp_0"][:, HIDDEN_SIZE + direction.start : HIDDEN_SIZE + direction.stop].astype(int).ravel()] = True
+        elif part in views:
+            mask[views[part].astype(int).ravel()] = True
+        else:
+            raise ValueError(f"unknown trainable part {part!r}; choose from {', '.join(TRAINABLE_CHOICES)}")
+    return mask
+
+
 def layout_as_json() -> list:
     return [[name, list(shape)] for name, shape in POLICY_LAYOUT]
 

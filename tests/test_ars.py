@@ -144,3 +144,28 @@ def test_an_episode_does_not_depend_on_what_its_worker_ran_before():
     assert used.run(batch, pushed).distance != fresh.distance
     again = used.run(batch, plain)
     assert (again.reward, again.distance, again.steps) == (fresh.reward, fresh.distance, fresh.steps)
+
+
+def test_trainable_target_direction_changes_only_those_weights():
+    from policies import load_policy
+    from policies.network import HIDDEN_SIZE, parameter_mask, unflatten
+
+    mask = parameter_mask("target_direction")
+    assert mask.sum() == 2 * 64
+    views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
+    assert set(np.flatnonzero(mask)) == set(views["mlp_0"][:, HIDDEN_SIZE + 41 : HIDDEN_SIZE + 43].astype(int).ravel())
+    assert parameter_mask("mlp_2").sum() == 16 * 64 and parameter_mask("all").all()
+    with pytest.raises(ValueError, match="unknown trainable"):
+        ARSConfig(trainable="mlp_9")
+    from policies import PRETRAINED_FLAT
+
+    params, stats, _ = load_policy(PRETRAINED_FLAT)
+    pool = LocalPool()
+    try:
+        config = ARSConfig(directions=3, top_directions=2, step_size=0.05, noise=0.05, trainable="target_direction")
+        update = ars_iteration(pool, [Pair(params, stats, settings=SHORT, shaping=Shaping(heading_weight=1.0))],
+                               config=config, run_seed=0, iteration=0)[0]
+    finally:
+        pool.close()
+    changed = np.flatnonzero(update.params != params)
+    assert len(changed) > 0 and mask[changed].all()
