@@ -176,3 +176,17 @@ def test_one_and_two_ray_workers_give_the_same_run(tmp_path, tiny_config):
         assert result.returncode == 0, result.stderr
         outcomes.append(run_outcome(out))
     assert outcomes[0] == outcomes[1]
+
+
+def test_a_run_killed_before_its_first_checkpoint_starts_again(tmp_path, tiny_config):
+    whole, early = tmp_path / "whole", tmp_path / "early"
+    for out in (whole, early):
+        assert run_poet("run", "open-generalist", "--out", str(out), "--config", str(tiny_config), "--local",
+                        "--no-progress").returncode == 0
+    # As if killed after run.json and some rows, before checkpoint.npz existed.
+    (early / "checkpoint.npz").unlink()
+    with open(early / "metrics.csv", "a") as stream:
+        stream.write("99,0,0,0,0,0,0,0,0,,,0,1,1,0,0,,\n")
+    resumed = run_poet("run", "open-generalist", "--out", str(early), "--local", "--no-progress", "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    assert run_outcome(early) == run_outcome(whole)

@@ -215,7 +215,7 @@ class CurriculumRun:
                  seed: int | None = None, init_policy: str | None = None, resume: bool = False):
         from policies import PRETRAINED_FLAT
 
-        self.algorithm, self.out, self.resume = algorithm, Path(out_dir), resume
+        self.algorithm, self.out, self.resume, self._restart = algorithm, Path(out_dir), resume, False
         if resume:
             stored = self._read_run_json()
             if stored.get("algorithm") != algorithm.name:
@@ -227,6 +227,11 @@ class CurriculumRun:
             self.config = from_dict(CurriculumConfig, stored["config"], where="stored config")
             self.init_metadata = stored["init_policy"]
             self._init_agent = None
+            # Killed before its first checkpoint: it starts again from the beginning.
+            self._restart = not (self.out / "checkpoint.npz").is_file()
+            if self._restart:
+                params, stats, _ = load_policy(self.init_metadata["path"])
+                self._init_agent = Agent("init", params, stats, origin=f"init policy {self.init_metadata['path']}")
         else:
             if self.out.exists() and (not self.out.is_dir() or any(self.out.iterdir())):
                 raise RunDirectoryError(f"{self.out} is not empty (it holds another run); use --resume or another --out")
@@ -291,6 +296,16 @@ class CurriculumRun:
         state.budget.add(purpose, table.steps)
         return table
 
+    def score_pairs(self, pool, state: RunState, agents, envs, *, purpose: str) -> np.ndarray:
+        """Scores (n,) of agent i on env i only, in one batch; charges the steps to ``purpose``."""
+        jobs = [EpisodeJob(i, env.encoding, terrain_seed, seed)
+                for i, env in enumerate(envs)
+                for seed, terrain_seed in env.evaluation_episodes(self.seed, self.config.eval_episodes,
+                                                                  purpose=PURPOSES.index(purpose))]
+        outcomes, steps = run_jobs(pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
+        state.budget.add(purpose, steps)
+        return np.array([o.objective for o in outcomes]).reshape(len(envs), -1).mean(axis=1)
+
     def pair(self, agent: Agent, envs: list[Environment]) -> Pair:
         return Pair(agent.params, agent.stats, settings=self.training_settings, shaping=self.shaping,
                     envs=tuple((env.encoding, env.terrain_seeds) for env in envs))
@@ -319,7 +334,7 @@ class CurriculumRun:
     def run(self, pool, *, progress: bool = True) -> RunState:
         from tqdm import tqdm
 
-        if self.resume:
+        if self.resume and not self._restart:
             state = self._load_checkpoint()
         else:
             self._write_run_json()
@@ -377,7 +392,8 @@ class CurriculumRun:
         steps = state.budget.steps
         values = [state.iteration - 1, round(state.wall_time, 2), state.budget.charged, *[steps[p] for p in PURPOSES],
                   _round(row.get("mean_score")), _round(row.get("max_score")), row.get("rollout_falls", 0),
-                  len(state.population), len(state.archive), row.get("admitted", 0), row.get("transfers", 0),
+                  len(set(state.population.env_ids())), len(state.archive), row.get("admitted", 0),
+                  row.get("transfers", 0),
                   _round(state.last_test.get("distance")), state.last_test.get("falls", "")]
         with open(self.out / "metrics.csv", "a", newline="") as stream:
             csv.writer(stream).writerow(values)

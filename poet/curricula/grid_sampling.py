@@ -45,10 +45,10 @@ def explore(run, pool, state, agents: list, destinations: list[int]) -> tuple[li
     row = {}
     for _ in range(run.config.ars_steps):
         row = run.ars_steps(pool, state, agents, [[env] for env in envs], steps=1)
-        for index, (agent, env) in enumerate(zip(agents, envs)):
-            score = float(run.score(pool, state, [agent], [env], purpose="evaluation").score[0, 0])
+        scores = run.score_pairs(pool, state, agents, envs, purpose="evaluation")
+        for index, (agent, score) in enumerate(zip(agents, scores)):
             if score > best[index][0]:
-                best[index] = (score, agent.copy())
+                best[index] = (float(score), agent.copy())
     return best, row
 
 
