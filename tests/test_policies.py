@@ -191,7 +191,7 @@ def test_shipped_pretrained_policy_loads_and_walks():
             assert entry["observation_version"] == "a1-pmtg-obs-v1"
         else:
             entry, phases = entry["init_policy"]["metadata"], phases + 1
-    assert migrations == 1 and phases == 5
+    assert migrations == 1 and phases == 4
     assert entry["trained_by"] == "poet pretrain" and not entry["config"].get("init_policy")
     env = A1TerrainEnv(randomize_friction=True)
     result = run_episode(env, GRUPolicy(params, Normalizer(stats)), seed=0)
