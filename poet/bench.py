@@ -305,10 +305,12 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
 
     The pairs are the pre-trained agent on ``pairs`` grid cells of middle
     difficulty (as a run is after its first admissions), at the ``quick``
-    budget's scale with transfers in this iteration.  ``episode_share`` is
+    budget's scale with transfers in every iteration.  Two iterations run:
+    the first with the workers' terrain caches cold (``first_*``), the
+    second, reported, as iterations of a run go on.  ``episode_share`` is
     the workers' time in episodes over their wall time during the
-    iteration; ``terrain_switch_share`` their time in terrain changes over
-    their time in episodes.
+    iteration; ``terrain_switch_share`` their time in terrain changes
+    (generation on a cache miss, and swaps) over their time in episodes.
     """
     import tempfile
 
@@ -330,20 +332,31 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
                 state.archive.add(env)
                 state.population.add(Member(env.id, run.init_agent(f"agent_{index:03d}")))
             state.extras["next_agent"] = len(cells)
-            pool.reset_timings()
-            start = time.perf_counter()
-            row = open_poet.iteration(run, pool, state, run.rng(state))
-            elapsed = time.perf_counter() - start
-            timings = pool.timings()
+            measured = []
+            for _ in range(2):  # the first with cold terrain caches, the second as a run goes on
+                pool.reset_timings()
+                before = state.budget.charged
+                start = time.perf_counter()
+                row = open_poet.iteration(run, pool, state, run.rng(state))
+                elapsed = time.perf_counter() - start
+                state.iteration += 1
+                measured.append((elapsed, pool.timings(), state.budget.charged - before, row))
         finally:
             pool.close()
-    episode_s = sum(t["episode_s"] for t in timings)
+
+    def shares(elapsed, timings):
+        episode_s = sum(t["episode_s"] for t in timings)
+        return (round(episode_s / (elapsed * len(timings)), 3),
+                round(sum(t["terrain_switch_s"] for t in timings) / episode_s, 4))
+
+    (cold_s, cold_timings, _, _), (elapsed, timings, steps, row) = measured
+    episode_share, switch_share = shares(elapsed, timings)
+    cold_episode_share, cold_switch_share = shares(cold_s, cold_timings)
     return {
-        "pairs": len(cells), "workers": len(timings), "iteration_s": round(elapsed, 2),
-        "env_steps": state.budget.charged, "steps_by_purpose": dict(state.budget.steps),
-        "episode_share": round(episode_s / (elapsed * len(timings)), 3),
-        "terrain_switch_share": round(sum(t["terrain_switch_s"] for t in timings) / episode_s, 4),
-        "admitted": row["admitted"], "transfers": row["transfers"],
+        "pairs": len(cells), "workers": len(timings), "iteration_s": round(elapsed, 2), "env_steps": steps,
+        "episode_share": episode_share, "terrain_switch_share": switch_share,
+        "first_iteration_s": round(cold_s, 2), "first_episode_share": cold_episode_share,
+        "first_terrain_switch_share": cold_switch_share, "admitted": row["admitted"], "transfers": row["transfers"],
     }
 
 

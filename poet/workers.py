@@ -145,6 +145,15 @@ class RolloutWorker:
         return os.getpid()
 
 
+def terrain_order(specs: list[EpisodeSpec]) -> list[int]:
+    """Spec indices grouped by terrain (stable within a terrain): a worker then changes terrain rarely.
+
+    Results are still returned in spec order, and each episode is a pure
+    function of its spec, so the order changes no result.
+    """
+    return sorted(range(len(specs)), key=lambda i: (specs[i].encoding, specs[i].terrain_seed))
+
+
 class LocalPool:
     """Runs every episode in this process, one after another (no Ray)."""
 
@@ -153,7 +162,10 @@ class LocalPool:
         self.num_workers = 1
 
     def run(self, batch: PolicyBatch, specs: list[EpisodeSpec]) -> list[EpisodeOutcome]:
-        return [self.worker.run(batch, spec) for spec in specs]
+        results = [None] * len(specs)
+        for index in terrain_order(specs):
+            results[index] = self.worker.run(batch, specs[index])
+        return results
 
     def reset_timings(self) -> None:
         self.worker.reset_timings()
@@ -190,7 +202,7 @@ class RayPool:
         """Outcomes of ``specs``, in their order.  ``on_submitted(pool)`` runs once the first episodes are out."""
         ray = self._ray
         batch_ref = ray.put(batch)
-        queue = list(range(len(specs)))  # spec indices not yet handed out, lowest first
+        queue = terrain_order(specs)  # spec indices not yet handed out, grouped by terrain
         results: list[EpisodeOutcome | None] = [None] * len(specs)
         pending: dict = {}  # object ref -> (spec index, actor slot)
 
@@ -216,7 +228,7 @@ class RayPool:
                     if other_slot == slot:
                         del pending[other_ref]
                         lost.append(other_index)
-                queue[:0] = sorted(lost)
+                queue[:0] = sorted(lost, key=terrain_order(specs).index)
                 ray.kill(self.actors[slot], no_restart=True)
                 self.actors[slot] = self._actor_class.remote()
                 self.replaced_actors += 1

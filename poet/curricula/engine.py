@@ -71,8 +71,8 @@ class CurriculumConfig:
     children: int = 8
     mutation_probability: float = 0.5
     mutation_scale: float = 0.15
-    mc_lower: float = 20.0
-    mc_upper: float = 40.0
+    mc_lower: float = 15.0
+    mc_upper: float = 35.0
     novelty_k: int = 5
     # Transfers (POET).
     transfer_every: int = 3
@@ -87,19 +87,22 @@ class CurriculumConfig:
     test_every: int = 5
     test_episodes: int = 1
     test_terrain_seeds: int = 2
-    # Env settings and shaping of training, as the pre-trained policy's last phase.
+    # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, kicks, friction,
+    # fall penalty, progress, tilt).
     reward: str = "thesis"
     random_pushes: bool = True
     push_std: float = 30.0
     randomize_friction: bool = True
     strong_push_probability: float = 0.5
     strong_push_force: float = 4000.0
-    start_yaw_range: float = 0.5
+    start_yaw_range: float = 0.0
     fall_penalty: float = 10.0
     progress_weight: float = 10.0
     progress_cap: float = 2.5
     tilt_weight: float = 0.2
-    heading_weight: float = 0.8
+    # 0 while the shipped policy does not hold its heading: with 0.8 its
+    # scores are mostly the heading term (docs/curricula.md, grid calibration).
+    heading_weight: float = 0.0
     episode_steps: int = 420  # shorter only for tests
 
     def __post_init__(self):
