@@ -158,7 +158,7 @@ BUDGETS = {
                "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
                "transfer_every": 1},
 }
-SECONDS_PER_MILLION_STEPS = 650.0  # both workers of this machine, rough terrain (docs/curricula.md)
+SECONDS_PER_MILLION_STEPS = 700.0  # both workers here: the smoke run measured 41 s for 63 k charged steps (docs/curricula.md)
 
 
 def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:
