@@ -22,36 +22,43 @@ def read_json(path, what: str):
         raise ValueError(f"{what} {path} is not valid JSON: {error}") from None
 
 
+def read_encoded_items(path, what: str, list_key: str, allowed: set, item_word: str) -> list[tuple[dict, list[float]]]:
+    """The items of ``{list_key: [{..., "encoding": [8 floats]}, ...]}`` in the JSON file ``path``.
+
+    Returns (item, validated encoding) pairs; ValueError with a one-line
+    reason naming the file (as ``what``) for a missing, malformed or invalid
+    file, an item without an encoding or with keys outside ``allowed``.
+    """
+    path = Path(path)
+    document = read_json(path, what)
+    items = document.get(list_key) if isinstance(document, dict) else None
+    if not isinstance(items, list) or not items:
+        raise ValueError(f"{what} {path} must hold an object with a non-empty '{list_key}' list")
+    out = []
+    for index, item in enumerate(items):
+        if not isinstance(item, dict) or "encoding" not in item:
+            raise ValueError(f"{what} {path}: {item_word} {index} has no 'encoding'")
+        unknown = set(item) - allowed - {"encoding"}
+        if unknown:
+            raise ValueError(f"{what} {path}: {item_word} {index} has unknown keys {sorted(unknown)}")
+        try:
+            encoding = validate_encoding(item["encoding"])
+        except ValueError as error:
+            raise ValueError(f"{what} {path}: {item_word} {index}: {error}") from None
+        out.append((item, [float(v) for v in encoding]))
+    return out
+
+
 def load_encodings(path) -> list[dict]:
     """Read ``{"terrains": [{"name": str, "encoding": [8 floats], "seed": int}, ...]}``.
 
     Returns the list of terrain dicts, each encoding validated; raises
     ValueError with a one-line reason for a missing, malformed or invalid file.
     """
-    path = Path(path)
-    document = read_json(path, "encodings file")
-    if not isinstance(document, dict) or not isinstance(document.get("terrains"), list):
-        raise ValueError(f"encodings file {path} must hold an object with a 'terrains' list")
-    terrains = []
-    for index, item in enumerate(document["terrains"]):
-        if not isinstance(item, dict) or "encoding" not in item:
-            raise ValueError(f"encodings file {path}: terrain {index} has no 'encoding'")
-        unknown = set(item) - {"name", "encoding", "seed", "kind"}
-        if unknown:
-            raise ValueError(f"encodings file {path}: terrain {index} has unknown keys {sorted(unknown)}")
-        try:
-            encoding = validate_encoding(item["encoding"])
-        except ValueError as error:
-            raise ValueError(f"encodings file {path}: terrain {index}: {error}") from None
-        terrains.append(
-            {
-                "name": str(item.get("name", f"terrain_{index}")),
-                "kind": str(item.get("kind", "")),
-                "encoding": [float(v) for v in encoding],
-                "seed": int(item.get("seed", 0)),
-            }
-        )
-    return terrains
+    return [{"name": str(item.get("name", f"terrain_{index}")), "kind": str(item.get("kind", "")),
+             "encoding": encoding, "seed": int(item.get("seed", 0))}
+            for index, (item, encoding) in enumerate(read_encoded_items(path, "encodings file", "terrains",
+                                                                        {"name", "seed", "kind"}, "terrain"))]
 
 
 def default_test_set() -> list[dict]:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 
-from terrains import ENCODING_SIZE, validate_encoding
-from terrains.test_set import RUNS_DIR, read_json
+from terrains import ENCODING_SIZE
+from terrains.test_set import RUNS_DIR, read_encoded_items
 
 DEFAULT_GRID = RUNS_DIR / "grid.json"
 TERRAIN_TYPES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
@@ -16,25 +15,10 @@ TERRAIN_TYPES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 
 
 def load_grid(path=DEFAULT_GRID) -> list[dict]:
     """The grid's cells: dicts with ``name``, ``type``, ``level`` and ``encoding`` (8,); ValueError (one line) if bad."""
-    path = Path(path)
-    document = read_json(path, "grid file")
-    cells = document.get("cells") if isinstance(document, dict) else None
-    if not isinstance(cells, list) or not cells:
-        raise ValueError(f"grid file {path} must hold an object with a non-empty 'cells' list")
-    grid = []
-    for index, cell in enumerate(cells):
-        if not isinstance(cell, dict) or "encoding" not in cell:
-            raise ValueError(f"grid file {path}: cell {index} has no 'encoding'")
-        unknown = set(cell) - {"name", "type", "level", "encoding"}
-        if unknown:
-            raise ValueError(f"grid file {path}: cell {index} has unknown keys {sorted(unknown)}")
-        try:
-            encoding = validate_encoding(cell["encoding"])
-        except ValueError as error:
-            raise ValueError(f"grid file {path}: cell {index}: {error}") from None
-        grid.append({"name": str(cell.get("name", f"cell_{index}")), "type": str(cell.get("type", "")),
-                     "level": int(cell.get("level", 0)), "encoding": tuple(float(v) for v in encoding)})
-    return grid
+    return [{"name": str(cell.get("name", f"cell_{index}")), "type": str(cell.get("type", "")),
+             "level": int(cell.get("level", 0)), "encoding": tuple(encoding)}
+            for index, (cell, encoding) in enumerate(read_encoded_items(path, "grid file", "cells",
+                                                                        {"name", "type", "level"}, "cell"))]
 
 
 def dominant_type(encoding) -> str:
