@@ -60,7 +60,9 @@ class CurriculumConfig:
 
     budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
     ars: ARSConfig = dataclasses.field(
-        default_factory=lambda: ARSConfig(directions=8, top_directions=4, step_size=0.003, noise=0.01))
+        # 32 directions, top 16 (the thesis's): with 8 (top 4) the quick open generalist's test score fell
+        # from 1.26 to 0.51 m in 0.44 M env steps; with 32 it rose (docs/curricula.md, first trials).
+        default_factory=lambda: ARSConfig(directions=32, top_directions=16, step_size=0.003, noise=0.01))
     ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
     population: int = 8  # pairs (POET) or env-list length (open generalist); close-POET takes this many grid cells
     grid_file: str = ""  # "" = runs/grid.json
@@ -153,7 +155,7 @@ BUDGETS = {
               "test_terrain_seeds": 1, "transfer_every": 2},
     "quick": {"budget_env_steps": 1_300_000},
     "long": {"budget_env_steps": 20_000_000, "population": 16, "children": 16, "ars_steps": 3,
-             "ars": {"directions": 16, "top_directions": 8}, "test_every": 5, "test_episodes": 2},
+             "test_every": 5, "test_episodes": 2},
     "thesis": {"budget_env_steps": 900_000_000, "population": 32, "children": 32, "ars_steps": 10,
                "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
                "transfer_every": 1},
