@@ -170,7 +170,7 @@ def test_centring_per_env_removes_what_the_env_adds():
 def test_budget_configs_and_unknown_keys():
     for name in BUDGETS:
         assert budget_config(name).budget_env_steps == BUDGETS[name]["budget_env_steps"]
-    assert budget_config("quick", {"population": 3, "ars": {"directions": 6}}).ars.directions == 6
+    assert budget_config("quick", {"population": 3, "ars": {"directions": 6, "top_directions": 3}}).ars.directions == 6
     for overrides, message in (({"populaton": 3}, "populaton"), ({"ars": {"direction": 3}}, "direction"),
                                ({"population": 0}, "at least 1"), ({"mc_lower": 50.0, "mc_upper": 40.0}, "lower < upper")):
         with pytest.raises(ConfigError, match=message):
