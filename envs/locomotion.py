@@ -460,10 +460,8 @@ class A1TerrainEnv(gymnasium.Env):
     def _info(self, parts: dict) -> dict:
         position = self._previous_position
         displacement = position - self.start_position
-        if self.target_heading == 0.0:
-            distance = float(displacement[0])  # exactly the x displacement, as before headings existed
-        else:
-            distance = float(displacement[0] * math.cos(self.target_heading) + displacement[1] * math.sin(self.target_heading))
+        # Along the target heading; at heading 0 this is exactly the x displacement (cos 0 = 1, sin 0 = 0).
+        distance = float(displacement[0] * math.cos(self.target_heading) + displacement[1] * math.sin(self.target_heading))
         return {
             "base_position": position.copy(),
             "distance": distance,

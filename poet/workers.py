@@ -203,6 +203,7 @@ class RayPool:
         ray = self._ray
         batch_ref = ray.put(batch)
         queue = terrain_order(specs)  # spec indices not yet handed out, grouped by terrain
+        rank = {index: position for position, index in enumerate(queue)}
         results: list[EpisodeOutcome | None] = [None] * len(specs)
         pending: dict = {}  # object ref -> (spec index, actor slot)
 
@@ -228,7 +229,7 @@ class RayPool:
                     if other_slot == slot:
                         del pending[other_ref]
                         lost.append(other_index)
-                queue[:0] = sorted(lost, key=terrain_order(specs).index)
+                queue[:0] = sorted(lost, key=rank.__getitem__)
                 ray.kill(self.actors[slot], no_restart=True)
                 self.actors[slot] = self._actor_class.remote()
                 self.replaced_actors += 1

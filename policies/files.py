@@ -97,15 +97,14 @@ def load_policy(path, *, observation_version: str = OBSERVATION_VERSION) -> tupl
     if metadata.get("format") != FILE_FORMAT:
         raise PolicyFileError(f"policy file {path} has format {metadata.get('format')!r}, expected {FILE_FORMAT!r}")
     found = metadata.get("observation_version")
-    if found != observation_version and found in PREVIOUS_OBSERVATION_VERSIONS and observation_version == OBSERVATION_VERSION:
-        raise PolicyFileError(
-            f"policy file {path} has the old observation layout {found!r} (it cannot see its heading); "
-            f"migrate it with 'poet policy migrate {path} --out NEW.npz' or retrain it"
-        )
     if found != observation_version:
+        if observation_version == OBSERVATION_VERSION and found in PREVIOUS_OBSERVATION_VERSIONS:
+            raise PolicyFileError(
+                f"policy file {path} has the old observation layout {found!r} (it cannot see its heading); "
+                f"migrate it with 'poet policy migrate {path} --out NEW.npz' or retrain it"
+            )
         raise PolicyFileError(
-            f"policy file {path} was trained on observation layout {metadata.get('observation_version')!r}, "
-            f"this code has {observation_version!r}"
+            f"policy file {path} was trained on observation layout {found!r}, this code has {observation_version!r}"
         )
     if metadata.get("layout") != layout_as_json():
         raise PolicyFileError(f"policy file {path} has parameter layout {metadata.get('layout')}, this code has {layout_as_json()}")

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.observation import OBSERVATION_SLICES, OBSERVATION_VERSION
+from envs.observation import OBSERVATION_VERSION
 from policies.files import PolicyFileError, load_policy, save_policy
-from policies.network import HIDDEN_SIZE, unflatten
+from policies.network import parameter_mask
 
 _V1 = "a1-pmtg-obs-v1"
 
@@ -24,10 +24,7 @@ _V1 = "a1-pmtg-obs-v1"
 def migrate_v1_params(params: np.ndarray) -> np.ndarray:
     """The v2 parameters (NUM_PARAMETERS,) of v1 parameters: zero weights on the target-direction inputs."""
     migrated = np.array(params, dtype=np.float64)
-    # mlp_0's input is [GRU state (8), observation (43)].
-    columns = slice(HIDDEN_SIZE + OBSERVATION_SLICES["target_direction"].start,
-                    HIDDEN_SIZE + OBSERVATION_SLICES["target_direction"].stop)
-    unflatten(migrated)["mlp_0"][:, columns] = 0.0  # a view into ``migrated``
+    migrated[parameter_mask("target_direction")] = 0.0
     return migrated
 
 

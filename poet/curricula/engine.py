@@ -418,7 +418,7 @@ class CurriculumRun:
             if stale.stem not in names:
                 stale.unlink()
         arrays, slots = {}, []
-        for index, agent in enumerate(self._checkpoint_agents(state)):
+        for index, agent in enumerate(agents):  # the generalist, or the members' agents in member order
             arrays.update({f"params_{index}": agent.params, f"count_{index}": np.float64(agent.stats.count),
                            f"mean_{index}": agent.stats.mean, f"m2_{index}": agent.stats.m2})
             slots.append({"name": agent.name, "origin": agent.origin})
@@ -428,10 +428,6 @@ class CurriculumRun:
                     "generalist": state.generalist is not None, "agents": slots, "extras": state.extras,
                     "wall_time": state.wall_time, "last_test": state.last_test}
         atomic_save_npz(self.out / "checkpoint.npz", state=np.array(json.dumps(document)), **arrays)
-
-    @staticmethod
-    def _checkpoint_agents(state: RunState) -> list[Agent]:
-        return ([state.generalist] if state.generalist is not None else []) + state.population.agents()
 
     def _load_checkpoint(self) -> RunState:
         path = self.out / "checkpoint.npz"

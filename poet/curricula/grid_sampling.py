@@ -63,11 +63,11 @@ def grid_initialise(run, pool, *, with_agents: bool):
         state.archive.add(env)
         state.population.add(Member(env.id, run.init_agent(f"cell_{cell['name']}") if with_agents else None))
     envs = [state.archive.env(i) for i in state.population.env_ids()]
-    table = run.score(pool, state, [run.init_agent("init")], envs, purpose="evaluation")
-    state.extras["cell_scores"] = [float(s) for s in table.score[0]]
-    # What walking well earns: the pre-trained agent's score on flat ground (for weighted sampling).
+    # The cells and, for weighted sampling, flat ground (what walking well earns), in one batch.
     flat = run.make_env(state, (0.0,) * 8)
-    state.extras["ceiling"] = float(run.score(pool, state, [run.init_agent("init")], [flat], purpose="evaluation").score[0, 0])
+    table = run.score(pool, state, [run.init_agent("init")], envs + [flat], purpose="evaluation")
+    state.extras["cell_scores"] = [float(s) for s in table.score[0, :-1]]
+    state.extras["ceiling"] = float(table.score[0, -1])
     for index, env in enumerate(envs):
         state.archive.record_best(env.id, "init", state.extras["cell_scores"][index])
     return state
