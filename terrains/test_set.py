@@ -62,5 +62,5 @@ def load_encodings(path) -> list[dict]:
 
 
 def default_test_set() -> list[dict]:
-    """The 8 held-out test terrains shipped in ``runs/test_set.json``."""
+    """The held-out test terrains shipped in ``runs/test_set.json`` (12 since version 2; version 1 is ``runs/test_set_v1.json``)."""
     return load_encodings(DEFAULT_TEST_SET)

@@ -257,15 +257,18 @@ def test_render_frame(flat_env):
 
 
 def test_spawn_stands_clear_of_the_terrain():
-    from terrains import default_test_set
+    from terrains import default_test_set, layer_parameters
 
     env = A1TerrainEnv()
     for terrain in default_test_set():
         env.reset(seed=0, options={"encoding": terrain["encoding"], "terrain_seed": terrain["seed"]})
         touching = env.client.getClosestPoints(env.robot, env.terrain_body, distance=0.0)
         assert not touching, terrain["name"]
-        near = env.client.getClosestPoints(env.robot, env.terrain_body, distance=0.05)
-        assert near, terrain["name"]  # but close: the robot stands on it, it is not dropped from a height
+        # But close: the robot stands on it, not dropped from a height (the spawn footprint reaches past
+        # the feet, so on stairs the next tread up may lift it by one rise).
+        rise = layer_parameters(terrain["encoding"])["stairs_rise_m"]
+        near = env.client.getClosestPoints(env.robot, env.terrain_body, distance=0.05 + rise)
+        assert near, terrain["name"]
     env.close()
 
 

@@ -2,6 +2,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import opensimplex
@@ -168,15 +169,21 @@ def test_cache_generates_once_and_evicts_oldest():
 
 def test_shipped_test_set():
     terrains = default_test_set()
-    assert len(terrains) == 8
+    assert len(terrains) == 12
     kinds = [t["kind"] for t in terrains]
-    assert kinds.count("single") == 4 and kinds.count("mixed") == 4
+    assert kinds.count("single") == 8 and kinds.count("mixed") == 4
     singles = [t for t in terrains if t["kind"] == "single"]
-    # Each single-type terrain uses exactly one of the four layers.
-    used = sorted(int(np.flatnonzero(np.array(t["encoding"][0::2]) > 0)[0]) for t in singles)
-    assert used == [0, 1, 2, 3]
+    # Each single-type terrain uses exactly one of the four layers, and every layer has one.
     for t in singles:
         assert np.count_nonzero(np.array(t["encoding"][0::2])) == 1
+    used = sorted(int(np.flatnonzero(np.array(t["encoding"][0::2]) > 0)[0]) for t in singles)
+    assert sorted(set(used)) == [0, 1, 2, 3]
+    # Version 2 keeps version 1's terrains first (steps moved off a grid cell).
+    version_1 = load_encodings(Path(__file__).resolve().parent.parent / "runs" / "test_set_v1.json")
+    assert [t["name"] for t in terrains[: len(version_1)]] == [t["name"] for t in version_1]
+    # Held out: no test terrain is a cell of the shipped grid.
+    grid = json.loads((Path(__file__).resolve().parent.parent / "runs" / "grid.json").read_text())["cells"]
+    assert not {tuple(t["encoding"]) for t in terrains} & {tuple(map(float, c["encoding"])) for c in grid}
 
 
 def test_encodings_file_errors(tmp_path):
