@@ -190,3 +190,18 @@ def test_a_run_killed_before_its_first_checkpoint_starts_again(tmp_path, tiny_co
     resumed = run_poet("run", "open-generalist", "--out", str(early), "--local", "--no-progress", "--resume")
     assert resumed.returncode == 0, resumed.stderr
     assert run_outcome(early) == run_outcome(whole)
+
+
+def test_a_run_is_not_resumed_on_another_test_set(tmp_path, tiny_config):
+    out = tmp_path / "run"
+    assert run_poet("run", "open-generalist", "--out", str(out), "--config", str(tiny_config), "--local",
+                    "--no-progress").returncode == 0
+    stored = json.loads((out / "run.json").read_text())
+    assert [t["name"] for t in stored["test_set"]][:2] == ["steps", "stairs"]
+    stored["test_set"][0]["encoding"][3] = 0.5  # as if scored on version 1's steps terrain
+    (out / "run.json").write_text(json.dumps(stored))
+    before = {path.name: path.read_bytes() for path in out.iterdir() if path.is_file()}
+    result = run_poet("run", "open-generalist", "--out", str(out), "--local", "--no-progress", "--resume")
+    lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+    assert result.returncode == 2 and len(lines) == 1 and "another test set" in lines[0], result.stderr
+    assert {path.name: path.read_bytes() for path in out.iterdir() if path.is_file()} == before

@@ -221,8 +221,9 @@ class CurriculumRun:
         from policies import PRETRAINED_FLAT
 
         self.algorithm, self.out, self.resume, self._restart = algorithm, Path(out_dir), resume, False
+        self._stored = {}
         if resume:
-            stored = self._read_run_json()
+            stored = self._stored = self._read_run_json()
             if stored.get("algorithm") != algorithm.name:
                 raise RunDirectoryError(f"{self.out} holds a {stored.get('algorithm')!r} run, not {algorithm.name!r}")
             if config_overrides or init_policy or (seed is not None and seed != stored["seed"]):
@@ -249,6 +250,10 @@ class CurriculumRun:
         # Read the grid and test set now: a bad file fails before anything is written.
         self.grid = load_grid(self.config.grid_file or DEFAULT_GRID) if algorithm.uses_grid else []
         self.test_set = load_encodings(self.config.test_set_file or DEFAULT_TEST_SET)
+        if resume and "test_set" in self._stored and self._stored["test_set"] != self.test_set:
+            # Scores on another test set would not be comparable with the rows already in test.csv.
+            raise RunDirectoryError(f"{self.out} was scored on another test set than "
+                                    f"{self.config.test_set_file or DEFAULT_TEST_SET}: it cannot be resumed on this one")
         self.shaping = self.config.shaping()
         self.training_settings = self.config.training_settings()
         self.evaluation_settings = self.config.evaluation_settings()
@@ -276,7 +281,8 @@ class CurriculumRun:
         (self.out / "run.json").write_text(json.dumps({
             "algorithm": self.algorithm.name, "budget": self.budget_name, "seed": self.seed,
             "config": to_dict(self.config), "project_version": __version__,
-            "observation_version": OBSERVATION_VERSION, "init_policy": self.init_metadata}, indent=2))
+            "observation_version": OBSERVATION_VERSION, "init_policy": self.init_metadata,
+            "test_set": self.test_set}, indent=2))
 
     # ------------------------------------------------------------ helpers for algorithms
     def new_state(self, population: Population, *, generalist: Agent | None = None) -> RunState:
