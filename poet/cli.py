@@ -130,6 +130,39 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    from poet.sweep import Sweep, parse_seeds
+
+    config = {}
+    if args.config:
+        from terrains.test_set import read_json
+
+        config = read_json(args.config, "sweep config")
+    sweep = Sweep(args.out, algorithms=[a.strip() for a in args.algorithms.split(",") if a.strip()],
+                  seeds=parse_seeds(args.seeds), budget=args.budget, config=config, resume=args.resume)
+    if args.address:
+        from poet.workers import check_cluster_address, start_ray
+
+        check_cluster_address(args.address)
+        cpus = start_ray(address=args.address)
+        import ray
+
+        ray.shutdown()  # each run joins the cluster itself
+        statuses = sweep.run_on_cluster(args.address, workers=args.workers, cpus=cpus, progress=not args.no_progress)
+    else:
+        from poet.workers import make_pool
+
+        pool = make_pool(workers=args.workers, local=args.local)
+        try:
+            statuses = sweep.run_here(pool, progress=not args.no_progress)
+        finally:
+            pool.close()
+    done = sum(s["status"] == "finished" for s in statuses)
+    print(f"done: {done} of {len(statuses)} runs finished in {args.out}; "
+          f"compare them with: poet plot compare {args.out} --out compare.png")
+    return 0
+
+
 def _terrains_from_args(args) -> list[dict]:
     from terrains import default_test_set, load_encodings
 
@@ -324,6 +357,19 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     run.set_defaults(handler=cmd_run)
+
+    sweep = commands.add_parser("sweep", help="run every (algorithm, seed) of a grid, one run directory each, resumable")
+    sweep.add_argument("--algorithms", required=True, help="comma-separated algorithms (poet run --list)")
+    sweep.add_argument("--seeds", default="0", help="run seeds: a range like 0-4 or a list like 0,1,5")
+    sweep.add_argument("--budget", default="quick", help="smoke, quick, long or thesis (see poet run --list)")
+    sweep.add_argument("--out", required=True, help="sweep directory (never overwritten without --resume)")
+    sweep.add_argument("--config", help="JSON: curriculum keys for all, and per-algorithm sections (docs/sweeps.md)")
+    sweep.add_argument("--workers", type=int, help="rollout workers (default: one per core; on a cluster, per run)")
+    sweep.add_argument("--address", help="join a Ray cluster at HOST:PORT and run the runs side by side")
+    sweep.add_argument("--resume", action="store_true", help="finish the sweep in --out (finished runs are skipped)")
+    sweep.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
+    sweep.add_argument("--no-progress", action="store_true", help="no progress bars")
+    sweep.set_defaults(handler=cmd_sweep)
 
     evaluate = commands.add_parser("evaluate", help="run a policy file's episodes without learning")
     evaluate.add_argument("--policy", required=True, help="a policy .npz file")

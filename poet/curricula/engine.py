@@ -342,7 +342,8 @@ class CurriculumRun:
                 "max_score": float(np.max([u.mean_objective for u in updates])) if updates else float("nan")}
 
     # ------------------------------------------------------------ the loop
-    def run(self, pool, *, progress: bool = True) -> RunState:
+    def run(self, pool, *, progress: bool = True, bar_position: int | None = None) -> RunState:
+        """Iterate until the budget is spent; ``bar_position`` places the progress bar under a sweep's."""
         from tqdm import tqdm
 
         if self.resume and not self._restart:
@@ -358,7 +359,7 @@ class CurriculumRun:
         started = time.perf_counter() - state.wall_time
         bar = tqdm(total=self.config.budget_env_steps, initial=min(state.budget.charged, self.config.budget_env_steps),
                    disable=not progress, unit="step", unit_scale=True, dynamic_ncols=True,
-                   desc=f"{self.algorithm.name}")
+                   desc=f"{self.algorithm.name}", position=bar_position, leave=bar_position is None)
         while not state.budget.exhausted:
             before = state.budget.charged
             row = self.algorithm.iteration(self, pool, state, self.rng(state))

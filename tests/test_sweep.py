@@ -1,0 +1,95 @@
+"""Sweeps: seeds and configs parsed, a killed sweep resumed (every run finishes once), side-by-side shares."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from poet.sweep import Sweep, SweepError, parse_seeds, run_status, side_by_side, split_config
+from tests.conftest import ROOT, run_poet
+from tests.test_curricula_runs import TINY, run_outcome
+
+
+def test_parse_seeds():
+    assert parse_seeds("0-4") == [0, 1, 2, 3, 4]
+    assert parse_seeds("0-2,7") == [0, 1, 2, 7]
+    assert parse_seeds("3") == [3]
+    for bad in ("", "a", "4-2", "1,1", "-1"):
+        with pytest.raises(SweepError):
+            parse_seeds(bad)
+
+
+def test_split_config_merges_sections_on_the_common_keys():
+    merged = split_config({"test_every": 3, "ars": {"directions": 8}, "open-poet": {"ars": {"noise": 0.02},
+                                                                                   "population": 4}},
+                          ["open-poet", "generalist"])
+    assert merged["open-poet"] == {"test_every": 3, "ars": {"directions": 8, "noise": 0.02}, "population": 4}
+    assert merged["generalist"] == {"test_every": 3, "ars": {"directions": 8}}
+    with pytest.raises(SweepError, match="does not run"):
+        split_config({"close-poet": {}}, ["open-poet"])
+
+
+def test_bad_sweeps_are_refused_before_anything_is_written(tmp_path):
+    out = tmp_path / "sweep"
+    for kwargs, message in [
+        (dict(algorithms=["open-poets"]), "unknown algorithm"),
+        (dict(algorithms=["open-poet"], config={"populaton": 3}), "populaton"),
+        (dict(algorithms=["open-poet", "generalist"], config={"generalist": {"children": "many"}}), "children"),
+        (dict(algorithms=["open-poet"], budget="huge"), "unknown budget"),
+    ]:
+        with pytest.raises(SweepError, match=message):
+            Sweep(out, seeds=[0], **kwargs)
+        assert not out.exists()
+    result = run_poet("sweep", "--algorithms", "open-poet", "--seeds", "0-x", "--out", str(out), "--local")
+    assert result.returncode == 2 and "bad --seeds" in result.stderr and not out.exists()
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("mine")
+    result = run_poet("sweep", "--algorithms", "open-poet", "--out", str(tmp_path / "other"), "--local")
+    assert result.returncode == 2 and "holds no sweep" in result.stderr
+
+
+def test_side_by_side_shares_the_cluster():
+    assert side_by_side(64, 15) == (15, 4)
+    assert side_by_side(8, 15) == (8, 1)
+    assert side_by_side(64, 4, workers=8) == (4, 8)
+    assert side_by_side(2, 0) == (0, 0)
+
+
+def test_a_sweep_killed_in_its_second_run_finishes_every_run_once(tmp_path):
+    config = tmp_path / "tiny.json"
+    config.write_text(json.dumps(TINY))
+    out = tmp_path / "sweep"
+    args = ["sweep", "--algorithms", "open-generalist,close-poet", "--seeds", "0-1", "--budget", "smoke",
+            "--config", str(config), "--out", str(out), "--local", "--no-progress"]
+    process = subprocess.Popen([sys.executable, "-m", "poet", *args], cwd=ROOT, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL, start_new_session=True)
+    second = out / "close-poet" / "seed_0"  # seed-major order: every algorithm's seed 0 first
+    deadline = time.time() + 240
+    while not (second / "checkpoint.npz").is_file() and time.time() < deadline:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    first = out / "open-generalist" / "seed_0"
+    assert run_status(first)["status"] == "finished"
+    assert run_status(second)["status"] == "in progress"  # killed inside it, not after
+    assert run_status(out / "close-poet" / "seed_1")["status"] == "pending"
+    first_files = {path: path.read_bytes() for path in first.rglob("*") if path.is_file()}
+
+    result = run_poet(*args, "--resume")
+    assert result.returncode == 0, result.stderr
+    assert all(row["status"] == "finished" for row in Sweep(out, algorithms=["open-generalist", "close-poet"],
+                                                              seeds=[0, 1], budget="smoke", config=TINY,
+                                                              resume=True).status())
+    # The finished run was not touched again; the killed one ends as if never killed.
+    assert {path: path.read_bytes() for path in first.rglob("*") if path.is_file()} == first_files
+    alone = tmp_path / "alone"
+    assert run_poet("run", "close-poet", "--out", str(alone), "--budget", "smoke", "--seed", "0", "--config",
+                    str(config), "--local", "--no-progress").returncode == 0
+    assert run_outcome(second) == run_outcome(alone)
+    # A second call with the same arguments changes nothing.
+    everything = {path: path.read_bytes() for path in out.rglob("*") if path.is_file()}
+    assert run_poet(*args, "--resume").returncode == 0
+    assert {path: path.read_bytes() for path in out.rglob("*") if path.is_file()} == everything
