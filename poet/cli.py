@@ -6,6 +6,7 @@ import argparse
 import dataclasses
 import json
 import sys
+from pathlib import Path
 
 
 class UserError(Exception):
@@ -160,6 +161,91 @@ def cmd_sweep(args) -> int:
     done = sum(s["status"] == "finished" for s in statuses)
     print(f"done: {done} of {len(statuses)} runs finished in {args.out}; "
           f"compare them with: poet plot compare {args.out} --out compare.png")
+    return 0
+
+
+def cmd_plot_compare(args) -> int:
+    from poet.analysis import compare_table, find_runs
+    from poet.plots import plot_compare, plot_compare_per_terrain
+
+    table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain)
+    draw = plot_compare_per_terrain if args.per_terrain else plot_compare
+    draw(table, summaries, args.out, x=args.x, metric=args.metric)
+    if args.csv:
+        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
+        table.to_csv(args.csv, index=False)
+    running = sum(not s["finished"] for s in summaries)
+    print(f"wrote {args.out}: {len(summaries)} runs of {len(set(s['algorithm'] for s in summaries))} algorithm(s)"
+          + (f", {running} still in progress" if running else "") + (f"; table in {args.csv}" if args.csv else ""))
+    return 0
+
+
+def _archive_run(run_dir):
+    from poet.analysis import read_archive
+
+    archive = read_archive(run_dir)
+    info = json.loads((Path(run_dir) / "run.json").read_text())
+    return archive, int(info.get("seed", 0)), info
+
+
+def cmd_archive(args) -> int:
+    from poet.analysis import archive_table, lineage
+    from poet.curricula.environment import Environment
+    from poet.plots import plot_archive_gallery
+    from terrains import ENCODING_NAMES
+
+    archive, run_seed, info = _archive_run(args.run)
+    if args.lineage is not None:
+        chain = lineage(archive, args.lineage)
+        table = archive_table(archive.set_index("env_id").loc[[int(r["env_id"]) for r in chain]].reset_index())
+        order = {int(r["env_id"]): i for i, r in enumerate(chain)}
+        table = table.sort_values("env_id", key=lambda ids: ids.map(order))
+        print(table.to_string(index=False))
+        root = chain[-1]
+        flat = all(float(root[name]) == 0.0 for name in ENCODING_NAMES)
+        print(f"{len(chain) - 1} generation(s) back to env {int(root['env_id'])}" + (" (flat ground)" if flat else ""))
+        return 0
+    table = archive_table(archive, sort=args.sort, status=args.status)
+    if args.render:
+        top = table.head(args.top) if args.top else table
+        if top.empty:
+            raise UserError("no env in the archive matches; nothing to render")
+        seeds_per_env = int(info.get("config", {}).get("terrain_seeds_per_env", 4))
+        rows = []
+        for row in archive.set_index("env_id").loc[top["env_id"]].reset_index().to_dict("records"):
+            env = Environment.make(int(row["env_id"]), [float(row[n]) for n in ENCODING_NAMES], run_seed=run_seed,
+                                   seeds_per_env=seeds_per_env)
+            rows.append({**row, "terrain_seed": env.terrain_seeds[0]})
+        plot_archive_gallery(rows, args.render)
+        print(f"wrote {args.render}: {len(rows)} envs (sorted by {args.sort}), each on its first training terrain seed")
+        return 0
+    if args.csv:
+        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
+        table.to_csv(args.csv, index=False)
+    import pandas as pd
+
+    with pd.option_context("display.max_rows", None, "display.width", 200):
+        print(table.to_string(index=False))
+    return 0
+
+
+def cmd_plot_archive(args) -> int:
+    from poet.plots import plot_archive_spread
+
+    archive, _, _ = _archive_run(args.run)
+    plot_archive_spread(archive, args.out)
+    print(f"wrote {args.out}: {len(archive)} envs")
+    return 0
+
+
+def cmd_render(args) -> int:
+    from poet.render import render_gif
+
+    encoding = parse_encoding(args.encoding)
+    summary = render_gif(args.policy, encoding, args.out, seed=args.seed, fps=args.fps, width=args.width,
+                         terrain_seed=args.terrain_seed)
+    print(f"wrote {args.out}: {summary['frames']} frames at {args.fps} fps, {summary['bytes'] / 1e6:.2f} MB; "
+          f"the robot walked {summary['distance']:.2f} m" + (" and fell" if summary["fell"] else ""))
     return 0
 
 
@@ -407,6 +493,40 @@ def build_parser() -> argparse.ArgumentParser:
     plot_pretrain.add_argument("--out", required=True, help="PNG file to write")
     plot_pretrain.add_argument("--window", type=int, default=10, help="rolling-mean window (iterations)")
     plot_pretrain.set_defaults(handler=cmd_plot_pretrain)
+
+    compare = plot.add_parser("compare", help="test-set curves of runs and sweeps, mean +- std over seeds per algorithm")
+    compare.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories")
+    compare.add_argument("--out", required=True, help="PNG file to write")
+    compare.add_argument("--x", default="env_steps", choices=["env_steps", "iteration", "wall_time"])
+    compare.add_argument("--metric", default="distance", help="reward, distance or falls")
+    compare.add_argument("--per-terrain", action="store_true", help="one panel per test terrain")
+    compare.add_argument("--csv", help="also write the aggregated table here")
+    compare.set_defaults(handler=cmd_plot_compare)
+
+    plot_archive = plot.add_parser("archive", help="how a run's terrain archive spread over the encoding space")
+    plot_archive.add_argument("run", help="a run directory")
+    plot_archive.add_argument("--out", required=True, help="PNG file to write")
+    plot_archive.set_defaults(handler=cmd_plot_archive)
+
+    archive = commands.add_parser("archive", help="a run's terrain archive: table, gallery, lineage")
+    archive.add_argument("run", help="a run directory")
+    archive.add_argument("--sort", default="created", help="novelty, created or score")
+    archive.add_argument("--status", help="only active or retired envs")
+    archive.add_argument("--csv", help="also write the table here")
+    archive.add_argument("--render", metavar="FILE.png", help="draw the envs' terrains into a gallery instead")
+    archive.add_argument("--top", type=int, help="with --render: only the first N of the sorted table")
+    archive.add_argument("--lineage", type=int, metavar="ENV", help="the env's ancestors back to the first env")
+    archive.set_defaults(handler=cmd_archive)
+
+    render = commands.add_parser("render", help="an animated GIF of one rollout, the camera following the robot")
+    render.add_argument("--policy", required=True, help="a policy .npz file")
+    render.add_argument("--encoding", default="0,0,0,0,0,0,0,0", help="8 comma-separated values in [0,1]")
+    render.add_argument("--out", required=True, help="GIF file to write")
+    render.add_argument("--seed", type=int, default=0, help="episode seed")
+    render.add_argument("--terrain-seed", type=int, default=0, help="terrain seed")
+    render.add_argument("--fps", type=int, default=15, help="frames per second of the GIF (at most 60)")
+    render.add_argument("--width", type=int, default=240, help="frame width in pixels (height is 3/4 of it)")
+    render.set_defaults(handler=cmd_render)
 
     bench = commands.add_parser("bench", help="benchmarks").add_subparsers(
         dest="bench_command", required=True, metavar="SUBCOMMAND"

@@ -99,3 +99,136 @@ def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
     figure.savefig(out_png, dpi=90)
     plt.close(figure)
     return out_png
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(figure, out_png) -> Path:
+    out_png = Path(out_png)
+    out_png.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out_png, dpi=90)
+    _pyplot().close(figure)
+    return out_png
+
+
+def _in_progress_note(summaries, algorithm: str) -> str:
+    own = [s for s in summaries if s["algorithm"] == algorithm]
+    running = sum(not s["finished"] for s in own)
+    return f"{algorithm} ({len(own)} seed{'s' if len(own) != 1 else ''}" + (
+        f", {running} in progress)" if running else ")")
+
+
+def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
+    """Each algorithm's test curve: mean over seeds, shaded +- one standard deviation."""
+    from poet.analysis import METRICS, X_AXES
+
+    plt = _pyplot()
+    figure, axis = plt.subplots(figsize=(7.5, 4.5))
+    for algorithm, rows in table.groupby("algorithm", sort=False):
+        line, = axis.plot(rows[x], rows["mean"], label=_in_progress_note(summaries, algorithm))
+        axis.fill_between(rows[x], rows["mean"] - rows["std"], rows["mean"] + rows["std"], alpha=0.2,
+                          color=line.get_color(), linewidth=0)
+    axis.set_xlabel(X_AXES[x])
+    axis.set_ylabel(METRICS[metric])
+    title = "held-out test set: mean +- std over seeds"
+    if any(not s["finished"] for s in summaries):
+        title += "\n(runs in progress are drawn as far as they got)"
+    axis.set_title(title, fontsize=10)
+    axis.grid(alpha=0.3)
+    axis.legend(fontsize=8)
+    figure.tight_layout()
+    return _save(figure, out_png)
+
+
+def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) -> Path:
+    """One panel per test terrain, each algorithm's mean curve (+- std) in it."""
+    from poet.analysis import METRICS, X_AXES
+
+    plt = _pyplot()
+    terrains = list(dict.fromkeys(table["terrain"]))
+    cols = 4
+    rows_count = (len(terrains) + cols - 1) // cols
+    figure, axes = plt.subplots(rows_count, cols, figsize=(3.3 * cols, 2.6 * rows_count), squeeze=False,
+                                sharex=True, sharey=True)
+    colours = {a: f"C{i}" for i, a in enumerate(dict.fromkeys(table["algorithm"]))}
+    for axis, terrain in zip(axes.ravel(), terrains):
+        for algorithm, rows in table[table["terrain"] == terrain].groupby("algorithm", sort=False):
+            axis.plot(rows[x], rows["mean"], color=colours[algorithm],
+                      label=_in_progress_note(summaries, algorithm))
+            axis.fill_between(rows[x], rows["mean"] - rows["std"], rows["mean"] + rows["std"], alpha=0.15,
+                              color=colours[algorithm], linewidth=0)
+        axis.set_title(terrain, fontsize=9)
+        axis.grid(alpha=0.3)
+    for axis in axes.ravel()[len(terrains):]:
+        axis.axis("off")
+    for axis in axes[-1]:
+        axis.set_xlabel(X_AXES[x], fontsize=8)
+    for axis in axes[:, 0]:
+        axis.set_ylabel(METRICS[metric], fontsize=8)
+    axes.ravel()[0].legend(fontsize=7)
+    note = " (runs in progress drawn as far as they got)" if any(not s["finished"] for s in summaries) else ""
+    figure.suptitle(f"per test terrain: mean +- std over seeds{note}", fontsize=10)
+    figure.tight_layout()
+    return _save(figure, out_png)
+
+
+def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
+    """Top views of archive envs (``rows``: dicts with env_id, name, the encoding columns), in a grid."""
+    from terrains import CELL_SIZE, COLS, ENCODING_NAMES, ROWS, heightfield
+
+    plt = _pyplot()
+    cols = min(4, len(rows))
+    count = (len(rows) + cols - 1) // cols
+    figure, axes = plt.subplots(count, cols, figsize=(3.2 * cols, 3.4 * count), squeeze=False)
+    extent = (-COLS * CELL_SIZE / 2, COLS * CELL_SIZE / 2, -ROWS * CELL_SIZE / 2, ROWS * CELL_SIZE / 2)
+    for axis, row in zip(axes.ravel(), rows):
+        encoding = [float(row[name]) for name in ENCODING_NAMES]
+        field = heightfield(encoding, seed=int(row.get("terrain_seed", run_seed)))
+        image = axis.imshow(field, origin="lower", extent=extent, cmap="terrain")
+        figure.colorbar(image, ax=axis, fraction=0.046, pad=0.02)
+        axis.set_title(f"env {int(row['env_id'])} {row['name']}\n" + " ".join(f"{v:.2f}" for v in encoding), fontsize=7)
+        axis.set_xticks([])
+        axis.set_yticks([])
+    for axis in axes.ravel()[len(rows):]:
+        axis.axis("off")
+    figure.tight_layout()
+    return _save(figure, out_png)
+
+
+def plot_archive_spread(archive, out_png) -> Path:
+    """How the archive spread over the encoding space: each parameter against the iteration an env was
+    created, and a 2-D projection (principal components) of the encodings, coloured by creation time."""
+    import numpy as np
+
+    from terrains import ENCODING_NAMES
+
+    plt = _pyplot()
+    figure, axes = plt.subplots(3, 3, figsize=(11, 9))
+    created = archive["created"].to_numpy(dtype=float)
+    encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float)
+    for index, (axis, name) in enumerate(zip(axes.ravel(), ENCODING_NAMES)):
+        axis.scatter(created, encodings[:, index], c=created, cmap="viridis", s=14)
+        axis.set_title(name, fontsize=9)
+        axis.set_ylim(-0.05, 1.05)
+        axis.set_xlabel("created at iteration", fontsize=8)
+        axis.grid(alpha=0.3)
+    axis = axes.ravel()[-1]
+    centred = encodings - encodings.mean(axis=0)
+    if len(encodings) > 1 and np.abs(centred).max() > 0:
+        _, _, components = np.linalg.svd(centred, full_matrices=False)
+        projected = centred @ components[:2].T if len(components) > 1 else np.c_[centred @ components[0], np.zeros(len(centred))]
+    else:
+        projected = np.zeros((len(encodings), 2))
+    points = axis.scatter(projected[:, 0], projected[:, 1], c=created, cmap="viridis", s=14)
+    figure.colorbar(points, ax=axis, label="created at iteration")
+    axis.set_title("encodings, 2 principal components", fontsize=9)
+    figure.suptitle(f"the archive: {len(archive)} envs", fontsize=11)
+    figure.tight_layout()
+    return _save(figure, out_png)

@@ -6,7 +6,10 @@ the most novel child the agent passes the minimal criterion on, drop the
 oldest env when the list is over capacity, then train the agent on the
 list: ``ars_steps`` batched ARS steps (each direction on one env of the
 list, rewards centred per env) or, with ``generalist_step = "sequential"``,
-one ARS step on each env in turn, ``ars_steps`` times.
+``ars_steps`` ARS steps each on one env of the list, taking the envs in
+turn across iterations (the thesis trains on each env in turn).  Both spend
+the same steps per iteration, so they admit children at the same pace and
+differ only in what one ARS step sees.
 """
 
 from __future__ import annotations
@@ -39,8 +42,9 @@ def iteration(run, pool, state, rng) -> dict:
     else:
         falls = 0
         for _ in range(run.config.ars_steps):
-            for env in envs:
-                row = run.ars_steps(pool, state, [agent], [[env]], steps=1)
-                falls += row["rollout_falls"]
+            turn = state.extras.get("next_env", 0) % len(envs)
+            state.extras["next_env"] = turn + 1
+            row = run.ars_steps(pool, state, [agent], [[envs[turn]]], steps=1)
+            falls += row["rollout_falls"]
         row["rollout_falls"] = falls
     return {**row, "admitted": int(child is not None)}

@@ -1,0 +1,192 @@
+"""Reading run and sweep directories with pandas: test-set curves, their mean and spread over seeds, archives.
+
+A run directory (``poet run``) holds ``run.json``, ``metrics.csv``,
+``test.csv``, ``archive.csv`` and ``agents/``; a sweep directory (``poet
+sweep``) holds ``sweep.json`` and run directories.  Nothing here writes to
+either.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+X_AXES = {"env_steps": "env steps (charged)", "iteration": "iteration", "wall_time": "wall time (s)"}
+METRICS = {"reward": "test reward per episode", "distance": "test distance (m in 7 s)",
+           "falls": "test falls (fraction of episodes)"}
+# Per (iteration, terrain) the best agent by distance speaks for a population (as the run's own test score).
+_VALUE_COLUMNS = {"reward": "reward", "distance": "distance_m", "falls": "fell"}
+
+
+class AnalysisError(ValueError):
+    """Input that cannot be analysed; the message is one line."""
+
+
+def find_runs(paths) -> list[Path]:
+    """Run directories in ``paths``: each a run (``run.json``) or a sweep (``sweep.json``, its runs)."""
+    runs: list[Path] = []
+    for path in map(Path, paths):
+        if (path / "run.json").is_file():
+            runs.append(path)
+        elif (path / "sweep.json").is_file():
+            try:
+                sweep = json.loads((path / "sweep.json").read_text())
+                listed = [path / run["path"] for run in sweep["runs"]]
+            except (json.JSONDecodeError, KeyError, TypeError) as error:
+                raise AnalysisError(f"{path / 'sweep.json'} is unreadable ({error})") from None
+            runs.extend(run for run in listed if (run / "run.json").is_file())  # not started yet: nothing to draw
+        else:
+            raise AnalysisError(f"{path} is neither a run directory (run.json) nor a sweep (sweep.json)")
+    if not runs:
+        raise AnalysisError("no run has started in the given directories")
+    return runs
+
+
+def read_run(run_dir) -> dict:
+    """``{"path", "algorithm", "seed", "budget", "finished", "test", "metrics"}`` (DataFrames) of one run."""
+    import pandas as pd
+
+    from poet.sweep import run_status
+
+    run_dir = Path(run_dir)
+    try:
+        info = json.loads((run_dir / "run.json").read_text())
+        test = pd.read_csv(run_dir / "test.csv")
+        metrics = pd.read_csv(run_dir / "metrics.csv")
+    except (OSError, json.JSONDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
+        raise AnalysisError(f"{run_dir} is not a readable run ({error})") from None
+    if test.empty:
+        raise AnalysisError(f"{run_dir} has no test-set row yet")
+    return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
+            "budget": info.get("budget"), "finished": run_status(run_dir)["status"] == "finished",
+            "test": test, "metrics": metrics}
+
+
+def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False):
+    """One run's test score at every test: a DataFrame with iteration, env_steps, wall_time, value
+    (and terrain when ``per_terrain``).
+
+    Per (test, terrain) the agent with the best mean distance is the run's
+    answer (a population's best specialist; a generalist answers alone), as
+    in the run's own ``test_distance_m``; without ``per_terrain`` the value
+    is the mean over terrains (falls: the fraction of those agents' episodes
+    that fell).
+    """
+    if metric not in METRICS:
+        raise AnalysisError(f"unknown metric {metric!r}; choose from {', '.join(METRICS)}")
+    test = run["test"]
+    means = test.groupby(["iteration", "env_steps", "terrain", "agent"], sort=False).agg(
+        reward=("reward", "mean"), distance_m=("distance_m", "mean"), fell=("fell", "mean")).reset_index()
+    best = means.loc[means.groupby(["iteration", "terrain"], sort=False)["distance_m"].idxmax()]
+    column = _VALUE_COLUMNS[metric]
+    if per_terrain:
+        curve = best[["iteration", "env_steps", "terrain", column]].rename(columns={column: "value"})
+    else:
+        curve = best.groupby(["iteration", "env_steps"], sort=True)[column].mean().reset_index().rename(
+            columns={column: "value"})
+    # The test after iteration i is written with metrics row i - 1 (the test at iteration 0 comes first).
+    wall = dict(zip(run["metrics"]["iteration"] + 1, run["metrics"]["wall_time_s"]))
+    curve["wall_time"] = [0.0 if i == 0 else wall.get(i, np.nan) for i in curve["iteration"]]
+    return curve.sort_values("iteration").reset_index(drop=True)
+
+
+def aggregate(curves: list, *, x: str = "env_steps", points: int = 60):
+    """Mean and standard deviation over seeds of curves (x, value) on a common x grid.
+
+    Each curve is interpolated linearly between its own tests and never
+    extrapolated: at a grid point only the seeds that got that far count
+    (column ``n``).  Returns a DataFrame with x, mean, std, n.
+    """
+    import pandas as pd
+
+    if x not in X_AXES:
+        raise AnalysisError(f"unknown x axis {x!r}; choose from {', '.join(X_AXES)}")
+    series = [(c[x].to_numpy(dtype=float), c["value"].to_numpy(dtype=float)) for c in curves]
+    series = [(xs[~np.isnan(xs)], ys[~np.isnan(xs)]) for xs, ys in series]
+    end = max(xs.max() for xs, _ in series if len(xs))
+    # Iterations are where the tests were; env steps and time differ between seeds, so add an even grid.
+    extra = [] if x == "iteration" else [np.linspace(0.0, end, points)]
+    grid = np.unique(np.concatenate(extra + [xs for xs, _ in series]))
+    rows = []
+    for point in grid:
+        values = [np.interp(point, xs, ys) for xs, ys in series if len(xs) and xs.min() <= point <= xs.max()]
+        if values:
+            rows.append({x: point, "mean": float(np.mean(values)), "std": float(np.std(values)), "n": len(values)})
+    return pd.DataFrame(rows)
+
+
+def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False):
+    """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, mean, std, n; run summaries)."""
+    import pandas as pd
+
+    runs = [read_run(path) for path in run_dirs]
+    frames = []
+    for algorithm in dict.fromkeys(run["algorithm"] for run in runs):
+        own = [run for run in runs if run["algorithm"] == algorithm]
+        curves = [test_curve(run, metric=metric, per_terrain=per_terrain) for run in own]
+        if per_terrain:
+            for terrain in dict.fromkeys(curves[0]["terrain"]):
+                table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x)
+                frames.append(table.assign(algorithm=algorithm, terrain=terrain))
+        else:
+            frames.append(aggregate(curves, x=x).assign(algorithm=algorithm))
+    table = pd.concat(frames, ignore_index=True)
+    leading = ["algorithm", "terrain"] if per_terrain else ["algorithm"]
+    summaries = [{"algorithm": run["algorithm"], "seed": run["seed"], "finished": run["finished"],
+                  "path": str(run["path"])} for run in runs]
+    return table[leading + [x, "mean", "std", "n"]], summaries
+
+
+# ---------------------------------------------------------------- the archive
+ARCHIVE_SORTS = {"novelty": ("novelty", False), "created": ("created", True), "score": ("best_score", False)}
+
+
+def read_archive(run_dir):
+    """A run's ``archive.csv`` as a DataFrame (one row per env ever admitted)."""
+    import pandas as pd
+
+    run_dir = Path(run_dir)
+    if not (run_dir / "run.json").is_file():
+        raise AnalysisError(f"{run_dir} is not a run directory (no run.json)")
+    try:
+        archive = pd.read_csv(run_dir / "archive.csv")
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
+        raise AnalysisError(f"{run_dir} has no readable archive.csv ({error})") from None
+    archive["parent"] = archive["parent"].astype("Int64")
+    return archive
+
+
+def archive_table(archive, *, sort: str = "created", status: str | None = None):
+    """The archive with a compact ``encoding`` column, filtered by ``status`` and sorted by ``sort``."""
+    from terrains import ENCODING_NAMES
+
+    if sort not in ARCHIVE_SORTS:
+        raise AnalysisError(f"unknown sort key {sort!r}; choose from {', '.join(ARCHIVE_SORTS)}")
+    if status is not None and status not in ("active", "retired"):
+        raise AnalysisError(f"unknown status {status!r}; choose from active, retired")
+    table = archive.copy()
+    table["encoding"] = [",".join(f"{v:.2f}" for v in row) for row in table[list(ENCODING_NAMES)].to_numpy()]
+    if status is not None:
+        table = table[table["status"] == status]
+    column, ascending = ARCHIVE_SORTS[sort]
+    table = table.sort_values([column, "env_id"], ascending=[ascending, True], na_position="last")
+    columns = ["env_id", "name", "encoding", "dominant_type", "parent", "created", "novelty", "criterion_score",
+               "status", "best_agent", "best_score"]
+    return table[columns].reset_index(drop=True)
+
+
+def lineage(archive, env_id: int) -> list[dict]:
+    """The env and its ancestors, oldest last, each as a row dict (stops at an env without a parent)."""
+    import pandas as pd
+
+    by_id = {int(row["env_id"]): row for row in archive.to_dict("records")}
+    if env_id not in by_id:
+        raise AnalysisError(f"env {env_id} is not in the archive (ids {min(by_id)}..{max(by_id)})")
+    chain, current = [], env_id
+    while current is not None and current in by_id and all(current != row["env_id"] for row in chain):
+        row = by_id[current]
+        chain.append(row)
+        current = None if pd.isna(row["parent"]) else int(row["parent"])
+    return chain
