@@ -155,6 +155,7 @@ def read_archive(run_dir):
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
         raise AnalysisError(f"{run_dir} has no readable archive.csv ({error})") from None
     archive["parent"] = archive["parent"].astype("Int64")
+    archive["name"] = archive["name"].fillna("")  # open-ended children have no name
     return archive
 
 

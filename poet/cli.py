@@ -243,7 +243,7 @@ def cmd_render(args) -> int:
 
     encoding = parse_encoding(args.encoding)
     summary = render_gif(args.policy, encoding, args.out, seed=args.seed, fps=args.fps, width=args.width,
-                         terrain_seed=args.terrain_seed)
+                         terrain_seed=args.terrain_seed, seconds=args.seconds)
     print(f"wrote {args.out}: {summary['frames']} frames at {args.fps} fps, {summary['bytes'] / 1e6:.2f} MB; "
           f"the robot walked {summary['distance']:.2f} m" + (" and fell" if summary["fell"] else ""))
     return 0
@@ -449,7 +449,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--seeds", default="0", help="run seeds: a range like 0-4 or a list like 0,1,5")
     sweep.add_argument("--budget", default="quick", help="smoke, quick, long or thesis (see poet run --list)")
     sweep.add_argument("--out", required=True, help="sweep directory (never overwritten without --resume)")
-    sweep.add_argument("--config", help="JSON: curriculum keys for all, and per-algorithm sections (docs/sweeps.md)")
+    sweep.add_argument("--config", help="JSON: curriculum keys for all, and per-algorithm sections (docs/workflow.md)")
     sweep.add_argument("--workers", type=int, help="rollout workers (default: one per core; on a cluster, per run)")
     sweep.add_argument("--address", help="join a Ray cluster at HOST:PORT and run the runs side by side")
     sweep.add_argument("--resume", action="store_true", help="finish the sweep in --out (finished runs are skipped)")
@@ -526,6 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--terrain-seed", type=int, default=0, help="terrain seed")
     render.add_argument("--fps", type=int, default=15, help="frames per second of the GIF (at most 60)")
     render.add_argument("--width", type=int, default=240, help="frame width in pixels (height is 3/4 of it)")
+    render.add_argument("--seconds", type=float, default=7.0, help="how much of the 7-s episode to show")
     render.set_defaults(handler=cmd_render)
 
     bench = commands.add_parser("bench", help="benchmarks").add_subparsers(

@@ -10,12 +10,12 @@ STEPS_PER_SECOND = 60  # the policy's rate: one frame per env step at most
 
 
 def render_gif(policy_path, encoding, out_path, *, seed: int = 0, terrain_seed: int = 0, fps: int = 15,
-               width: int = 240) -> dict:
+               width: int = 240, seconds: float = 7.0) -> dict:
     """Run one unperturbed episode of ``policy_path`` on ``encoding`` and write it as a looping GIF.
 
     A frame every ``60 / fps`` env steps, played at ``fps``, so the GIF runs
-    in real time; ``width`` x ``3/4 width`` pixels.  Returns frames, bytes,
-    distance and fell.
+    in real time; ``width`` x ``3/4 width`` pixels; the first ``seconds`` of
+    the episode (at most its 7 s).  Returns frames, bytes, distance and fell.
     """
     from PIL import Image
 
@@ -28,6 +28,8 @@ def render_gif(policy_path, encoding, out_path, *, seed: int = 0, terrain_seed: 
         raise ValueError(f"--fps must be between 1 and {STEPS_PER_SECOND}, got {fps}")
     if not 32 <= width <= 1280:
         raise ValueError(f"--width must be between 32 and 1280 pixels, got {width}")
+    if not 0 < seconds <= 7.0:
+        raise ValueError(f"--seconds must be in (0, 7], got {seconds}")
     out_path = Path(out_path)
     if out_path.suffix.lower() != ".gif":
         raise ValueError(f"--out must name a .gif file, got {out_path}")
@@ -38,10 +40,11 @@ def render_gif(policy_path, encoding, out_path, *, seed: int = 0, terrain_seed: 
     frames = []
 
     def grab(env, info) -> None:
-        if info["steps"] % every == 0:
+        if (info["steps"] - 1) % every == 0:  # after steps 1, 1 + every, ...
             frames.append(Image.fromarray(env.render(width=width, height=height)))
 
     env = A1TerrainEnv(random_pushes=False, randomize_friction=False)
+    env.configure(max_steps=max(1, round(seconds * STEPS_PER_SECOND)))
     try:
         result = run_episode(env, policy, seed=seed, options={"encoding": list(encoding), "terrain_seed": terrain_seed},
                              observer=grab)

@@ -1,0 +1,193 @@
+"""Comparison tables and plots, archive tables, galleries and lineages, rollout GIFs: from small run directories."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from poet.analysis import AnalysisError, aggregate, archive_table, compare_table, find_runs, lineage, read_archive
+from tests.conftest import run_poet
+from tests.test_curricula_runs import TINY
+
+TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
+                "final_heading_deg"]
+
+
+def write_run(path, *, algorithm, seed, tests, finished=True):
+    """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]}."""
+    from poet.curricula.budget import Budget
+
+    path.mkdir(parents=True)
+    (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": "tiny", "config": {}}))
+    with open(path / "test.csv", "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(TEST_COLUMNS)
+        for (iteration, steps), episodes in tests.items():
+            for (agent, terrain), outcomes in episodes.items():
+                for episode, (distance, fell) in enumerate(outcomes):
+                    writer.writerow([iteration, steps, agent, terrain, 1, episode, 10 * distance, distance, int(fell), 0])
+    iterations = sorted({iteration for iteration, _ in tests})
+    with open(path / "metrics.csv", "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["iteration", "wall_time_s"])
+        for iteration in range(max(iterations, default=0)):
+            writer.writerow([iteration, 10.0 * (iteration + 1)])
+    budget = Budget(100)
+    budget.add("optimisation", 100 if finished else 50)
+    np.savez(path / "checkpoint.npz", state=np.array(json.dumps({"budget": budget.to_json()})))
+
+
+@pytest.fixture
+def two_algorithms(tmp_path):
+    # "pop": two agents; per terrain the better one by distance answers.
+    write_run(tmp_path / "pop0", algorithm="pop", seed=0, tests={
+        (0, 0): {("a", "t1"): [(1.0, 0), (1.0, 0)], ("b", "t1"): [(0.5, 1), (0.5, 1)],
+                 ("a", "t2"): [(0.2, 1), (0.0, 1)], ("b", "t2"): [(0.6, 0), (0.4, 0)]},
+        (2, 100): {("a", "t1"): [(2.0, 0), (2.0, 0)], ("b", "t1"): [(0.5, 0), (0.5, 0)],
+                   ("a", "t2"): [(1.0, 0), (1.0, 1)], ("b", "t2"): [(0.6, 0), (0.4, 0)]}})
+    write_run(tmp_path / "pop1", algorithm="pop", seed=1, finished=False, tests={
+        (0, 0): {("a", "t1"): [(1.0, 0), (1.0, 0)], ("a", "t2"): [(0.5, 0), (0.5, 0)]},
+        (2, 50): {("a", "t1"): [(1.5, 0), (1.5, 0)], ("a", "t2"): [(0.5, 0), (0.5, 0)]}})
+    write_run(tmp_path / "gen0", algorithm="gen", seed=0, tests={
+        (0, 0): {("g", "t1"): [(1.0, 0)], ("g", "t2"): [(1.0, 0)]},
+        (2, 100): {("g", "t1"): [(1.2, 0)], ("g", "t2"): [(0.8, 1)]}})
+    return tmp_path
+
+
+def test_the_best_agent_per_terrain_answers_and_seeds_aggregate_without_extrapolating(two_algorithms):
+    runs = find_runs([two_algorithms / name for name in ("pop0", "pop1", "gen0")])
+    table, summaries = compare_table(runs, metric="distance", x="env_steps")
+    pop = table[table["algorithm"] == "pop"].set_index("env_steps")
+    # pop0 at 0 steps: t1 best is a (1.0), t2 best is b (0.5): mean 0.75; pop1: (1.0 + 0.5) / 2 = 0.75.
+    assert pop.loc[0.0, "mean"] == pytest.approx(0.75) and pop.loc[0.0, "std"] == pytest.approx(0.0)
+    # At 50 steps: pop0 interpolated halfway to (2.0 + 1.0) / 2 = 1.5, i.e. 1.125; pop1 got there with 1.0.
+    assert pop.loc[50.0, "mean"] == pytest.approx((1.125 + 1.0) / 2) and pop.loc[50.0, "n"] == 2
+    assert pop.loc[100.0, "n"] == 1 and pop.loc[100.0, "mean"] == pytest.approx(1.5)  # pop1 stopped at 50
+    assert [s["finished"] for s in summaries] == [True, False, True]
+    falls, _ = compare_table(runs, metric="falls", x="iteration")
+    gen = falls[falls["algorithm"] == "gen"].set_index("iteration")
+    assert list(gen.index) == [0, 2] and gen.loc[2, "mean"] == pytest.approx(0.5)
+    # Wall time: the test after iteration 2 came with metrics row 1 (20 s).
+    by_time, _ = compare_table(runs[2:], metric="distance", x="wall_time")
+    assert by_time["wall_time"].max() == pytest.approx(20.0)
+
+
+def test_aggregate_refuses_unknown_axes_and_metrics(two_algorithms):
+    with pytest.raises(AnalysisError, match="unknown metric"):
+        compare_table(find_runs([two_algorithms / "gen0"]), metric="speed")
+    with pytest.raises(AnalysisError, match="unknown x axis"):
+        aggregate([], x="time")
+
+
+def test_plot_compare_writes_the_figure_and_the_table(two_algorithms, tmp_path):
+    out, table = tmp_path / "compare.png", tmp_path / "compare.csv"
+    dirs = [str(two_algorithms / name) for name in ("pop0", "pop1", "gen0")]
+    result = run_poet("plot", "compare", *dirs, "--out", str(out), "--csv", str(table))
+    assert result.returncode == 0, result.stderr
+    assert "1 still in progress" in result.stdout
+    assert out.stat().st_size > 10_000 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with open(table, newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    assert {row["algorithm"] for row in rows} == {"pop", "gen"}
+    per_terrain = tmp_path / "per_terrain.csv"
+    result = run_poet("plot", "compare", *dirs, "--out", str(tmp_path / "terrains.png"), "--per-terrain", "--csv",
+                      str(per_terrain), "--metric", "falls")
+    assert result.returncode == 0, result.stderr
+    with open(per_terrain, newline="") as stream:
+        assert {(row["algorithm"], row["terrain"]) for row in csv.DictReader(stream)} == {
+            ("pop", "t1"), ("pop", "t2"), ("gen", "t1"), ("gen", "t2")}
+
+
+def test_bad_directories_are_one_line(tmp_path, two_algorithms):
+    (tmp_path / "empty").mkdir()
+    empty_run = tmp_path / "no_tests"
+    write_run(empty_run, algorithm="gen", seed=0, tests={})
+    for args, message in [
+        (["plot", "compare", str(tmp_path / "empty"), "--out", str(tmp_path / "x.png")], "neither a run"),
+        (["plot", "compare", str(empty_run), "--out", str(tmp_path / "x.png")], "no test-set row yet"),
+        (["plot", "compare", str(two_algorithms / "gen0"), "--metric", "speed", "--out", str(tmp_path / "x.png")],
+         "unknown metric"),
+        (["archive", str(tmp_path / "empty")], "not a run directory"),
+    ]:
+        result = run_poet(*args)
+        lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+        assert result.returncode == 2 and len(lines) == 1 and message in lines[0], (args, result.stderr)
+    assert not (tmp_path / "x.png").exists()
+
+
+@pytest.fixture(scope="module")
+def open_poet_run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("archive")
+    config = root / "tiny.json"
+    config.write_text(json.dumps(TINY))
+    out = root / "run"
+    result = run_poet("run", "open-poet", "--out", str(out), "--config", str(config), "--local", "--no-progress")
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def test_archive_table_sorts_filters_and_traces_lineage(open_poet_run):
+    archive = read_archive(open_poet_run)
+    assert len(archive) >= 3 and archive["env_id"].tolist() == sorted(archive["env_id"])
+    by_novelty = archive_table(archive, sort="novelty")
+    novelties = by_novelty["novelty"].dropna().tolist()
+    assert novelties == sorted(novelties, reverse=True) and np.isnan(by_novelty["novelty"].iloc[-1])  # flat: none
+    assert set(archive_table(archive, status="active")["status"]) == {"active"}
+    youngest = int(archive["env_id"].max())
+    chain = lineage(archive, youngest)
+    assert int(chain[0]["env_id"]) == youngest and int(chain[-1]["env_id"]) == 0
+    for child, parent in zip(chain, chain[1:]):
+        assert int(child["parent"]) == int(parent["env_id"])
+    with pytest.raises(AnalysisError, match="not in the archive"):
+        lineage(archive, 999)
+    with pytest.raises(AnalysisError, match="unknown sort key"):
+        archive_table(archive, sort="age")
+
+
+def test_archive_commands(open_poet_run, tmp_path):
+    table = tmp_path / "archive.csv"
+    result = run_poet("archive", str(open_poet_run), "--sort", "score", "--csv", str(table))
+    assert result.returncode == 0, result.stderr
+    with open(table, newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == len(read_archive(open_poet_run)) and "encoding" in rows[0]
+    youngest = rows and max(int(row["env_id"]) for row in rows)
+    result = run_poet("archive", str(open_poet_run), "--lineage", str(youngest))
+    assert result.returncode == 0 and "back to env 0 (flat ground)" in result.stdout, result.stderr
+    gallery = tmp_path / "gallery.png"
+    result = run_poet("archive", str(open_poet_run), "--render", str(gallery), "--top", "2")
+    assert result.returncode == 0 and "2 envs" in result.stdout, result.stderr
+    assert gallery.stat().st_size > 10_000
+    spread = tmp_path / "spread.png"
+    result = run_poet("plot", "archive", str(open_poet_run), "--out", str(spread))
+    assert result.returncode == 0 and spread.stat().st_size > 20_000, result.stderr
+    for args, message in [(["--lineage", "999"], "not in the archive"), (["--sort", "age"], "unknown sort key"),
+                          (["--status", "asleep"], "unknown status")]:
+        result = run_poet("archive", str(open_poet_run), *args)
+        assert result.returncode == 2 and message in result.stderr, result.stderr
+
+
+def test_render_writes_a_small_looping_gif(tmp_path):
+    from PIL import Image
+
+    from policies import PRETRAINED_FLAT
+
+    out = tmp_path / "walk.gif"
+    result = run_poet("render", "--policy", str(PRETRAINED_FLAT), "--encoding", "0,0,0.3,0.5,0,0,0,0", "--out",
+                      str(out), "--seconds", "1", "--fps", "10", "--width", "96")
+    assert result.returncode == 0, result.stderr
+    with Image.open(out) as image:
+        assert image.format == "GIF" and image.size == (96, 72) and image.n_frames == 10
+        assert image.info["duration"] == 100 and image.info.get("loop") == 0
+        first = np.asarray(image.convert("RGB"), dtype=float)
+        image.seek(9)
+        last = np.asarray(image.convert("RGB"), dtype=float)
+    assert np.abs(first - last).mean() > 1.0  # it moves
+    for args, message in [(["--fps", "0"], "--fps"), (["--out", str(tmp_path / "walk.png")], ".gif")]:
+        result = run_poet("render", "--policy", str(PRETRAINED_FLAT), "--out", str(tmp_path / "x.gif"), *args)
+        assert result.returncode == 2 and message in result.stderr, result.stderr
+    not_policy = tmp_path / "p.npz"
+    not_policy.write_bytes(b"junk")
+    result = run_poet("render", "--policy", str(not_policy), "--out", str(tmp_path / "y.gif"))
+    assert result.returncode == 2 and not (tmp_path / "y.gif").exists()
