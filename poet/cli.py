@@ -116,6 +116,12 @@ def cmd_run(args) -> int:
         overrides = read_json(args.config, "config file")
         if not isinstance(overrides, dict):
             raise UserError(f"config file {args.config} must hold a JSON object")
+    if args.target is not None:
+        if args.algorithm != "ramp":
+            raise UserError("--target is for the ramp curriculum only")
+        if args.resume:
+            raise UserError("a resumed run keeps its target; resume without --target")
+        overrides = {**(overrides or {}), "ramp_target": args.target}
     from poet.workers import make_pool
 
     run = CurriculumRun(ALGORITHMS[args.algorithm], args.out, budget=args.budget, config_overrides=overrides,
@@ -430,7 +436,8 @@ def build_parser() -> argparse.ArgumentParser:
     pretrain.set_defaults(handler=cmd_pretrain)
 
     run = commands.add_parser("run", help="run a curriculum (an outer loop of the thesis) from the pre-trained policy")
-    run.add_argument("algorithm", nargs="?", help="specialists, generalist, open-poet, close-poet or open-generalist")
+    run.add_argument("algorithm", nargs="?", help="a curriculum: specialists, generalist, open-poet, close-poet, "
+                     "open-generalist, or a baseline: random, levels, ramp")
     run.add_argument("--out", help="run directory (never overwritten without --resume)")
     run.add_argument("--budget", default="quick", help="smoke, quick, long or thesis (see --list)")
     run.add_argument("--config", help="JSON file overriding the budget's settings (docs/curricula.md)")
@@ -439,6 +446,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--address", help="join a Ray cluster at HOST:PORT instead of starting Ray here")
     run.add_argument("--init", metavar="POLICY", help="start from this policy file (default: the shipped pre-trained one)")
     run.add_argument("--resume", action="store_true", help="continue the run in --out where it stopped")
+    run.add_argument("--target", metavar="ENC", help="ramp only: the target terrain, 8 comma-separated values in [0,1]")
     run.add_argument("--list", action="store_true", help="list the algorithms and budgets")
     run.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -177,3 +177,47 @@ def test_budget_configs_and_unknown_keys():
             budget_config("quick", overrides)
     with pytest.raises(ConfigError, match="unknown budget"):
         budget_config("huge")
+
+
+def test_levels_promote_demote_and_stay_inside_the_ladder():
+    from poet.curricula.progression import next_level
+
+    rules = dict(top=8, promote_m=1.3, demote_m=0.6)
+    assert next_level(3, distance=1.5, fell=0.0, **rules) == 4  # far enough, no fall: up
+    assert next_level(3, distance=1.5, fell=0.25, **rules) == 3  # far, but a fall: stays
+    assert next_level(3, distance=1.0, fell=0.0, **rules) == 3  # between the bounds: stays
+    assert next_level(3, distance=0.5, fell=0.0, **rules) == 2  # too little: down
+    assert next_level(3, distance=1.5, fell=0.75, **rules) == 2  # fell in most episodes: down
+    assert next_level(8, distance=2.0, fell=0.0, **rules) == 8 and next_level(1, distance=0.0, fell=1.0, **rules) == 1
+    with pytest.raises(ValueError):
+        next_level(9, distance=1.0, fell=0.0, **rules)
+
+
+def test_ramp_moves_along_the_line_on_success_only():
+    from poet.curricula.progression import ramp_advance, ramp_encoding
+
+    target = (0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 0.0, 0.0)
+    assert ramp_encoding(target, 0.0) == (0.0,) * 8 and ramp_encoding(target, 1.0) == target
+    assert ramp_encoding(target, 0.3) == pytest.approx((0.0, 0.0, 0.3, 0.15, 0.0, 0.0, 0.0, 0.0))
+    position, path = 0.0, []
+    for distance, fell in [(1.5, 0.0), (1.0, 0.0), (1.5, 0.5), (1.4, 0.0), (2.0, 0.0)]:
+        position = ramp_advance(position, distance=distance, fell=fell, step=0.4, success_m=1.3)
+        path.append(position)
+    assert path == pytest.approx([0.4, 0.4, 0.4, 0.8, 1.0])  # never back, never past the target
+
+
+def test_random_box_is_seeded_and_draws_each_type_half_the_time():
+    from poet.curricula.sources import RandomBox
+
+    box = RandomBox(0.5)
+    draws = np.array([box.draw(np.random.default_rng([7, i])) for i in range(2000)])
+    again = np.array([box.draw(np.random.default_rng([7, i])) for i in range(2000)])
+    assert np.array_equal(draws, again) and draws.min() >= 0.0 and draws.max() <= 1.0
+    present = draws[:, 0::2] > 0
+    assert np.allclose(present.mean(axis=0), 0.5, atol=0.04)
+    # A present type's parameters are uniform; an absent type's are both zero.
+    assert np.allclose(draws[:, 2][present[:, 1]].mean(), 0.5, atol=0.03)
+    assert np.all(draws[:, 3][~present[:, 1]] == 0.0)
+    assert np.all(RandomBox(0.0).draw(np.random.default_rng(0)) == np.zeros(8))
+    with pytest.raises(ValueError):
+        RandomBox(1.5)

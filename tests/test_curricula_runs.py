@@ -12,11 +12,13 @@ import pytest
 
 from tests.conftest import ROOT, run_poet
 
-ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist")
-# Short episodes and tiny populations; the criterion's bounds fit 30-step episodes (scores ~1-3).
+ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist", "random", "levels", "ramp")
+# Short episodes and tiny populations; the criterion's bounds fit 30-step episodes (scores ~1-3), and so do
+# the levels' and the ramp's distances (a few cm in 0.5 s), so that they move in a tiny run.
 TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "children": 3, "ars_steps": 1,
         "eval_episodes": 1, "ars": {"directions": 2, "top_directions": 1}, "test_every": 2, "test_episodes": 1,
-        "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0}
+        "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0,
+        "levels_promote_m": 0.005, "levels_demote_m": -1.0, "ramp_success_m": 0.005, "ramp_step": 0.25}
 
 
 @pytest.fixture
@@ -42,7 +44,9 @@ def run_outcome(run_dir) -> dict:
     for path in sorted((run_dir / "agents").glob("*.npz")):
         with np.load(path, allow_pickle=False) as data:
             agents[path.name] = data["params"].tobytes()
+    progress = rows(run_dir / "progress.csv") if (run_dir / "progress.csv").exists() else None
     return {"metrics": metrics, "test": rows(run_dir / "test.csv"), "archive": rows(run_dir / "archive.csv"),
+            "progress": progress,
             "state": json.dumps(state, sort_keys=True), "arrays": arrays, "agents": agents}
 
 
@@ -68,15 +72,28 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     agents = sorted(p.stem for p in (out / "agents").glob("*.npz"))
     last_test = [row for row in test if row["iteration"] == test[-1]["iteration"]]
     assert agents and {row["agent"] for row in last_test} == set(agents)  # the last test: the agents left
-    assert {row["terrain"] for row in test} == {"steps", "stairs", "hills", "mountains", "gentle_mix",
-                                               "rolling_blocks", "stepped_stairs", "rough_mix"}
+    from terrains import default_test_set
+
+    assert {row["terrain"] for row in test} == {t["name"] for t in default_test_set()}
     archive = rows(out / "archive.csv")
     assert archive and all(row["status"] in ("active", "retired") for row in archive)
     if algorithm in ("open-poet", "open-generalist"):
         assert int(last["archive_size"]) == len(archive) > 1  # the wide criterion admitted children
         assert any(row["parent"] != "" and row["novelty"] != "" for row in archive)
+    elif algorithm == "random":  # every iteration's fresh terrains, the last ones active
+        assert len(archive) == TINY["population"] * len(metrics)
+        assert sum(row["status"] == "active" for row in archive) == TINY["population"]
+    elif algorithm == "ramp":  # flat ground and the points the lines moved to, each the child of the one before
+        assert len(archive) > 4 and all(row["parent"] != "" for row in archive[1:])
+        progress = rows(out / "progress.csv")
+        assert {row["name"] for row in progress} == {"ramp_mountains", "ramp_steps", "ramp_hills", "ramp_stairs"}
+        assert max(float(row["value"]) for row in progress) > 0
     else:
         assert len(archive) == (2 if algorithm == "close-poet" else 32)
+    if algorithm == "levels":
+        progress = rows(out / "progress.csv")
+        assert {row["name"] for row in progress} == {f"level_{kind}" for kind in ("mountains", "steps", "hills", "stairs")}
+        assert max(float(row["value"]) for row in progress) > 1  # promoted
     from policies import load_policy
 
     _, _, metadata = load_policy(out / "agents" / f"{agents[0]}.npz")
@@ -131,6 +148,9 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):
         (["run", "open-poet", "--out", str(out), "--config", str(test_config)], "must have 8 values"),
         (["run", "open-poet", "--out", str(tmp_path / "none"), "--resume"], "no run to resume"),
         (["run", "open-poet", "--out", str(tmp_path)], "not empty"),
+        (["run", "ramp", "--out", str(out), "--target", "0.1,0.2"], "8 values"),
+        (["run", "ramp", "--out", str(out), "--target", "0,0,1.5,0,0,0,0,0"], "outside [0, 1]"),
+        (["run", "levels", "--out", str(out), "--target", "0,0,1,0,0,0,0,0"], "ramp curriculum only"),
     ]
     for args, message in cases:
         result = run_poet(*args, "--local")

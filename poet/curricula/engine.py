@@ -85,6 +85,13 @@ class CurriculumConfig:
     # The open generalist's ARS step over its env list: "batched" (each
     # direction on one env of the list) or "sequential" (one step per env in turn).
     generalist_step: str = "batched"
+    # Baselines (docs/curricula.md): domain randomisation's box, terrain levels' rules, the ramp.
+    random_type_probability: float = 0.5
+    levels_promote_m: float = 1.3  # about 70% of what the pre-trained policy walks on flat ground (1.8 m)
+    levels_demote_m: float = 0.6  # a third of it
+    ramp_target: str = ""  # "" = one line per terrain type to the grid's hardest cell; else 8 comma-separated values
+    ramp_step: float = 0.1
+    ramp_success_m: float = 1.3
     # The test set: every ``test_every`` iterations, not charged to the budget.
     test_every: int = 5
     test_episodes: int = 1
@@ -112,6 +119,12 @@ class CurriculumConfig:
             raise ValueError("budget_env_steps, ars_steps, population and eval_episodes must be at least 1")
         if self.test_every < 1 or self.test_episodes < 1 or self.test_terrain_seeds < 1 or self.children < 1:
             raise ValueError("test_every, test_episodes, test_terrain_seeds and children must be at least 1")
+        if self.ramp_target:
+            parse_target(self.ramp_target)
+        if not 0.0 < self.ramp_step <= 1.0:
+            raise ValueError("ramp_step must be in (0, 1]")
+        if self.levels_demote_m > self.levels_promote_m:
+            raise ValueError("levels_demote_m must not exceed levels_promote_m")
         if self.generalist_step not in ("batched", "sequential"):
             raise ValueError("generalist_step must be 'batched' or 'sequential'")
         if self.sampling not in ("uniform", "weighted"):
@@ -163,6 +176,17 @@ BUDGETS = {
 SECONDS_PER_MILLION_STEPS = 700.0  # both workers here: the smoke run measured 41 s for 63 k charged steps (docs/curricula.md)
 
 
+def parse_target(text: str) -> tuple:
+    """A ramp target: 8 comma-separated values in [0, 1]; ValueError (one line) if not."""
+    from terrains.generate import validate_encoding
+
+    try:
+        values = [float(v) for v in str(text).split(",")]
+    except ValueError:
+        raise ValueError(f"ramp target {text!r} must be 8 comma-separated numbers") from None
+    return tuple(float(v) for v in validate_encoding(values))
+
+
 def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:
     """The config of budget ``name`` with a config file's ``overrides`` on top (unknown keys refused)."""
     if name not in BUDGETS:
@@ -209,6 +233,7 @@ class RunState:
 METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p in PURPOSES], "mean_score",
                    "max_score", "rollout_falls", "active_envs", "archive_size", "admitted", "transfers",
                    "test_distance_m", "test_falls")
+PROGRESS_COLUMNS = ("iteration", "env_steps", "name", "value")
 TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
                 "fell", "final_heading_deg")
 
@@ -353,6 +378,7 @@ class CurriculumRun:
             for name, columns in (("metrics.csv", METRICS_COLUMNS), ("test.csv", TEST_COLUMNS)):
                 with open(self.out / name, "w", newline="") as stream:
                     csv.writer(stream).writerow(columns)
+            (self.out / "progress.csv").unlink(missing_ok=True)  # from an attempt killed before its first checkpoint
             state = self.algorithm.initialise(self, pool)
             self._test(pool, state)
             self._save(state)
@@ -409,6 +435,15 @@ class CurriculumRun:
                   _round(state.last_test.get("distance")), state.last_test.get("falls", "")]
         with open(self.out / "metrics.csv", "a", newline="") as stream:
             csv.writer(stream).writerow(values)
+        if row.get("progress"):  # levels and ramps: where each ladder or line stands after the iteration
+            path = self.out / "progress.csv"
+            new = not path.is_file()
+            with open(path, "a", newline="") as stream:
+                writer = csv.writer(stream)
+                if new:
+                    writer.writerow(PROGRESS_COLUMNS)
+                for name, value in row["progress"].items():
+                    writer.writerow([state.iteration - 1, state.budget.charged, name, _round(value)])
 
     # ------------------------------------------------------------ checkpoints
     def _save(self, state: RunState) -> None:
@@ -459,8 +494,11 @@ class CurriculumRun:
 
     def _truncate(self, iteration: int) -> None:
         """Drop rows written after the checkpoint: they will be written again."""
-        for name, keep in (("metrics.csv", lambda i: i < iteration), ("test.csv", lambda i: i <= iteration)):
+        for name, keep in (("metrics.csv", lambda i: i < iteration), ("test.csv", lambda i: i <= iteration),
+                           ("progress.csv", lambda i: i < iteration)):
             path = self.out / name
+            if name == "progress.csv" and not path.is_file():
+                continue
             with open(path, newline="") as stream:
                 rows = list(csv.reader(stream))
             kept = [rows[0]] + [row for row in rows[1:] if row and keep(int(row[0]))]

@@ -62,3 +62,20 @@ class Mutation:
             return []
         chosen = rng.integers(0, len(parents), size=count)
         return [(int(i), self.mutate(parents[int(i)], rng)) for i in chosen]
+
+
+@dataclasses.dataclass(frozen=True)
+class RandomBox:
+    """Domain randomisation's terrain source: each terrain type present with ``type_probability``, its two
+    parameters then uniform in [0, 1] (absent types are 0); the all-absent draw is flat ground."""
+
+    type_probability: float = 0.5
+
+    def __post_init__(self):
+        if not 0.0 <= self.type_probability <= 1.0:
+            raise ValueError("random_type_probability must be in [0, 1]")
+
+    def draw(self, rng: np.random.Generator) -> tuple:
+        present = np.repeat(rng.random(len(TERRAIN_TYPES)) < self.type_probability, 2)
+        values = rng.random(ENCODING_SIZE)  # drawn for every entry, so one type's presence leaves the others' values
+        return tuple(float(v) for v in np.where(present, values, 0.0))
