@@ -225,3 +225,23 @@ def test_a_run_is_not_resumed_on_another_test_set(tmp_path, tiny_config):
     lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
     assert result.returncode == 2 and len(lines) == 1 and "another test set" in lines[0], result.stderr
     assert {path.name: path.read_bytes() for path in out.iterdir() if path.is_file()} == before
+
+
+def test_a_run_selects_the_energy_reward_from_its_config(tmp_path):
+    outs = {}
+    for reward in ("thesis", "energy"):
+        config = tmp_path / f"{reward}.json"
+        config.write_text(json.dumps({**TINY, "reward": reward}))
+        outs[reward] = tmp_path / reward
+        result = run_poet("run", "open-generalist", "--out", str(outs[reward]), "--config", str(config), "--local",
+                          "--no-progress")
+        assert result.returncode == 0, result.stderr
+        assert json.loads((outs[reward] / "run.json").read_text())["config"]["reward"] == reward
+    first = {reward: [row for row in rows(out / "test.csv") if row["iteration"] == "0"] for reward, out in outs.items()}
+    # The same policy in the same episodes walks the same; only what it is paid differs.
+    assert [r["distance_m"] for r in first["thesis"]] == [r["distance_m"] for r in first["energy"]]
+    assert [r["reward"] for r in first["thesis"]] != [r["reward"] for r in first["energy"]]
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"reward": "speed"}))
+    result = run_poet("run", "open-generalist", "--out", str(tmp_path / "bad"), "--config", str(bad), "--local")
+    assert result.returncode == 2 and "reward" in result.stderr and not (tmp_path / "bad").exists()

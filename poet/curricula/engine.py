@@ -119,6 +119,12 @@ class CurriculumConfig:
             raise ValueError("budget_env_steps, ars_steps, population and eval_episodes must be at least 1")
         if self.test_every < 1 or self.test_episodes < 1 or self.test_terrain_seeds < 1 or self.children < 1:
             raise ValueError("test_every, test_episodes, test_terrain_seeds and children must be at least 1")
+        from envs.rewards import REWARDS
+
+        if self.reward not in REWARDS:
+            raise ValueError(f"unknown reward {self.reward!r}; choose from {sorted(REWARDS)}")
+        if self.push_std < 0 or self.strong_push_force < 0 or not 0 <= self.strong_push_probability <= 1:
+            raise ValueError("push_std and strong_push_force must be at least 0, strong_push_probability in [0, 1]")
         if self.ramp_target:
             parse_target(self.ramp_target)
         if not 0.0 < self.ramp_step <= 1.0:
