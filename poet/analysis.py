@@ -60,8 +60,34 @@ def read_run(run_dir) -> dict:
     if test.empty:
         raise AnalysisError(f"{run_dir} has no test-set row yet")
     return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
-            "budget": info.get("budget"), "finished": run_status(run_dir)["status"] == "finished",
-            "test": test, "metrics": metrics}
+            "budget": info.get("budget"), "config": _flat(info.get("config", {})),
+            "finished": run_status(run_dir)["status"] == "finished", "test": test, "metrics": metrics}
+
+
+def _flat(config, prefix: str = "") -> dict:
+    """``{"ars": {"noise": 0.01}}`` -> ``{"ars.noise": 0.01}``."""
+    out = {}
+    for key, value in (config or {}).items():
+        if isinstance(value, dict):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def label_runs(runs: list[dict]) -> list[str]:
+    """A curve label per run: its algorithm, plus the config keys (and the budget) in which runs of that
+    algorithm differ, so variants of one algorithm are drawn apart and seeds of one variant together."""
+    labels = []
+    for run in runs:
+        same = [r for r in runs if r["algorithm"] == run["algorithm"]]
+        keys = sorted({k for r in same for k in r["config"]
+                       if any(o["config"].get(k) != r["config"].get(k) for o in same)} - {"seed"})
+        parts = [f"{k.split('.')[-1] if k.count('.') else k}={run['config'].get(k)}" for k in keys]
+        if len({r["budget"] for r in same}) > 1:
+            parts.insert(0, f"budget={run['budget']}")
+        labels.append(run["algorithm"] + (f" ({', '.join(parts)})" if parts else ""))
+    return labels
 
 
 def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False):
@@ -118,13 +144,19 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 60):
 
 
 def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False):
-    """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, mean, std, n; run summaries)."""
+    """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, mean, std, n; run summaries).
+
+    ``algorithm`` is the curve's label: the algorithm's name, with the config
+    keys its runs differ in when one algorithm comes in several variants.
+    """
     import pandas as pd
 
     runs = [read_run(path) for path in run_dirs]
+    for run, label in zip(runs, label_runs(runs)):
+        run["label"] = label
     frames = []
-    for algorithm in dict.fromkeys(run["algorithm"] for run in runs):
-        own = [run for run in runs if run["algorithm"] == algorithm]
+    for algorithm in dict.fromkeys(run["label"] for run in runs):
+        own = [run for run in runs if run["label"] == algorithm]
         curves = [test_curve(run, metric=metric, per_terrain=per_terrain) for run in own]
         if per_terrain:
             for terrain in dict.fromkeys(curves[0]["terrain"]):
@@ -134,7 +166,7 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
             frames.append(aggregate(curves, x=x).assign(algorithm=algorithm))
     table = pd.concat(frames, ignore_index=True)
     leading = ["algorithm", "terrain"] if per_terrain else ["algorithm"]
-    summaries = [{"algorithm": run["algorithm"], "seed": run["seed"], "finished": run["finished"],
+    summaries = [{"algorithm": run["label"], "seed": run["seed"], "finished": run["finished"],
                   "path": str(run["path"])} for run in runs]
     return table[leading + [x, "mean", "std", "n"]], summaries
 

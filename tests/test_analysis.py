@@ -14,12 +14,13 @@ TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "e
                 "final_heading_deg"]
 
 
-def write_run(path, *, algorithm, seed, tests, finished=True):
+def write_run(path, *, algorithm, seed, tests, finished=True, config=None):
     """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]}."""
     from poet.curricula.budget import Budget
 
     path.mkdir(parents=True)
-    (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": "tiny", "config": {}}))
+    (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": "tiny",
+                                               "config": config or {}}))
     with open(path / "test.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
         writer.writerow(TEST_COLUMNS)
@@ -191,3 +192,15 @@ def test_render_writes_a_small_looping_gif(tmp_path):
     not_policy.write_bytes(b"junk")
     result = run_poet("render", "--policy", str(not_policy), "--out", str(tmp_path / "y.gif"))
     assert result.returncode == 2 and not (tmp_path / "y.gif").exists()
+
+
+def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_path):
+    tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}, (2, 100): {("g", "t1"): [(1.5, 0)]}}
+    for name, seed, step in [("a0", 0, "batched"), ("a1", 1, "batched"), ("b0", 0, "sequential")]:
+        write_run(tmp_path / name, algorithm="open-generalist", seed=seed, tests=tests,
+                  config={"generalist_step": step, "ars": {"directions": 32}})
+    table, summaries = compare_table(find_runs([tmp_path / n for n in ("a0", "a1", "b0")]))
+    assert sorted(set(table["algorithm"])) == ["open-generalist (generalist_step=batched)",
+                                               "open-generalist (generalist_step=sequential)"]
+    batched = table[table["algorithm"] == "open-generalist (generalist_step=batched)"]
+    assert batched["n"].max() == 2
