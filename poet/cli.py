@@ -94,16 +94,20 @@ def cmd_pretrain(args) -> int:
 
 def cmd_run(args) -> int:
     from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
-    from poet.curricula.engine import BUDGETS, SECONDS_PER_MILLION_STEPS, CurriculumRun, budget_config
+    from poet.curricula.engine import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, CurriculumRun,
+                                       budget_config)
 
     if args.list:
         print("algorithms:")
         for name in ALGORITHMS:
             print(f"  {name:<17}{DESCRIPTIONS[name]}")
-        print("budgets (charged env steps; time on this machine's 2 workers, from docs/curricula.md):")
+        print("budgets (charged env steps; time on this machine's 2 workers, docs/curricula.md):")
         for name in BUDGETS:
             steps = budget_config(name).budget_env_steps
-            print(f"  {name:<8}{steps:>13,} steps  about {steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.0f} min")
+            measured = {alg: m for (alg, budget), m in MEASURED_MINUTES.items() if budget == name}
+            text = ", ".join(f"{alg} {m:,.1f}" for alg, m in measured.items())
+            print(f"  {name:<8}{steps:>13,} steps  estimate {steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.0f} min"
+                  + (f"; measured (min): {text}" if text else ""))
         return 0
     if args.algorithm is None or args.out is None:
         raise UserError("give ALGORITHM and --out (or --list)")

@@ -180,6 +180,11 @@ BUDGETS = {
                "transfer_every": 1},
 }
 SECONDS_PER_MILLION_STEPS = 700.0  # both workers here: the smoke run measured 41 s for 63 k charged steps (docs/curricula.md)
+# Minutes measured on this machine (2 workers, the whole command), by (algorithm, budget): docs/curricula.md.
+MEASURED_MINUTES: dict[tuple[str, str], float] = {
+    ("open-generalist", "smoke"): 0.85,
+    ("open-generalist", "quick"): 11.0,
+}
 
 
 def parse_target(text: str) -> tuple:
