@@ -81,8 +81,9 @@ def label_runs(runs: list[dict]) -> list[str]:
     labels = []
     for run in runs:
         same = [r for r in runs if r["algorithm"] == run["algorithm"]]
+        # A key that an older run lacks (added to the config since) does not tell variants apart.
         keys = sorted({k for r in same for k in r["config"]
-                       if any(o["config"].get(k) != r["config"].get(k) for o in same)} - {"seed"})
+                       if any(k in o["config"] and o["config"][k] != r["config"][k] for o in same)} - {"seed"})
         parts = [f"{k.split('.')[-1] if k.count('.') else k}={run['config'].get(k)}" for k in keys]
         if len({r["budget"] for r in same}) > 1:
             parts.insert(0, f"budget={run['budget']}")

@@ -245,3 +245,18 @@ def test_a_run_selects_the_energy_reward_from_its_config(tmp_path):
     bad.write_text(json.dumps({"reward": "speed"}))
     result = run_poet("run", "open-generalist", "--out", str(tmp_path / "bad"), "--config", str(bad), "--local")
     assert result.returncode == 2 and "reward" in result.stderr and not (tmp_path / "bad").exists()
+
+
+def test_the_open_generalist_steps_sequentially_by_default_and_batched_on_request(tmp_path, tiny_config):
+    outcomes = {}
+    for step in ("sequential", "batched"):
+        config = tmp_path / f"{step}.json"
+        config.write_text(json.dumps({**TINY, "generalist_step": step}))
+        out = tmp_path / step
+        assert run_poet("run", "open-generalist", "--out", str(out), "--config", str(config), "--local",
+                        "--no-progress").returncode == 0
+        outcomes[step] = run_outcome(out)
+    default = tmp_path / "default"
+    assert run_poet("run", "open-generalist", "--out", str(default), "--config", str(tiny_config), "--local",
+                    "--no-progress").returncode == 0
+    assert run_outcome(default) == outcomes["sequential"] != outcomes["batched"]

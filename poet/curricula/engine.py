@@ -82,9 +82,10 @@ class CurriculumConfig:
     # Grid sampling (specialists, generalist).
     sampling: str = "uniform"
     samples_per_iteration: int = 1
-    # The open generalist's ARS step over its env list: "batched" (each
-    # direction on one env of the list) or "sequential" (one step per env in turn).
-    generalist_step: str = "batched"
+    # The open generalist's ARS step over its env list: "sequential" (each step on one env, in turn) or
+    # "batched" (each direction on one env of the list). Sequential learned faster at equal env steps
+    # (quick budget, 2 seeds each: test score 1.30 against 1.16 m at the end; docs/curricula.md).
+    generalist_step: str = "sequential"
     # Baselines (docs/curricula.md): domain randomisation's box, terrain levels' rules, the ramp.
     random_type_probability: float = 0.5
     levels_promote_m: float = 1.3  # about 70% of what the pre-trained policy walks on flat ground (1.8 m)

@@ -4,10 +4,11 @@ Start: the pre-trained agent and an env list of ``population`` copies of
 flat ground.  Each iteration: mutate the list's envs into children, admit
 the most novel child the agent passes the minimal criterion on, drop the
 oldest env when the list is over capacity, then train the agent on the
-list: ``ars_steps`` batched ARS steps (each direction on one env of the
-list, rewards centred per env) or, with ``generalist_step = "sequential"``,
-``ars_steps`` ARS steps each on one env of the list, taking the envs in
-turn across iterations (the thesis trains on each env in turn).  Both spend
+list: with ``generalist_step = "sequential"`` (the default; the thesis
+trains on each env in turn) ``ars_steps`` ARS steps each on one env of the
+list, taking the envs in turn across iterations, or with ``"batched"``
+``ars_steps`` batched steps (each direction on one env of the list, rewards
+centred per env).  Both spend
 the same steps per iteration, so they admit children at the same pace and
 differ only in what one ARS step sees.
 """
