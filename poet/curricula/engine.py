@@ -378,6 +378,20 @@ class CurriculumRun:
                 "mean_score": float(np.mean([u.mean_objective for u in updates])) if updates else float("nan"),
                 "max_score": float(np.max([u.mean_objective for u in updates])) if updates else float("nan")}
 
+    def generalist_steps(self, pool, state: RunState, envs: list[Environment]) -> dict:
+        """``ars_steps`` ARS steps of the generalist over the env list ``envs``, as ``generalist_step`` says:
+        sequential (each step on one env, the envs in turn across iterations) or batched (each direction
+        on one env of the list, rewards centred per env)."""
+        if self.config.generalist_step == "batched":
+            return self.ars_steps(pool, state, [state.generalist], [envs])
+        falls, row = 0, {}
+        for _ in range(self.config.ars_steps):
+            turn = state.extras.get("next_env", 0) % len(envs)
+            state.extras["next_env"] = turn + 1
+            row = self.ars_steps(pool, state, [state.generalist], [[envs[turn]]], steps=1)
+            falls += row["rollout_falls"]
+        return {**row, "rollout_falls": falls}
+
     # ------------------------------------------------------------ the loop
     def run(self, pool, *, progress: bool = True, bar_position: int | None = None) -> RunState:
         """Iterate until the budget is spent; ``bar_position`` places the progress bar under a sweep's."""

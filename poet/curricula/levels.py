@@ -5,7 +5,7 @@ pre-trained agent at level 1 of every ladder.  Each iteration: an env list
 of ``population`` slots, slot i on ladder i mod 4, the first slot of each
 ladder at its current level and the others at a level drawn uniformly from
 the levels reached (so earlier levels are not forgotten); ``ars_steps``
-batched ARS steps over the list; then the agent is evaluated at each
+ARS steps over the list (``generalist_step``, as the open generalist); then the agent is evaluated at each
 ladder's current level and promoted or demoted (``progression.next_level``:
 at least ``levels_promote_m`` with no fall goes up, below
 ``levels_demote_m`` or falling in most episodes goes down).
@@ -49,7 +49,7 @@ def iteration(run, pool, state, rng) -> dict:
         level = levels[kind] if slot < len(kinds) else int(rng.integers(1, levels[kind] + 1))
         cells.append(ladder[kind][level - 1])
     env_of = lambda cell: state.archive.env(state.population.members[cell].env_id)  # noqa: E731
-    row = run.ars_steps(pool, state, [state.generalist], [[env_of(cell) for cell in cells]])
+    row = run.generalist_steps(pool, state, [env_of(cell) for cell in cells])
     current = [env_of(ladder[kind][levels[kind] - 1]) for kind in kinds]
     table = run.score(pool, state, [state.generalist], current, purpose="evaluation")
     moves = 0

@@ -37,15 +37,5 @@ def iteration(run, pool, state, rng) -> dict:
     child, _ = admit_child(run, pool, state, rng, [agent])
     if child is not None:
         retire_if_unused(state, state.population.add(Member(child.id, None)))
-    envs = [state.archive.env(i) for i in state.population.env_ids()]
-    if run.config.generalist_step == "batched":
-        row = run.ars_steps(pool, state, [agent], [envs])
-    else:
-        falls = 0
-        for _ in range(run.config.ars_steps):
-            turn = state.extras.get("next_env", 0) % len(envs)
-            state.extras["next_env"] = turn + 1
-            row = run.ars_steps(pool, state, [agent], [[envs[turn]]], steps=1)
-            falls += row["rollout_falls"]
-        row["rollout_falls"] = falls
+    row = run.generalist_steps(pool, state, [state.archive.env(i) for i in state.population.env_ids()])
     return {**row, "admitted": int(child is not None)}

@@ -5,7 +5,8 @@ the grid's hardest terrain of that type; with ``ramp_target`` (``poet run
 ramp --target ENC``) one line to that encoding.  Start: the pre-trained
 agent at position 0 of every line.  Each iteration: an env list of
 ``population`` slots cycling over the lines, each at its line's current
-point; ``ars_steps`` batched ARS steps over the list; then the agent is
+point; ``ars_steps`` ARS steps over the list (``generalist_step``, as the
+open generalist); then the agent is
 evaluated at every line's point and a line moves ``ramp_step`` towards
 its target when the agent walked at least ``ramp_success_m`` there without
 falling (``progression.ramp_advance``; it never goes back).  Each new point
@@ -53,7 +54,7 @@ def iteration(run, pool, state, rng) -> dict:
     members = state.population.members
     points = [state.archive.env(member.env_id) for member in members]
     envs = [points[slot % len(points)] for slot in range(run.config.population)]
-    row = run.ars_steps(pool, state, [state.generalist], [envs])
+    row = run.generalist_steps(pool, state, envs)
     table = run.score(pool, state, [state.generalist], points, purpose="evaluation")
     moved = 0
     for index, target in enumerate(targets(run)):
