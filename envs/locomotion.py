@@ -24,7 +24,9 @@ target heading (along world x by default).
 
 Reward: per action, the sum of named parts returned in ``info["reward_parts"]``
 (``reward="thesis"``, the default, is equation 4.1; ``"energy"`` is the
-energy-minimisation reward; see ``envs.rewards``).
+energy-minimisation reward; see ``envs.rewards``).  After every step
+``info["power_w"]`` is the joints' mechanical power (W): the sum over joints
+of |torque x joint velocity|, averaged over the step's physics steps.
 
 Episode end: ``terminated`` when |roll| or |pitch| exceeds 1 rad (a fall) or
 the action is not finite; ``truncated`` after ``max_steps`` actions (420 =
@@ -423,7 +425,9 @@ class A1TerrainEnv(gymnasium.Env):
         reward = float(sum(parts.values()))
         self.fell = abs(state["roll"]) > FALL_ANGLE or abs(state["pitch"]) > FALL_ANGLE
         truncated = self.steps >= self.max_steps and not self.fell
-        return observation, reward, self.fell, truncated, self._info(parts)
+        info = self._info(parts)
+        info["power_w"] = power  # mechanical power, sum over joints of |torque x velocity|, mean over the step
+        return observation, reward, self.fell, truncated, info
 
     def _velocity_and_orientation(self):
         position, orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self._cid)

@@ -239,11 +239,12 @@ class GaitRecorder:
     """Collects base pitch and roll and the feet's heights above the ground after every step (a ``run_episode`` observer)."""
 
     def __init__(self):
-        self.pitch, self.roll, self.foot_heights = [], [], []
+        self.pitch, self.roll, self.foot_heights, self.power = [], [], [], []
 
     def __call__(self, env, info) -> None:
         from envs.a1 import FOOT_CONTACT_RADIUS
 
+        self.power.append(info.get("power_w", float("nan")))
         client = env.client
         roll, pitch, _ = client.getEulerFromQuaternion(client.getBasePositionAndOrientation(env.robot)[1])
         self.roll.append(roll)
@@ -263,6 +264,9 @@ def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float =
     of time it is more than 2 cm above the ground and ``apex_m`` the median,
     over 0.8 s gait cycles, of its highest point: a trot lifts each foot
     about half the time; a shuffle keeps them near the ground.
+    ``mean_power_w`` is the joints' mechanical power (sum of |torque x joint
+    velocity|), ``speed_m_s`` the distance over the episode's time, and
+    ``cost_of_transport`` power / (mass x g x speed), all over the whole episode.
     """
     from envs import A1TerrainEnv
     from envs.a1 import POLICY_HZ
@@ -273,11 +277,14 @@ def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float =
     policy = GRUPolicy(params, Normalizer(stats))
     env = A1TerrainEnv(randomize_friction=True)
     skip, cycle = int(skip_s * POLICY_HZ), int(0.8 * POLICY_HZ)
-    pitch_std, max_pitch, max_roll, air, apex = [], [], [], [], []
+    pitch_std, max_pitch, max_roll, air, apex, power, speed = [], [], [], [], [], [], []
     try:
+        mass = sum(env.client.getDynamicsInfo(env.robot, link)[0] for link in range(-1, env.client.getNumJoints(env.robot)))
         for index in range(episodes):
             recorder = GaitRecorder()
-            run_episode(env, policy, seed=seed + index, observer=recorder)
+            result = run_episode(env, policy, seed=seed + index, observer=recorder)
+            power.append(float(np.mean(recorder.power)))
+            speed.append(result.distance / (result.steps / POLICY_HZ))
             pitch = np.degrees(recorder.pitch[skip:])
             heights = np.array(recorder.foot_heights[skip:])
             if len(pitch) < cycle:  # fell in the first second: nothing to measure
@@ -297,6 +304,10 @@ def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float =
         "max_abs_roll_deg": round(float(np.mean(max_roll)), 2),
         "air_share": [round(float(v), 3) for v in np.mean(air, axis=0)],
         "apex_m": [round(float(v), 4) for v in np.mean(apex, axis=0)],
+        "mean_power_w": round(float(np.mean(power)), 2),
+        "speed_m_s": round(float(np.mean(speed)), 3),
+        "cost_of_transport": round(float(np.mean(power) / (mass * 9.81 * max(np.mean(speed), 1e-6))), 3),
+        "mass_kg": round(float(mass), 3),
     }
 
 

@@ -108,6 +108,8 @@ def test_bench_gait_of_the_trajectory_generators_alone(tmp_path):
     # Zero parameters are the zero action: the generators step in place, lifting the feet (0.1 m at the hip).
     assert sum(apex > 0.03 for apex in report["apex_m"]) >= 2 and max(report["air_share"]) > 0.3
     assert 0 < report["pitch_std_deg"] < report["max_abs_pitch_deg"] < 60
+    # Stepping in place costs power but goes nowhere; the A1 of pybullet_data weighs about 12.5 kg.
+    assert report["mean_power_w"] > 1 and abs(report["speed_m_s"]) < 0.1 and 11 < report["mass_kg"] < 14
 
 
 def test_bench_policy_several_files_one_line_each(tmp_path):

@@ -314,3 +314,9 @@ def test_start_yaw_range_draws_from_the_episode_seed_and_leaves_other_episodes_a
         flat_env.configure(start_yaw_range=0.0)
     assert yaws[0] == yaws[2] != yaws[1] and all(abs(y) <= 0.5 for y in yaws)
     np.testing.assert_array_equal(rollout_observations(flat_env, seed=5, steps=20), plain)
+
+
+def test_info_carries_the_mechanical_power(flat_env):
+    flat_env.reset(seed=0)
+    powers = [flat_env.step(np.zeros(16))[4]["power_w"] for _ in range(30)]
+    assert all(p >= 0 for p in powers) and max(powers) > 0  # the generators lift the feet: the motors work
