@@ -16,7 +16,7 @@ import numpy as np
 X_AXES = {"env_steps": "env steps (charged)", "iteration": "iteration", "wall_time": "wall time (s)"}
 METRICS = {"reward": "test reward per episode", "distance": "test distance (m in 7 s)",
            "falls": "test falls (fraction of episodes)"}
-# Per (iteration, terrain) the best agent by distance speaks for a population (as the run's own test score).
+# Per (iteration, terrain) one agent answers for a population (``answers``: chosen on held-out terrain seeds).
 _VALUE_COLUMNS = {"reward": "reward", "distance": "distance_m", "falls": "fell"}
 
 
@@ -91,22 +91,51 @@ def label_runs(runs: list[dict]) -> list[str]:
     return labels
 
 
+def answers(test):
+    """Per (iteration, env_steps, terrain): the reward, distance and fall share of the run's answer there.
+
+    A single agent answers for itself.  In a population, picking the agent
+    with the best test score and reporting that same score would reward
+    luck (the best of 32 noisy means is high even if all are equal), so the
+    agent is chosen on the other terrain seeds' episodes and scored on the
+    held-out seed's, averaged over the held-out seeds (cross-fitting).  With
+    one terrain seed there is nothing to hold out, and the best agent's own
+    score is used (optimistic for populations; the run's ``metrics.csv``
+    column ``test_distance_m`` is that number).
+    """
+    import pandas as pd
+
+    columns = ["reward", "distance_m", "fell"]
+    out = []
+    for (iteration, steps, terrain), group in test.groupby(["iteration", "env_steps", "terrain"], sort=False):
+        seeds = sorted(group["terrain_seed"].unique())
+        if group["agent"].nunique() == 1:
+            values = group[columns].mean()
+        elif len(seeds) > 1:
+            parts = []
+            for held in seeds:
+                chosen = group[group["terrain_seed"] != held].groupby("agent")["distance_m"].mean().idxmax()
+                parts.append(group[(group["terrain_seed"] == held) & (group["agent"] == chosen)][columns].mean())
+            values = pd.concat(parts, axis=1).mean(axis=1)
+        else:
+            chosen = group.groupby("agent")["distance_m"].mean().idxmax()
+            values = group[group["agent"] == chosen][columns].mean()
+        out.append({"iteration": iteration, "env_steps": steps, "terrain": terrain, **values.to_dict()})
+    return pd.DataFrame(out)
+
+
 def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False):
     """One run's test score at every test: a DataFrame with iteration, env_steps, wall_time, value
     (and terrain when ``per_terrain``).
 
-    Per (test, terrain) the agent with the best mean distance is the run's
-    answer (a population's best specialist; a generalist answers alone), as
-    in the run's own ``test_distance_m``; without ``per_terrain`` the value
-    is the mean over terrains (falls: the fraction of those agents' episodes
-    that fell).
+    Per (test, terrain) the run's answer (``answers``: a generalist's own
+    score; a population's agent chosen on held-out terrain seeds); without
+    ``per_terrain`` the value is the mean over terrains (falls: the fraction
+    of the answering episodes that fell).
     """
     if metric not in METRICS:
         raise AnalysisError(f"unknown metric {metric!r}; choose from {', '.join(METRICS)}")
-    test = run["test"]
-    means = test.groupby(["iteration", "env_steps", "terrain", "agent"], sort=False).agg(
-        reward=("reward", "mean"), distance_m=("distance_m", "mean"), fell=("fell", "mean")).reset_index()
-    best = means.loc[means.groupby(["iteration", "terrain"], sort=False)["distance_m"].idxmax()]
+    best = answers(run["test"])
     column = _VALUE_COLUMNS[metric]
     if per_terrain:
         curve = best[["iteration", "env_steps", "terrain", column]].rename(columns={column: "value"})

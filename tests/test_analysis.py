@@ -26,8 +26,9 @@ def write_run(path, *, algorithm, seed, tests, finished=True, config=None):
         writer.writerow(TEST_COLUMNS)
         for (iteration, steps), episodes in tests.items():
             for (agent, terrain), outcomes in episodes.items():
-                for episode, (distance, fell) in enumerate(outcomes):
-                    writer.writerow([iteration, steps, agent, terrain, 1, episode, 10 * distance, distance, int(fell), 0])
+                for episode, (distance, fell, *terrain_seed) in enumerate(outcomes):
+                    writer.writerow([iteration, steps, agent, terrain, terrain_seed[0] if terrain_seed else 1, episode,
+                                     10 * distance, distance, int(fell), 0])
     iterations = sorted({iteration for iteration, _ in tests})
     with open(path / "metrics.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
@@ -204,3 +205,17 @@ def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_
                                                "open-generalist (generalist_step=sequential)"]
     batched = table[table["algorithm"] == "open-generalist (generalist_step=batched)"]
     assert batched["n"].max() == 2
+
+
+def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
+    from poet.analysis import answers, read_run
+
+    # a: lucky on terrain seed 1, nothing on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
+    write_run(tmp_path / "run", algorithm="pop", seed=0, tests={
+        (0, 0): {("a", "t1"): [(2.2, 0, 1), (0.0, 1, 2)], ("b", "t1"): [(1.0, 0, 1), (1.0, 0, 2)]}})
+    row = answers(read_run(tmp_path / "run")["test"]).iloc[0]
+    # Held out seed 1: b chosen on seed 2, scores 1.0; held out seed 2: a chosen on seed 1, scores 0.0 and fell.
+    assert row["distance_m"] == pytest.approx(0.5) and row["fell"] == pytest.approx(0.5)
+    # One agent answers for itself, over all its episodes.
+    write_run(tmp_path / "one", algorithm="gen", seed=0, tests={(0, 0): {("g", "t1"): [(2.2, 0, 1), (0.0, 1, 2)]}})
+    assert answers(read_run(tmp_path / "one")["test"]).iloc[0]["distance_m"] == pytest.approx(1.1)
