@@ -372,13 +372,14 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
 
 
 def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = None, seed: int = 0,
-               grid_file=None) -> dict:
+               grid_file=None, config_overrides: dict | None = None) -> dict:
     """A policy (default: the shipped pre-trained one) on every grid cell and on flat ground.
 
     Per cell: the curricula's score (the mean optimised objective over
     ``episodes`` fixed evaluation episodes on the cell's 4 terrain seeds),
     mean distance and falls.  What the minimal criterion's bounds and the
-    grid's levels are calibrated from (docs/curricula.md).
+    grid's levels are calibrated from (docs/curricula.md).  ``config_overrides``
+    (a curriculum config's keys) change the score, e.g. ``{"reward": "energy"}``.
     """
     import tempfile
 
@@ -389,7 +390,7 @@ def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = Non
     from poet.workers import make_pool
 
     with tempfile.TemporaryDirectory() as folder:
-        overrides = {"grid_file": str(grid_file)} if grid_file else None
+        overrides = {**(config_overrides or {}), **({"grid_file": str(grid_file)} if grid_file else {})}
         run = CurriculumRun(specialists, folder, budget="quick", seed=seed, init_policy=policy_path,
                             config_overrides=overrides)
     cells = [{"name": "flat", "type": "flat", "level": 0, "encoding": (0.0,) * 8}] + run.grid

@@ -433,8 +433,15 @@ def cmd_bench_grid(args) -> int:
 
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
+    overrides = None
+    if args.config:
+        from terrains.test_set import read_json
+
+        overrides = read_json(args.config, "config file")
+        if not isinstance(overrides, dict):
+            raise UserError(f"config file {args.config} must hold a JSON object")
     report = bench_grid(policy_path=args.policy, episodes=args.episodes, workers=args.workers, seed=args.seed,
-                        grid_file=args.grid)
+                        grid_file=args.grid, config_overrides=overrides)
     if args.json:
         print(json.dumps(report))
         return 0
@@ -637,6 +644,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench_grid = bench.add_parser("grid", help="a policy on every grid cell: the curricula's score, distance, falls")
     bench_grid.add_argument("--policy", help="a policy .npz file (default: the shipped pre-trained one)")
     bench_grid.add_argument("--grid", help="a grid file (default runs/grid.json)")
+    bench_grid.add_argument("--config", help="curriculum config keys that change the score (e.g. the reward)")
     bench_grid.add_argument("--episodes", type=int, default=4, help="episodes per cell (one per terrain seed)")
     bench_grid.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
     bench_grid.add_argument("--seed", type=int, default=0)
