@@ -30,7 +30,7 @@ POLICY_LAYOUT = (
 NUM_PARAMETERS = sum(int(np.prod(shape)) for _, shape in POLICY_LAYOUT)
 
 
-TRAINABLE_CHOICES = ("all", "target_direction", *[name for name, _ in POLICY_LAYOUT])
+TRAINABLE_CHOICES = ("all", "target_direction", "heading_gain", *[name for name, _ in POLICY_LAYOUT])
 
 
 def parameter_mask(trainable: str = "all") -> np.ndarray:
@@ -38,8 +38,11 @@ def parameter_mask(trainable: str = "all") -> np.ndarray:
 
     ``"all"``; ``"target_direction"``: only the first MLP layer's weights on
     the target-direction inputs (128 values: fine-tuning a migrated policy to
-    use its heading while the rest stays as it was); or comma-separated layer
-    names of ``POLICY_LAYOUT``.
+    use its heading while the rest stays as it was); ``"heading_gain"``: only
+    those on the sine input (64 values), so that at zero heading error the
+    policy acts exactly as the migrated one (the cosine input is 1 there and
+    acts as a bias: training it changes the gait itself); or comma-separated
+    layer names of ``POLICY_LAYOUT``.
     """
     from envs.observation import OBSERVATION_SLICES
 
@@ -48,9 +51,10 @@ def parameter_mask(trainable: str = "all") -> np.ndarray:
     for part in (p.strip() for p in trainable.split(",")):
         if part == "all":
             mask[:] = True
-        elif part == "target_direction":
-            direction = OBSERVATION_SLICES["target_direction"]
-            mask[views["mlp_0"][:, HIDDEN_SIZE + direction.start : HIDDEN_SIZE + direction.stop].astype(int).ravel()] = True
+        elif part in ("target_direction", "heading_gain"):
+            direction = OBSERVATION_SLICES["target_direction"]  # (cos, sin) of the heading error
+            first = direction.start + (1 if part == "heading_gain" else 0)
+            mask[views["mlp_0"][:, HIDDEN_SIZE + first : HIDDEN_SIZE + direction.stop].astype(int).ravel()] = True
         elif part in views:
             mask[views[part].astype(int).ravel()] = True
         else:

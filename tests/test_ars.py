@@ -155,6 +155,10 @@ def test_trainable_target_direction_changes_only_those_weights():
     views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
     assert set(np.flatnonzero(mask)) == set(views["mlp_0"][:, HIDDEN_SIZE + 41 : HIDDEN_SIZE + 43].astype(int).ravel())
     assert parameter_mask("mlp_2").sum() == 16 * 64 and parameter_mask("all").all()
+    # The heading gain: the sine input's 64 weights only (input 42), a subset of the target direction's.
+    gain = parameter_mask("heading_gain")
+    assert gain.sum() == 64 and not (gain & ~mask).any()
+    assert set(np.flatnonzero(gain)) == set(views["mlp_0"][:, HIDDEN_SIZE + 42].astype(int))
     with pytest.raises(ValueError, match="unknown trainable"):
         ARSConfig(trainable="mlp_9")
     from policies import PRETRAINED_FLAT
