@@ -48,7 +48,10 @@ def iteration(run, pool, state, rng) -> dict:
         kind = kinds[slot % len(kinds)]
         level = levels[kind] if slot < len(kinds) else int(rng.integers(1, levels[kind] + 1))
         cells.append(ladder[kind][level - 1])
-    env_of = lambda cell: state.archive.env(state.population.members[cell].env_id)  # noqa: E731
+
+    def env_of(cell: int):
+        return state.archive.env(state.population.members[cell].env_id)
+
     row = run.generalist_steps(pool, state, [env_of(cell) for cell in cells])
     current = [env_of(ladder[kind][levels[kind] - 1]) for kind in kinds]
     table = run.score(pool, state, [state.generalist], current, purpose="evaluation")
