@@ -1,0 +1,21 @@
+"""A markdown table of a sweep's runs: test score at the start and the end, falls, iterations, time.
+
+    python docs/scripts/summarise_sweep.py outputs/sweeps/quick
+Scores as `poet plot compare` computes them (a population's agent chosen on held-out terrain seeds).
+"""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+from poet.analysis import find_runs, read_run, test_curve  # noqa: E402
+
+print("| algorithm | seed | test distance: start -> end (max) | test falls: start -> end | iterations | charged env steps | wall time | archive | transfers (grid: samples kept) |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+for path in find_runs(sys.argv[1:]):
+    run = read_run(path)
+    distance, falls, metrics = test_curve(run), test_curve(run, metric="falls"), run["metrics"]
+    state = "" if run["finished"] else " (in progress)"
+    print(f"| {run['algorithm']}{state} | {run['seed']} | {distance.value.iloc[0]:.2f} -> {distance.value.iloc[-1]:.2f} m "
+          f"({distance.value.max():.2f}) | {falls.value.iloc[0]:.2f} -> {falls.value.iloc[-1]:.2f} | {len(metrics)} | "
+          f"{metrics.env_steps.iloc[-1] / 1e6:.2f} M | {metrics.wall_time_s.iloc[-1] / 60:.1f} min | "
+          f"{metrics.archive_size.iloc[-1]} | {metrics.transfers.sum()} |")
