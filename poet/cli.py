@@ -302,8 +302,9 @@ def cmd_robustness(args) -> int:
     for test in levels:
         plot_test(summary, test, out / f"robustness_{test}.png")
     print(f"wrote {out}: {len(rows)} episodes; robustness.csv, summary.csv and one plot per test ({', '.join(levels)})")
+    width = max(len(label) for label, _, _ in policies) + 2
     for (policy, test), own in summary.groupby(["policy", "test"], sort=False):
-        print(f"  {policy:<24}{test:<10} survival {own['survival'].mean():.2f}, "
+        print(f"  {policy:<{width}}{test:<10} survival {own['survival'].mean():.2f}, "
               f"distance {own['mean_distance_m'].mean():.2f} m (mean over levels)")
     return 0
 
