@@ -14,6 +14,8 @@ print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for path in find_runs(sys.argv[1:]):
     run = read_run(path)
     distance, falls, metrics = test_curve(run), test_curve(run, metric="falls"), run["metrics"]
+    if metrics.empty:  # started, no iteration finished yet
+        continue
     state = "" if run["finished"] else " (in progress)"
     print(f"| {run['algorithm']}{state} | {run['seed']} | {distance.value.iloc[0]:.2f} -> {distance.value.iloc[-1]:.2f} m "
           f"({distance.value.max():.2f}) | {falls.value.iloc[0]:.2f} -> {falls.value.iloc[-1]:.2f} | {len(metrics)} | "
