@@ -27,6 +27,16 @@ def parse_encoding(text: str) -> list[float]:
 
 
 # --------------------------------------------------------------------- commands
+def read_config_object(path, what: str) -> dict:
+    """A JSON object from the file ``path`` (a one-line error naming it as ``what`` otherwise)."""
+    from terrains.test_set import read_json
+
+    document = read_json(path, what)
+    if not isinstance(document, dict):
+        raise UserError(f"{what} {path} must hold a JSON object")
+    return document
+
+
 def cmd_terrain_render(args) -> int:
     from terrains import default_test_set, heightfield, load_encodings
     from terrains.render import render_heightmaps
@@ -115,11 +125,7 @@ def cmd_run(args) -> int:
         raise UserError(f"unknown algorithm {args.algorithm!r}; choose from {', '.join(ALGORITHMS)}")
     overrides = None
     if args.config:
-        from terrains.test_set import read_json
-
-        overrides = read_json(args.config, "config file")
-        if not isinstance(overrides, dict):
-            raise UserError(f"config file {args.config} must hold a JSON object")
+        overrides = read_config_object(args.config, "config file")
     if args.target is not None:
         if args.algorithm != "ramp":
             raise UserError("--target is for the ramp curriculum only")
@@ -146,9 +152,7 @@ def cmd_sweep(args) -> int:
 
     config = {}
     if args.config:
-        from terrains.test_set import read_json
-
-        config = read_json(args.config, "sweep config")
+        config = read_config_object(args.config, "sweep config")
     sweep = Sweep(args.out, algorithms=[a.strip() for a in args.algorithms.split(",") if a.strip()],
                   seeds=parse_seeds(args.seeds), budget=args.budget, config=config, resume=args.resume)
     if args.address:
@@ -436,11 +440,7 @@ def cmd_bench_grid(args) -> int:
         raise UserError("--episodes must be at least 1")
     overrides = None
     if args.config:
-        from terrains.test_set import read_json
-
-        overrides = read_json(args.config, "config file")
-        if not isinstance(overrides, dict):
-            raise UserError(f"config file {args.config} must hold a JSON object")
+        overrides = read_config_object(args.config, "config file")
     report = bench_grid(policy_path=args.policy, episodes=args.episodes, workers=args.workers, seed=args.seed,
                         grid_file=args.grid, config_overrides=overrides)
     if args.json:

@@ -155,11 +155,9 @@ def summarise(rows: list[dict]):
 
 def plot_test(summary, test: str, out_png) -> Path:
     """Survival (top) and mean distance (bottom) against the level, one line per policy (per type for roughness)."""
-    import matplotlib
+    from poet.plots import _pyplot, _save
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     rows = summary[summary["test"] == test]
     variants = list(dict.fromkeys(rows["variant"]))
     figure, axes = plt.subplots(2, len(variants), figsize=(3.6 * len(variants) + 1.5, 5.5), squeeze=False,
@@ -179,7 +177,4 @@ def plot_test(summary, test: str, out_png) -> Path:
     axes[0, 0].legend(fontsize=7)
     figure.suptitle(f"robustness: {test} ({int(rows['episodes'].iloc[0])} episodes per point)", fontsize=11)
     figure.tight_layout()
-    out_png = Path(out_png)
-    figure.savefig(out_png, dpi=90)
-    plt.close(figure)
-    return out_png
+    return _save(figure, out_png)
