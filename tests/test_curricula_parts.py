@@ -10,11 +10,13 @@ from poet.config import ConfigError
 from poet.curricula.archive import Archive
 from poet.curricula.budget import Budget
 from poet.curricula.criterion import MinimalCriterion
-from poet.curricula.engine import BUDGETS, budget_config
+from poet.curricula.engine import BUDGETS, RunState, budget_config
 from poet.curricula.environment import Environment
 from poet.curricula.grid_sampling import cell_probabilities, sample_start_and_destination
 from poet.curricula.novelty import novelties, novelty
+from poet.curricula.open_ended import admit_child
 from poet.curricula.population import Agent, Member, Population
+from poet.curricula.scoring import ScoreTable
 from poet.curricula.sources import Mutation, dominant_type, load_grid
 from poet.curricula.transfers import choose_transfers
 from policies.normalizer import RunningStats
@@ -221,3 +223,53 @@ def test_random_box_is_seeded_and_draws_each_type_half_the_time():
     assert np.all(RandomBox(0.0).draw(np.random.default_rng(0)) == np.zeros(8))
     with pytest.raises(ValueError):
         RandomBox(1.5)
+
+
+class _CriterionRun:
+    """A run stub for ``admit_child``: ``score`` returns ``table`` (n_agents, n_children); ``score_pairs`` ``fresh``."""
+
+    def __init__(self, table, fresh):
+        self.config, self.seed = budget_config("smoke", {"children": 3, "mc_lower": 10.0, "mc_upper": 30.0}), 0
+        self.table, self.fresh, self.pair_calls = np.asarray(table, dtype=np.float64), np.asarray(fresh), []
+
+    def score(self, pool, state, agents, envs, *, purpose):
+        assert purpose == "criterion" and self.table.shape == (len(agents), len(envs))
+        return ScoreTable(self.table, self.table, self.table, np.zeros_like(self.table), steps=0)
+
+    def score_pairs(self, pool, state, agents, envs, *, purpose, fresh=False):
+        self.pair_calls.append(([a.name for a in agents], purpose, fresh))
+        return self.fresh
+
+
+def _criterion_state(agents):
+    flat = Environment.make(0, np.zeros(8), run_seed=0, name="flat")
+    state = RunState(0, 0, Budget(10**6), Archive(), Population(4))
+    state.archive.add(flat)
+    for agent in agents:
+        state.population.add(Member(flat.id, agent))
+    return state
+
+
+def _agent(name, value):
+    return Agent(name, np.full(4, value), RunningStats(3))
+
+
+def test_criterion_scores_the_best_of_several_agents_on_fresh_episodes():
+    # Agent b looks best on every child, child 1 passes on those episodes but not on fresh ones: no child.
+    agents = [_agent("a", 0.0), _agent("b", 1.0)]
+    run = _CriterionRun([[40, 20, 50], [45, 28, 55]], fresh=[44, 33, 52])
+    state = _criterion_state(agents)
+    assert admit_child(run, None, state, np.random.default_rng(0), agents) == (None, -1)
+    assert run.pair_calls == [(["b", "b", "b"], "criterion", True)]
+    assert len(state.archive) == 1
+    # Passing on the fresh episodes too: admitted with the fresh score, paired with agent b.
+    run = _CriterionRun([[40, 20, 50], [45, 28, 55]], fresh=[44, 26, 52])
+    child, best = admit_child(run, None, state, np.random.default_rng(0), agents)
+    assert best == 1 and state.archive.entries[child.id].criterion_score == 26
+
+
+def test_criterion_with_one_distinct_agent_needs_no_second_set():
+    agents = [_agent("a", 0.0), _agent("a_copy", 0.0)]  # copies act identically: no one is chosen among them
+    run = _CriterionRun([[40, 20, 50], [40, 20, 50]], fresh=[0, 0, 0])
+    child, best = admit_child(run, None, _criterion_state(agents), np.random.default_rng(0), agents)
+    assert child is not None and best == 0 and run.pair_calls == []

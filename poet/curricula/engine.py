@@ -344,12 +344,15 @@ class CurriculumRun:
         state.budget.add(purpose, table.steps)
         return table
 
-    def score_pairs(self, pool, state: RunState, agents, envs, *, purpose: str) -> np.ndarray:
-        """Scores (n,) of agent i on env i only, in one batch; charges the steps to ``purpose``."""
+    def score_pairs(self, pool, state: RunState, agents, envs, *, purpose: str, fresh: bool = False) -> np.ndarray:
+        """Scores (n,) of agent i on env i only, in one batch; charges the steps to ``purpose``.
+
+        ``fresh``: on a second set of fixed episodes, not the ones ``score`` uses for ``purpose``.
+        """
+        code = PURPOSES.index(purpose) + (len(PURPOSES) if fresh else 0)
         jobs = [EpisodeJob(i, env.encoding, terrain_seed, seed)
                 for i, env in enumerate(envs)
-                for seed, terrain_seed in env.evaluation_episodes(self.seed, self.config.eval_episodes,
-                                                                  purpose=PURPOSES.index(purpose))]
+                for seed, terrain_seed in env.evaluation_episodes(self.seed, self.config.eval_episodes, purpose=code)]
         outcomes, steps = run_jobs(pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
         state.budget.add(purpose, steps)
         return np.array([o.objective for o in outcomes]).reshape(len(envs), -1).mean(axis=1)

@@ -1,7 +1,9 @@
 """Open-ended generation, shared by open-ended POET and the open-ended generalist (Algorithms 3 and 5).
 
 Mutate the active envs into children, keep those whose best-agent score
-passes the minimal criterion, admit the most novel one.
+passes the minimal criterion, admit the most novel one.  With several
+distinct agents, the best agent on a child is chosen on one set of
+evaluation episodes and its criterion score measured on another.
 """
 
 from __future__ import annotations
@@ -23,6 +25,11 @@ def admit_child(run, pool, state, rng: np.random.Generator, agents: list) -> tup
                 for k, (p, encoding) in enumerate(config.mutation().children(encodings, config.children, rng))]
     table = run.score(pool, state, agents, children, purpose="criterion")
     best_scores, best_agents = table.score.max(axis=0), table.score.argmax(axis=0)
+    if len({agent.fingerprint() for agent in agents}) > 1:
+        # The largest of many agents' noisy scores overrates the best one (the winner's curse), and by more
+        # the more agents there are: choose the best agent on these episodes, score it on fresh ones.
+        best_scores = run.score_pairs(pool, state, [agents[int(i)] for i in best_agents], children,
+                                      purpose="criterion", fresh=True)
     passing = np.flatnonzero(run.config.criterion().filter(best_scores))
     state.extras["criterion_passed"] = int(len(passing))
     state.extras["criterion_scores"] = [round(float(s), 3) for s in best_scores]
