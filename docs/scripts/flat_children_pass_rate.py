@@ -1,0 +1,46 @@
+"""How often a child of flat ground passes the minimal criterion, by mutation scale.
+
+The shipped policy scores ``CHILDREN`` children of flat ground per scale
+(``eval_episodes`` fixed evaluation episodes each, as the criterion does) in
+one process; prints one JSON line per scale: the share in [mc_lower,
+mc_upper], the mean score and the mean of the children's largest entry.
+Usage: python docs/scripts/flat_children_pass_rate.py [SCALE ...]
+"""
+
+import json
+import sys
+import tempfile
+
+import numpy as np
+
+from poet.curricula import open_generalist
+from poet.curricula.engine import CurriculumRun
+from poet.curricula.environment import Environment
+from poet.curricula.scoring import score_agents
+from poet.curricula.sources import Mutation
+from poet.workers import LocalPool
+
+CHILDREN = 24
+
+
+def main(scales):
+    with tempfile.TemporaryDirectory() as folder:
+        run = CurriculumRun(open_generalist, folder, budget="quick", seed=0)
+    config, criterion, pool = run.config, run.config.criterion(), LocalPool()
+    agent = run.init_agent("pretrained")
+    for scale in scales:
+        mutation = Mutation(config.mutation_probability, scale)
+        children = [encoding for _, encoding in mutation.children([(0.0,) * 8], CHILDREN, np.random.default_rng(0))]
+        envs = [Environment.make(1 + k, e, run_seed=0) for k, e in enumerate(children)]
+        table = score_agents(pool, [agent], envs, episodes=config.eval_episodes, run_seed=0, purpose=2,
+                             settings=run.evaluation_settings, shaping=run.shaping)
+        scores = table.score[0]
+        print(json.dumps({"scale": scale, "children": CHILDREN, "pass_share": round(float(criterion.filter(scores).mean()), 3),
+                          "below_lower": int((scores < criterion.lower).sum()),
+                          "mean_score": round(float(scores.mean()), 2), "min_score": round(float(scores.min()), 2),
+                          "mean_largest_entry": round(float(np.max(children, axis=1).mean()), 3)}), flush=True)
+    pool.close()
+
+
+if __name__ == "__main__":
+    main([float(s) for s in sys.argv[1:]] or [0.15, 0.3, 0.5])
