@@ -25,7 +25,8 @@ class AnalysisError(ValueError):
 
 
 def find_runs(paths) -> list[Path]:
-    """Run directories in ``paths``: each a run (``run.json``) or a sweep (``sweep.json``, its runs)."""
+    """Run directories in ``paths``: each a run (``run.json``), a sweep (``sweep.json``, its runs) or a folder
+    whose subfolders are runs (one algorithm's seeds in a sweep)."""
     runs: list[Path] = []
     for path in map(Path, paths):
         if (path / "run.json").is_file():
@@ -37,8 +38,11 @@ def find_runs(paths) -> list[Path]:
             except (json.JSONDecodeError, KeyError, TypeError) as error:
                 raise AnalysisError(f"{path / 'sweep.json'} is unreadable ({error})") from None
             runs.extend(run for run in listed if (run / "run.json").is_file())  # not started yet: nothing to draw
+        elif path.is_dir() and (inner := sorted(p for p in path.iterdir() if (p / "run.json").is_file())):
+            runs.extend(inner)  # a folder of runs, e.g. one algorithm's seeds in a sweep
         else:
-            raise AnalysisError(f"{path} is neither a run directory (run.json) nor a sweep (sweep.json)")
+            raise AnalysisError(f"{path} is neither a run directory (run.json), a sweep (sweep.json) "
+                                "nor a folder of runs")
     if not runs:
         raise AnalysisError("no run has started in the given directories")
     return runs

@@ -564,7 +564,7 @@ def build_parser() -> argparse.ArgumentParser:
     plot_pretrain.set_defaults(handler=cmd_plot_pretrain)
 
     compare = plot.add_parser("compare", help="test-set curves of runs and sweeps, mean +- std over seeds per algorithm")
-    compare.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories")
+    compare.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
     compare.add_argument("--out", required=True, help="PNG file to write")
     compare.add_argument("--x", default="env_steps", choices=["env_steps", "iteration", "wall_time"])
     compare.add_argument("--metric", default="distance", help="reward, distance or falls")

@@ -219,3 +219,16 @@ def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp
     # One agent answers for itself, over all its episodes.
     write_run(tmp_path / "one", algorithm="gen", seed=0, tests={(0, 0): {("g", "t1"): [(2.2, 0, 1), (0.0, 1, 2)]}})
     assert answers(read_run(tmp_path / "one")["test"]).iloc[0]["distance_m"] == pytest.approx(1.1)
+
+
+def test_a_folder_of_runs_is_read_as_its_runs(tmp_path):
+    # One algorithm's folder of a sweep (its seed_* runs), as the tutorial passes it; a file beside them is skipped.
+    for seed in (1, 0):
+        write_run(tmp_path / "specialists" / f"seed_{seed}", algorithm="specialists", seed=seed,
+                  tests={(0, 0): {("a", "t1"): [(1.0, 0)]}})
+    (tmp_path / "specialists" / "notes.txt").write_text("not a run")
+    assert find_runs([tmp_path / "specialists"]) == [tmp_path / "specialists" / "seed_0",
+                                                    tmp_path / "specialists" / "seed_1"]
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(AnalysisError, match="nor a folder of runs"):
+        find_runs([tmp_path / "empty"])

@@ -72,7 +72,7 @@ class CurriculumConfig:
     # Open-ended generation.
     children: int = 8
     mutation_probability: float = 0.5
-    mutation_scale: float = 0.3
+    mutation_scale: float = 0.15
     mc_lower: float = 15.0
     mc_upper: float = 35.0
     novelty_k: int = 5

@@ -39,7 +39,7 @@ class Mutation:
     """
 
     probability: float = 0.5
-    scale: float = 0.3
+    scale: float = 0.15
     max_tries: int = 20
 
     def __post_init__(self):
