@@ -104,8 +104,8 @@ def cmd_pretrain(args) -> int:
 
 def cmd_run(args) -> int:
     from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
-    from poet.curricula.engine import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, CurriculumRun,
-                                       budget_config)
+    from poet.curricula.engine import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, STARTUP_MINUTES,
+                                       CurriculumRun, budget_config)
 
     if args.list:
         print("algorithms:")
@@ -116,7 +116,7 @@ def cmd_run(args) -> int:
             steps = budget_config(name).budget_env_steps
             measured = {alg: m for (alg, budget), m in MEASURED_MINUTES.items() if budget == name}
             text = ", ".join(f"{alg} {m:,.1f}" for alg, m in measured.items())
-            print(f"  {name:<8}{steps:>13,} steps  estimate {steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.0f} min"
+            print(f"  {name:<8}{steps:>13,} steps  estimate {STARTUP_MINUTES + steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.1f} min"
                   + (f"; measured (min): {text}" if text else ""))
         return 0
     if args.algorithm is None or args.out is None:

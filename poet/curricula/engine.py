@@ -180,11 +180,21 @@ BUDGETS = {
                "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
                "transfer_every": 1},
 }
-SECONDS_PER_MILLION_STEPS = 700.0  # both workers here: the smoke run measured 41 s for 63 k charged steps (docs/curricula.md)
-# Minutes measured on this machine (2 workers, the whole command), by (algorithm, budget): docs/curricula.md.
+# Both workers here, in the loop: the mean over the quick runs of seed 1 (alone on the machine), 370-470 s.
+SECONDS_PER_MILLION_STEPS = 410.0
+STARTUP_MINUTES = 0.5  # Ray's start, the first and the last test: the smoke run's whole command took 0.85 min
+# Minutes measured on this machine (2 workers), by (algorithm, budget): smoke is the whole command, quick the
+# loop (metrics.csv's last wall_time_s; Ray's start and the last test add under a minute). docs/curricula.md.
 MEASURED_MINUTES: dict[tuple[str, str], float] = {
     ("open-generalist", "smoke"): 0.85,
-    ("open-generalist", "quick"): 11.0,
+    ("specialists", "quick"): 10.5,
+    ("generalist", "quick"): 8.8,
+    ("close-poet", "quick"): 8.6,
+    ("open-poet", "quick"): 10.5,
+    ("open-generalist", "quick"): 8.5,
+    ("random", "quick"): 9.7,
+    ("levels", "quick"): 8.9,
+    ("ramp", "quick"): 8.8,
 }
 
 
