@@ -24,6 +24,15 @@ class AnalysisError(ValueError):
     """Input that cannot be analysed; the message is one line."""
 
 
+def _has_a_test(run: Path) -> bool:
+    """A run that has a test-set row (a header line and at least one more)."""
+    try:
+        with open(run / "test.csv") as stream:
+            return (run / "run.json").is_file() and len(stream.readline()) > 0 and len(stream.readline()) > 0
+    except OSError:
+        return False
+
+
 def find_runs(paths) -> list[Path]:
     """Run directories in ``paths``: each a run (``run.json``), a sweep (``sweep.json``, its runs) or a folder
     whose subfolders are runs (one algorithm's seeds in a sweep)."""
@@ -37,9 +46,9 @@ def find_runs(paths) -> list[Path]:
                 listed = [path / run["path"] for run in sweep["runs"]]
             except (json.JSONDecodeError, KeyError, TypeError) as error:
                 raise AnalysisError(f"{path / 'sweep.json'} is unreadable ({error})") from None
-            runs.extend(run for run in listed if (run / "run.json").is_file())  # not started yet: nothing to draw
+            runs.extend(run for run in listed if _has_a_test(run))  # not started or no test yet: nothing to draw
         elif path.is_dir() and (inner := sorted(p for p in path.iterdir() if (p / "run.json").is_file())):
-            runs.extend(inner)  # a folder of runs, e.g. one algorithm's seeds in a sweep
+            runs.extend(run for run in inner if _has_a_test(run))  # a folder of runs: one algorithm's seeds
         else:
             raise AnalysisError(f"{path} is neither a run directory (run.json), a sweep (sweep.json) "
                                 "nor a folder of runs")

@@ -227,6 +227,8 @@ def test_a_folder_of_runs_is_read_as_its_runs(tmp_path):
         write_run(tmp_path / "specialists" / f"seed_{seed}", algorithm="specialists", seed=seed,
                   tests={(0, 0): {("a", "t1"): [(1.0, 0)]}})
     (tmp_path / "specialists" / "notes.txt").write_text("not a run")
+    (tmp_path / "specialists" / "seed_2").mkdir()  # started, killed before its first test: nothing to draw yet
+    (tmp_path / "specialists" / "seed_2" / "run.json").write_text(json.dumps({"algorithm": "specialists"}))
     assert find_runs([tmp_path / "specialists"]) == [tmp_path / "specialists" / "seed_0",
                                                     tmp_path / "specialists" / "seed_1"]
     (tmp_path / "empty").mkdir()
