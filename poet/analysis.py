@@ -25,10 +25,12 @@ class AnalysisError(ValueError):
 
 
 def _has_a_test(run: Path) -> bool:
-    """A run that has a test-set row (a header line and at least one more)."""
+    """A run (``run.json``) whose ``test.csv`` has a row under its header."""
+    if not (run / "run.json").is_file():
+        return False
     try:
         with open(run / "test.csv") as stream:
-            return (run / "run.json").is_file() and len(stream.readline()) > 0 and len(stream.readline()) > 0
+            return bool(stream.readline()) and bool(stream.readline())
     except OSError:
         return False
 

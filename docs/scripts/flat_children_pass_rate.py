@@ -14,6 +14,7 @@ import tempfile
 import numpy as np
 
 from poet.curricula import open_generalist
+from poet.curricula.budget import PURPOSES
 from poet.curricula.engine import CurriculumRun
 from poet.curricula.environment import Environment
 from poet.curricula.scoring import score_agents
@@ -32,8 +33,9 @@ def main(scales):
         mutation = Mutation(config.mutation_probability, scale)
         children = [encoding for _, encoding in mutation.children([(0.0,) * 8], CHILDREN, np.random.default_rng(0))]
         envs = [Environment.make(1 + k, e, run_seed=0) for k, e in enumerate(children)]
-        table = score_agents(pool, [agent], envs, episodes=config.eval_episodes, run_seed=0, purpose=2,
-                             settings=run.evaluation_settings, shaping=run.shaping)
+        table = score_agents(pool, [agent], envs, episodes=config.eval_episodes, run_seed=0,
+                             purpose=PURPOSES.index("criterion"), settings=run.evaluation_settings,
+                             shaping=run.shaping)
         scores = table.score[0]
         print(json.dumps({"scale": scale, "children": CHILDREN, "pass_share": round(float(criterion.filter(scores).mean()), 3),
                           "below_lower": int((scores < criterion.lower).sum()),

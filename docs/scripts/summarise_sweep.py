@@ -11,31 +11,32 @@ import numpy as np  # noqa: E402
 
 from poet.analysis import find_runs, label_runs, read_run, test_curve  # noqa: E402
 
+runs = [read_run(path) for path in find_runs(sys.argv[1:])]
+runs = [run for run in runs if not run["metrics"].empty]  # started, no iteration finished yet: skipped
+for run in runs:
+    run["distance"], run["falls"] = test_curve(run), test_curve(run, metric="falls")
+
 print("| algorithm | seed | test distance: start -> end (max) | test falls: start -> end | iterations | charged env steps | wall time | archive | transfers (grid: samples kept) |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-for path in find_runs(sys.argv[1:]):
-    run = read_run(path)
-    distance, falls, metrics = test_curve(run), test_curve(run, metric="falls"), run["metrics"]
-    if metrics.empty:  # started, no iteration finished yet
-        continue
+for run in runs:
+    distance, falls, metrics = run["distance"].value, run["falls"].value, run["metrics"]
     state = "" if run["finished"] else " (in progress)"
-    print(f"| {run['algorithm']}{state} | {run['seed']} | {distance.value.iloc[0]:.2f} -> {distance.value.iloc[-1]:.2f} m "
-          f"({distance.value.max():.2f}) | {falls.value.iloc[0]:.2f} -> {falls.value.iloc[-1]:.2f} | {len(metrics)} | "
+    print(f"| {run['algorithm']}{state} | {run['seed']} | {distance.iloc[0]:.2f} -> {distance.iloc[-1]:.2f} m "
+          f"({distance.max():.2f}) | {falls.iloc[0]:.2f} -> {falls.iloc[-1]:.2f} | {len(metrics)} | "
           f"{metrics.env_steps.iloc[-1] / 1e6:.2f} M | {metrics.wall_time_s.iloc[-1] / 60:.1f} min | "
           f"{metrics.archive_size.iloc[-1]} | {metrics.transfers.sum()} |")
 
 # Per algorithm (and variant), over its finished seeds: the mean +- std of the start and end test scores.
-runs = [read_run(path) for path in find_runs(sys.argv[1:])]
-runs = [run for run in runs if run["finished"] and not run["metrics"].empty]
-labels = label_runs(runs)
+finished = [run for run in runs if run["finished"]]
+labels = label_runs(finished)
 print()
 print("| algorithm | seeds | test distance: start -> end | test falls: end | charged env steps | wall time |")
 print("| --- | --- | --- | --- | --- | --- |")
 for label in dict.fromkeys(labels):
-    group = [run for run, name in zip(runs, labels) if name == label]
-    start = np.array([test_curve(run).value.iloc[0] for run in group])
-    end = np.array([test_curve(run).value.iloc[-1] for run in group])
-    falls = np.array([test_curve(run, metric="falls").value.iloc[-1] for run in group])
+    group = [run for run, name in zip(finished, labels) if name == label]
+    start = np.array([run["distance"].value.iloc[0] for run in group])
+    end = np.array([run["distance"].value.iloc[-1] for run in group])
+    falls = np.array([run["falls"].value.iloc[-1] for run in group])
     steps = np.array([run["metrics"].env_steps.iloc[-1] for run in group]) / 1e6
     minutes = np.array([run["metrics"].wall_time_s.iloc[-1] for run in group]) / 60
     print(f"| {label} | {len(group)} | {start.mean():.2f} -> {end.mean():.2f} +- {end.std():.2f} m | "
