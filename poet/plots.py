@@ -125,6 +125,34 @@ def _in_progress_note(summaries, algorithm: str) -> str:
         f", {running} in progress)" if running else ")")
 
 
+def _all_seeds_and_tail(rows):
+    """(rows where every seed of the algorithm counts, the rest from the last such row on).
+
+    Seeds end at different env steps; beyond the first seed's end the mean is
+    over fewer seeds and jumps, so it is drawn apart (dotted, no band).
+    """
+    full = rows["n"].to_numpy() == rows["n"].max()
+    last = int(full.nonzero()[0].max())
+    return rows.iloc[: last + 1], rows.iloc[last:]
+
+
+def _draw_mean_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2):
+    """The mean (+- std band) where all seeds count, and the fewer-seed tail dotted. Returns the colour."""
+    full, tail = _all_seeds_and_tail(rows)
+    line, = axis.plot(full[x], full["mean"], color=colour, label=label)
+    colour = line.get_color()
+    axis.fill_between(full[x], full["mean"] - full["std"], full["mean"] + full["std"], alpha=alpha,
+                      color=colour, linewidth=0)
+    if len(tail) > 1:
+        axis.plot(tail[x], tail["mean"], color=colour, linestyle=":", linewidth=1.0)
+    return colour
+
+
+def _has_tails(table) -> bool:
+    return any(len(_all_seeds_and_tail(rows)[1]) > 1 for _, rows in table.groupby(
+        [c for c in ("algorithm", "terrain") if c in table.columns], sort=False))
+
+
 def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
     """Each algorithm's test curve: mean over seeds, shaded +- one standard deviation."""
     from poet.analysis import METRICS, X_AXES
@@ -132,14 +160,14 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
     plt = _pyplot()
     figure, axis = plt.subplots(figsize=(7.5, 4.5))
     for algorithm, rows in table.groupby("algorithm", sort=False):
-        line, = axis.plot(rows[x], rows["mean"], label=_in_progress_note(summaries, algorithm))
-        axis.fill_between(rows[x], rows["mean"] - rows["std"], rows["mean"] + rows["std"], alpha=0.2,
-                          color=line.get_color(), linewidth=0)
+        _draw_mean_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
     axis.set_xlabel(X_AXES[x])
     axis.set_ylabel(METRICS[metric])
     title = "held-out test set: mean +- std over seeds"
-    if any(not s["finished"] for s in summaries):
-        title += "\n(runs in progress are drawn as far as they got)"
+    notes = (["dotted: beyond a seed's end, fewer seeds"] if _has_tails(table) else []) + (
+        ["runs in progress are drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
+    if notes:
+        title += "\n(" + "; ".join(notes) + ")"
     axis.set_title(title, fontsize=10)
     axis.grid(alpha=0.3)
     axis.legend(fontsize=8)
@@ -160,10 +188,8 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) 
     colours = {a: f"C{i}" for i, a in enumerate(dict.fromkeys(table["algorithm"]))}
     for axis, terrain in zip(axes.ravel(), terrains):
         for algorithm, rows in table[table["terrain"] == terrain].groupby("algorithm", sort=False):
-            axis.plot(rows[x], rows["mean"], color=colours[algorithm],
-                      label=_in_progress_note(summaries, algorithm))
-            axis.fill_between(rows[x], rows["mean"] - rows["std"], rows["mean"] + rows["std"], alpha=0.15,
-                              color=colours[algorithm], linewidth=0)
+            _draw_mean_and_band(axis, rows, x=x, colour=colours[algorithm],
+                                label=_in_progress_note(summaries, algorithm), alpha=0.15)
         axis.set_title(terrain, fontsize=9)
         axis.grid(alpha=0.3)
     for axis in axes.ravel()[len(terrains):]:
@@ -173,7 +199,9 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) 
     for axis in axes[:, 0]:
         axis.set_ylabel(METRICS[metric], fontsize=8)
     axes.ravel()[0].legend(fontsize=7)
-    note = " (runs in progress drawn as far as they got)" if any(not s["finished"] for s in summaries) else ""
+    notes = (["dotted: fewer seeds"] if _has_tails(table) else []) + (
+        ["runs in progress drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
+    note = f" ({'; '.join(notes)})" if notes else ""
     figure.suptitle(f"per test terrain: mean +- std over seeds{note}", fontsize=10)
     figure.tight_layout()
     return _save(figure, out_png)

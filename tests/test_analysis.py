@@ -75,6 +75,18 @@ def test_the_best_agent_per_terrain_answers_and_seeds_aggregate_without_extrapol
     assert by_time["wall_time"].max() == pytest.approx(20.0)
 
 
+def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):
+    from poet.plots import _all_seeds_and_tail
+
+    runs = find_runs([two_algorithms / name for name in ("pop0", "pop1")])
+    table, _ = compare_table(runs, metric="distance", x="env_steps")
+    full, tail = _all_seeds_and_tail(table)
+    # pop1 stopped at 50 env steps: the band ends there, and the dotted tail (pop0 alone) starts there.
+    assert full["env_steps"].max() == pytest.approx(50.0) and set(full["n"]) == {2}
+    assert tail["env_steps"].min() == pytest.approx(50.0) and tail["env_steps"].max() == pytest.approx(100.0)
+    assert set(tail["n"].iloc[1:]) == {1}
+
+
 def test_aggregate_refuses_unknown_axes_and_metrics(two_algorithms):
     with pytest.raises(AnalysisError, match="unknown metric"):
         compare_table(find_runs([two_algorithms / "gen0"]), metric="speed")
