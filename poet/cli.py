@@ -265,7 +265,8 @@ def cmd_render(args) -> int:
 
 def cmd_robustness(args) -> int:
     from policies.files import load_policy
-    from poet.robustness import DEFAULT_LEVELS, check_levels, plot_test, run_suite, summarise, write_rows
+    from poet.robustness import (DEFAULT_LEVELS, check_levels, plot_test, policy_labels, run_suite, summarise,
+                                 write_rows)
 
     tests = [t.strip() for t in args.tests.split(",") if t.strip()]
     levels = {}
@@ -282,10 +283,8 @@ def cmd_robustness(args) -> int:
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
     policies = []
-    names = [Path(path).stem for path in args.policy]
-    for path, name in zip(args.policy, names):
+    for path, label in zip(args.policy, policy_labels(args.policy)):
         params, stats, _ = load_policy(path)
-        label = name if names.count(name) == 1 else f"{Path(path).parent.name}/{name}"
         policies.append((label, params, stats))
     out = Path(args.out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):

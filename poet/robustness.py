@@ -48,6 +48,27 @@ class RobustnessError(ValueError):
     """Bad suite input; the message is one line."""
 
 
+def policy_labels(paths) -> list[str]:
+    """A short distinct label per policy file: its name, with as many parent folders as it takes to tell apart.
+
+    ``runs/a/agents/generalist.npz`` and ``runs/b/agents/generalist.npz``
+    become ``a/agents/generalist`` and ``b/agents/generalist``.  The same
+    file given twice is refused.
+    """
+    resolved = [Path(path).resolve() for path in paths]
+    if len(set(resolved)) < len(resolved):
+        twice = next(path for path, r in zip(paths, resolved) if resolved.count(r) > 1)
+        raise RobustnessError(f"policy {twice} is given more than once")
+    parts = [r.with_suffix("").parts for r in resolved]
+    labels = []
+    for own in parts:
+        depth = 1
+        while depth < len(own) and sum(other[-depth:] == own[-depth:] for other in parts) > 1:
+            depth += 1
+        labels.append("/".join(own[-depth:]))
+    return labels
+
+
 def check_levels(test: str, levels) -> tuple:
     """``levels`` as floats if the env accepts them for ``test``; RobustnessError (one line) if not."""
     if test not in DEFAULT_LEVELS:

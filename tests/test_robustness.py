@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from poet.robustness import RobustnessError, cases, check_levels, episode_draws
+from poet.robustness import RobustnessError, cases, check_levels, episode_draws, policy_labels
 from policies import PRETRAINED_FLAT
 from tests.conftest import run_poet
 
@@ -32,6 +32,15 @@ def test_cases_and_draws():
     draws = episode_draws(3, 5)
     assert draws == episode_draws(3, 5) and draws != episode_draws(4, 5)
     assert all(1.0 <= d["push_time"] <= 6.0 and np.hypot(*d["push_direction"][:2]) == pytest.approx(1.0) for d in draws)
+
+
+def test_policies_with_the_same_file_name_get_distinct_labels(tmp_path):
+    # Two runs' agents are both agents/generalist.npz: the labels go up to the folder that differs.
+    first, second = tmp_path / "og" / "seed_0" / "agents", tmp_path / "random" / "seed_0" / "agents"
+    assert policy_labels([PRETRAINED_FLAT, first / "generalist.npz", second / "generalist.npz"]) == [
+        "a1_flat", "og/seed_0/agents/generalist", "random/seed_0/agents/generalist"]
+    with pytest.raises(RobustnessError, match="more than once"):
+        policy_labels([first / "generalist.npz", first / ".." / "agents" / "generalist.npz"])
 
 
 def test_a_tiny_suite_gives_the_same_rows_on_one_and_two_workers(tmp_path):
