@@ -137,20 +137,14 @@ def _all_seeds_and_tail(rows):
 
 
 def _draw_mean_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2):
-    """The mean (+- std band) where all seeds count, and the fewer-seed tail dotted. Returns the colour."""
+    """The mean (+- std band) where all seeds count, and the fewer-seed tail dotted. True if it drew a tail."""
     full, tail = _all_seeds_and_tail(rows)
     line, = axis.plot(full[x], full["mean"], color=colour, label=label)
-    colour = line.get_color()
     axis.fill_between(full[x], full["mean"] - full["std"], full["mean"] + full["std"], alpha=alpha,
-                      color=colour, linewidth=0)
+                      color=line.get_color(), linewidth=0)
     if len(tail) > 1:
-        axis.plot(tail[x], tail["mean"], color=colour, linestyle=":", linewidth=1.0)
-    return colour
-
-
-def _has_tails(table) -> bool:
-    return any(len(_all_seeds_and_tail(rows)[1]) > 1 for _, rows in table.groupby(
-        [c for c in ("algorithm", "terrain") if c in table.columns], sort=False))
+        axis.plot(tail[x], tail["mean"], color=line.get_color(), linestyle=":", linewidth=1.0)
+    return len(tail) > 1
 
 
 def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
@@ -159,12 +153,12 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
 
     plt = _pyplot()
     figure, axis = plt.subplots(figsize=(7.5, 4.5))
-    for algorithm, rows in table.groupby("algorithm", sort=False):
-        _draw_mean_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
+    tails = [_draw_mean_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
+             for algorithm, rows in table.groupby("algorithm", sort=False)]
     axis.set_xlabel(X_AXES[x])
     axis.set_ylabel(METRICS[metric])
     title = "held-out test set: mean +- std over seeds"
-    notes = (["dotted: beyond a seed's end, fewer seeds"] if _has_tails(table) else []) + (
+    notes = (["dotted: beyond a seed's end, fewer seeds"] if any(tails) else []) + (
         ["runs in progress are drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
     if notes:
         title += "\n(" + "; ".join(notes) + ")"
@@ -186,10 +180,11 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) 
     figure, axes = plt.subplots(rows_count, cols, figsize=(3.3 * cols, 2.6 * rows_count), squeeze=False,
                                 sharex=True, sharey=True)
     colours = {a: f"C{i}" for i, a in enumerate(dict.fromkeys(table["algorithm"]))}
+    tails = []
     for axis, terrain in zip(axes.ravel(), terrains):
         for algorithm, rows in table[table["terrain"] == terrain].groupby("algorithm", sort=False):
-            _draw_mean_and_band(axis, rows, x=x, colour=colours[algorithm],
-                                label=_in_progress_note(summaries, algorithm), alpha=0.15)
+            tails.append(_draw_mean_and_band(axis, rows, x=x, colour=colours[algorithm],
+                                             label=_in_progress_note(summaries, algorithm), alpha=0.15))
         axis.set_title(terrain, fontsize=9)
         axis.grid(alpha=0.3)
     for axis in axes.ravel()[len(terrains):]:
@@ -199,7 +194,7 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) 
     for axis in axes[:, 0]:
         axis.set_ylabel(METRICS[metric], fontsize=8)
     axes.ravel()[0].legend(fontsize=7)
-    notes = (["dotted: fewer seeds"] if _has_tails(table) else []) + (
+    notes = (["dotted: fewer seeds"] if any(tails) else []) + (
         ["runs in progress drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
     note = f" ({'; '.join(notes)})" if notes else ""
     figure.suptitle(f"per test terrain: mean +- std over seeds{note}", fontsize=10)
