@@ -106,16 +106,17 @@ def test_killed_worker_gives_the_same_iteration(ray_session):
     ray, _ = ray_session
     pool = RayPool(2)
     clean, _ = run_iterations(pool, iterations=1)
-    killed_pids = []
+    # Ask for the pid before the round: asked inside it, the call would queue behind the
+    # actor's episodes, which could then all finish before the kill and lose nothing.
+    killed_pids = [ray.get(pool.actors[0].pid.remote())]
 
-    def kill_first_actor(p):
-        killed_pids.append(ray.get(p.actors[0].pid.remote()))
+    def kill_first_actor(p):  # right after submission, so the actor dies holding episodes
         ray.kill(p.actors[0], no_restart=True)
 
     original_run = pool.run
     pool.run = lambda batch, specs: original_run(batch, specs, on_submitted=kill_first_actor)
     faulty, _ = run_iterations(pool, iterations=1)
-    assert pool.replaced_actors == 1 and killed_pids
+    assert pool.replaced_actors == 1
     pool.run = original_run
     assert ray.get(pool.actors[0].pid.remote()) not in killed_pids  # a fresh process took over
     pool.close()
