@@ -115,6 +115,8 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, 
         time.sleep(0.05)
     process.send_signal(signal.SIGKILL)
     process.wait()
+    assert process.returncode == -signal.SIGKILL  # killed mid-run: a run that had ended would test no resume
+    assert len(rows(killed / "metrics.csv")) < len(rows(whole / "metrics.csv"))
     resumed = run_poet("run", algorithm, "--out", str(killed), "--local", "--no-progress", "--resume")
     assert resumed.returncode == 0, resumed.stderr
     assert run_outcome(killed) == run_outcome(whole)
