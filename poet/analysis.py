@@ -93,17 +93,28 @@ def _flat(config, prefix: str = "") -> dict:
 def label_runs(runs: list[dict]) -> list[str]:
     """A curve label per run: its algorithm, plus the config keys (and the budget) in which runs of that
     algorithm differ, so variants of one algorithm are drawn apart and seeds of one variant together."""
+    # A key at its budget's value is no variant of its own: runs of two budgets differ in it through the budget.
+    settings = [{k: (None if k in preset and preset[k] == v else v) for k, v in run["config"].items()}
+                for run, preset in zip(runs, (_budget_preset(run["budget"]) for run in runs))]
     labels = []
-    for run in runs:
-        same = [r for r in runs if r["algorithm"] == run["algorithm"]]
+    for run, own in zip(runs, settings):
+        same = [s for r, s in zip(runs, settings) if r["algorithm"] == run["algorithm"]]
         # A key that an older run lacks (added to the config since) does not tell variants apart.
-        keys = sorted({k for r in same for k in r["config"]
-                       if any(k in o["config"] and o["config"][k] != r["config"][k] for o in same)} - {"seed"})
+        keys = sorted({k for s in same for k in s if any(k in o and o[k] != s[k] for o in same)} - {"seed"})
+        budgets = {r["budget"] for r in runs if r["algorithm"] == run["algorithm"]}
         parts = [f"{k.split('.')[-1] if k.count('.') else k}={run['config'].get(k)}" for k in keys]
-        if len({r["budget"] for r in same}) > 1:
+        if len(budgets) > 1:
             parts.insert(0, f"budget={run['budget']}")
         labels.append(run["algorithm"] + (f" ({', '.join(parts)})" if parts else ""))
     return labels
+
+
+def _budget_preset(name) -> dict:
+    """The flat config of budget ``name``, or {} for a name this version does not know."""
+    from poet.config import to_dict
+    from poet.curricula.engine import BUDGETS, budget_config
+
+    return _flat(to_dict(budget_config(name))) if name in BUDGETS else {}
 
 
 def answers(test):

@@ -184,7 +184,7 @@ def cmd_plot_compare(args) -> int:
 
     table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain)
     draw = plot_compare_per_terrain if args.per_terrain else plot_compare
-    draw(table, summaries, args.out, x=args.x, metric=args.metric)
+    draw(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x)
     if args.csv:
         Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
         table.to_csv(args.csv, index=False)
@@ -568,6 +568,8 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--x", default="env_steps", choices=["env_steps", "iteration", "wall_time"])
     compare.add_argument("--metric", default="distance", help="reward, distance or falls")
     compare.add_argument("--per-terrain", action="store_true", help="one panel per test terrain")
+    compare.add_argument("--log-x", action="store_true",
+                         help="symmetric-log x axis (a long run beside short ones); x = 0 stays in view")
     compare.add_argument("--csv", help="also write the aggregated table here")
     compare.set_defaults(handler=cmd_plot_compare)
 

@@ -147,7 +147,24 @@ def _draw_mean_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.
     return len(tail) > 1
 
 
-def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
+def _notes(tails, summaries) -> list[str]:
+    """What the title must say about how the curves were drawn."""
+    return (["dotted: beyond a seed's end, fewer seeds"] if any(tails) else []) + (
+        ["runs in progress drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
+
+
+def _log_x(axes, table, x: str) -> None:
+    """Symmetric-log x axis, linear up to a tenth of the shortest curve's end, so x = 0 (the start) stays in view.
+
+    For a long run beside short ones: on a linear axis the short runs fill a sliver at the left.
+    """
+    shortest = float(table.groupby("algorithm")[x].max().min())
+    if shortest > 0:
+        for axis in axes:
+            axis.set_xscale("symlog", linthresh=shortest / 10)
+
+
+def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False) -> Path:
     """Each algorithm's test curve: mean over seeds, shaded +- one standard deviation."""
     from poet.analysis import METRICS, X_AXES
 
@@ -155,11 +172,12 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
     figure, axis = plt.subplots(figsize=(7.5, 4.5))
     tails = [_draw_mean_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
              for algorithm, rows in table.groupby("algorithm", sort=False)]
-    axis.set_xlabel(X_AXES[x])
+    if log_x:
+        _log_x([axis], table, x)
+    axis.set_xlabel(X_AXES[x] + (" (symmetric log scale)" if log_x else ""))
     axis.set_ylabel(METRICS[metric])
     title = "held-out test set: mean +- std over seeds"
-    notes = (["dotted: beyond a seed's end, fewer seeds"] if any(tails) else []) + (
-        ["runs in progress are drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
+    notes = _notes(tails, summaries)
     if notes:
         title += "\n(" + "; ".join(notes) + ")"
     axis.set_title(title, fontsize=10)
@@ -169,7 +187,7 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str) -> Path:
     return _save(figure, out_png)
 
 
-def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) -> Path:
+def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False) -> Path:
     """One panel per test terrain, each algorithm's mean curve (+- std) in it."""
     from poet.analysis import METRICS, X_AXES
 
@@ -189,13 +207,14 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str) 
         axis.grid(alpha=0.3)
     for axis in axes.ravel()[len(terrains):]:
         axis.axis("off")
+    if log_x:
+        _log_x(axes.ravel(), table, x)
     for axis in axes[-1]:
-        axis.set_xlabel(X_AXES[x], fontsize=8)
+        axis.set_xlabel(X_AXES[x] + (" (symlog)" if log_x else ""), fontsize=8)
     for axis in axes[:, 0]:
         axis.set_ylabel(METRICS[metric], fontsize=8)
     axes.ravel()[0].legend(fontsize=7)
-    notes = (["dotted: fewer seeds"] if any(tails) else []) + (
-        ["runs in progress drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
+    notes = _notes(tails, summaries)
     note = f" ({'; '.join(notes)})" if notes else ""
     figure.suptitle(f"per test terrain: mean +- std over seeds{note}", fontsize=10)
     figure.tight_layout()

@@ -6,7 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from poet.analysis import AnalysisError, aggregate, archive_table, compare_table, find_runs, lineage, read_archive
+from poet.analysis import (AnalysisError, aggregate, archive_table, compare_table, find_runs, label_runs, lineage,
+                           read_archive, read_run)
 from tests.conftest import run_poet
 from tests.test_curricula_runs import TINY
 
@@ -14,12 +15,12 @@ TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "e
                 "final_heading_deg"]
 
 
-def write_run(path, *, algorithm, seed, tests, finished=True, config=None):
+def write_run(path, *, algorithm, seed, tests, finished=True, config=None, budget_name="tiny"):
     """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]}."""
     from poet.curricula.budget import Budget
 
     path.mkdir(parents=True)
-    (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": "tiny",
+    (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": budget_name,
                                                "config": config or {}}))
     with open(path / "test.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
@@ -85,6 +86,20 @@ def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):
     assert full["env_steps"].max() == pytest.approx(50.0) and set(full["n"]) == {2}
     assert tail["env_steps"].min() == pytest.approx(50.0) and tail["env_steps"].max() == pytest.approx(100.0)
     assert set(tail["n"].iloc[1:]) == {1}
+
+
+def test_a_log_x_axis_keeps_the_start_in_view(two_algorithms, tmp_path):
+    from poet.plots import _log_x, _pyplot
+
+    table, summaries = compare_table(find_runs([two_algorithms / "pop0"]), metric="distance", x="env_steps")
+    figure, axis = _pyplot().subplots()
+    _log_x([axis], table, "env_steps")
+    # Linear up to a tenth of the shortest curve (pop0 ends at 100 env steps), so x = 0 can be drawn.
+    assert axis.get_xscale() == "symlog" and axis.xaxis.get_transform().linthresh == pytest.approx(10.0)
+    _pyplot().close(figure)
+    result = run_poet("plot", "compare", str(two_algorithms / "pop0"), "--log-x", "--out", str(tmp_path / "log.png"))
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "log.png").stat().st_size > 10_000
 
 
 def test_aggregate_refuses_unknown_axes_and_metrics(two_algorithms):
@@ -217,6 +232,23 @@ def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_
                                                "open-generalist (generalist_step=sequential)"]
     batched = table[table["algorithm"] == "open-generalist (generalist_step=batched)"]
     assert batched["n"].max() == 2
+
+
+def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_path):
+    from poet.config import to_dict
+    from poet.curricula.engine import budget_config
+
+    tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}}
+    for name, budget, overrides in [("q", "quick", {}), ("l", "long", {}), ("l5", "long", {"ars_steps": 5})]:
+        write_run(tmp_path / name, algorithm="open-generalist", seed=0, tests=tests, budget_name=budget,
+                  config=to_dict(budget_config(budget, overrides)))
+    runs = [read_run(tmp_path / name) for name in ("q", "l", "l5")]
+    # population, children, ars_steps ... differ between quick and long through the budget alone.
+    two = label_runs(runs[:2])
+    assert two == ["open-generalist (budget=quick)", "open-generalist (budget=long)"]
+    # A key set apart from the budget names the variants, with the value each run used.
+    assert label_runs(runs) == ["open-generalist (budget=quick, ars_steps=2)", "open-generalist (budget=long, ars_steps=3)",
+                                "open-generalist (budget=long, ars_steps=5)"]
 
 
 def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
