@@ -6,6 +6,8 @@ from policies.normalizer import Normalizer, RunningStats
 
 PRETRAINED_DIR = __import__("pathlib").Path(__file__).resolve().parent / "pretrained"
 PRETRAINED_FLAT = PRETRAINED_DIR / "a1_flat.npz"
+# The flagship: ``poet run open-generalist --budget long --seed 0`` from PRETRAINED_FLAT (docs/curricula.md).
+PRETRAINED_OPEN_GENERALIST = PRETRAINED_DIR / "a1_open_generalist.npz"
 
 __all__ = [
     "GRUPolicy",
@@ -13,6 +15,7 @@ __all__ = [
     "Normalizer",
     "POLICY_LAYOUT",
     "PRETRAINED_FLAT",
+    "PRETRAINED_OPEN_GENERALIST",
     "PolicyFileError",
     "RunningStats",
     "load_policy",

@@ -199,6 +199,23 @@ def test_shipped_pretrained_policy_loads_and_walks():
     assert not result.fell and result.distance > 1.0
 
 
+def test_shipped_open_generalist_comes_from_the_flagship_run_and_walks_on_stairs():
+    from envs import A1TerrainEnv
+    from policies import PRETRAINED_FLAT, PRETRAINED_OPEN_GENERALIST, GRUPolicy, Normalizer, load_policy
+    from poet.rollout import run_episode
+    from terrains.test_set import default_test_set
+
+    params, stats, metadata = load_policy(PRETRAINED_OPEN_GENERALIST)
+    assert metadata["trained_by"] == "poet run open-generalist" and metadata["budget"] == "long"
+    assert metadata["env_steps"] >= 20_000_000
+    assert metadata["init_policy"]["metadata"] == load_policy(PRETRAINED_FLAT)[2]  # started from the shipped one
+    stairs = next(t for t in default_test_set() if t["name"] == "stairs")
+    env = A1TerrainEnv(encoding=stairs["encoding"], terrain_seed=stairs["seed"])
+    result = run_episode(env, GRUPolicy(params, Normalizer(stats)), seed=0)
+    env.close()
+    assert not result.fell and result.distance > 1.0
+
+
 def make_v1_file(tmp_path, name="old.npz"):
     """A policy file as the first observation layout wrote it (random weights on every input)."""
     path, params, stats = make_file(tmp_path, name)
