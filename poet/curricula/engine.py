@@ -195,6 +195,7 @@ MEASURED_MINUTES: dict[tuple[str, str], float] = {
     ("random", "quick"): 9.7,
     ("levels", "quick"): 8.9,
     ("ramp", "quick"): 8.8,
+    ("open-generalist", "long"): 161.3,  # the flagship, seed 0, over three sessions (part shared the machine)
 }
 
 
