@@ -74,9 +74,14 @@ def read_run(run_dir) -> dict:
         raise AnalysisError(f"{run_dir} is not a readable run ({error})") from None
     if test.empty:
         raise AnalysisError(f"{run_dir} has no test-set row yet")
+    finished = run_status(run_dir)["status"] == "finished"
+    budget = info.get("config", {}).get("budget_env_steps")
+    if not (run_dir / "checkpoint.npz").exists() and budget and "env_steps" in metrics and not metrics.empty:
+        # A run's CSVs copied without its checkpoint (as docs/ ships them): its rows say whether it got there.
+        finished = int(metrics["env_steps"].iloc[-1]) >= int(budget)
     return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
             "budget": info.get("budget"), "config": _flat(info.get("config", {})),
-            "finished": run_status(run_dir)["status"] == "finished", "test": test, "metrics": metrics}
+            "finished": finished, "test": test, "metrics": metrics}
 
 
 def _flat(config, prefix: str = "") -> dict:

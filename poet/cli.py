@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -665,7 +666,12 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return args.handler(args)
+        code = args.handler(args)
+        sys.stdout.flush()  # here, so that a reader gone away is caught below, not at the interpreter's exit
+        return code
+    except BrokenPipeError:  # the reader went away (`poet archive RUN | head`): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except (UserError, ValueError, KeyboardInterrupt) as error:
         if isinstance(error, KeyboardInterrupt):
             print("poet: interrupted", file=sys.stderr)

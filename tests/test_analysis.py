@@ -8,7 +8,7 @@ import pytest
 
 from poet.analysis import (AnalysisError, aggregate, archive_table, compare_table, find_runs, label_runs, lineage,
                            read_archive, read_run)
-from tests.conftest import run_poet
+from tests.conftest import ROOT, run_poet
 from tests.test_curricula_runs import TINY
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
@@ -172,6 +172,34 @@ def test_archive_table_sorts_filters_and_traces_lineage(open_poet_run):
         lineage(archive, 999)
     with pytest.raises(AnalysisError, match="unknown sort key"):
         archive_table(archive, sort="age")
+
+
+def test_a_runs_csvs_without_its_checkpoint_say_whether_it_finished(open_poet_run, tmp_path):
+    import shutil
+
+    assert read_run(open_poet_run)["finished"]
+    copy = tmp_path / "copy"
+    copy.mkdir()
+    for name in ("run.json", "metrics.csv", "test.csv", "archive.csv"):
+        shutil.copy(open_poet_run / name, copy / name)
+    assert read_run(copy)["finished"]  # as docs/ ships a run: its last row reached the budget
+    lines = (copy / "metrics.csv").read_text().splitlines(keepends=True)
+    (copy / "metrics.csv").write_text("".join(lines[:-1]))
+    assert not read_run(copy)["finished"]
+
+
+def test_a_reader_that_goes_away_ends_the_command_quietly(open_poet_run):
+    import os
+    import subprocess
+    import sys
+
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader has gone, as `| head -1` goes after its line
+    process = subprocess.Popen([sys.executable, "-m", "poet", "archive", str(open_poet_run)],
+                               stdout=write_end, stderr=subprocess.PIPE, cwd=ROOT)
+    os.close(write_end)
+    error = process.stderr.read().decode()
+    assert process.wait() == 1 and error == "", error
 
 
 def test_archive_commands(open_poet_run, tmp_path):
