@@ -262,3 +262,19 @@ def test_the_open_generalist_steps_sequentially_by_default_and_batched_on_reques
     assert run_poet("run", "open-generalist", "--out", str(default), "--config", str(tiny_config), "--local",
                     "--no-progress").returncode == 0
     assert run_outcome(default) == outcomes["sequential"] != outcomes["batched"]
+
+
+def test_transfer_episodes_default_to_eval_episodes_and_more_cost_more(tmp_path):
+    outcomes, transfer_steps = {}, {}
+    for name, episodes in (("default", None), ("same", 1), ("more", 3)):
+        config = tmp_path / f"{name}.json"
+        config.write_text(json.dumps({**TINY, **({} if episodes is None else {"transfer_episodes": episodes})}))
+        out = tmp_path / name
+        result = run_poet("run", "close-poet", "--out", str(out), "--config", str(config), "--local", "--no-progress")
+        assert result.returncode == 0, result.stderr
+        outcomes[name] = run_outcome(out)
+        transfer_steps[name] = sum(int(row["steps_transfer"]) for row in rows(out / "metrics.csv"))
+    # 0 (the default) means eval_episodes (1 here): the same run, step for step.
+    assert outcomes["default"]["metrics"] == outcomes["same"]["metrics"]
+    assert outcomes["default"]["agents"] == outcomes["same"]["agents"]
+    assert transfer_steps["more"] > transfer_steps["default"] > 0

@@ -79,6 +79,10 @@ class CurriculumConfig:
     # Transfers (POET).
     transfer_every: int = 3
     transfer_margin: float = 2.0
+    # Episodes per (agent, env) in a transfer's comparison; 0 = eval_episodes. At 2 the paired difference of two
+    # agents has a std of 7.7, so a margin of 2.0 lets an equal challenger through 40% of the time
+    # (docs/curricula.md, transfers); more episodes cost env steps, not yet measured at equal cost.
+    transfer_episodes: int = 0
     # Grid sampling (specialists, generalist).
     sampling: str = "uniform"
     samples_per_iteration: int = 1
@@ -138,6 +142,8 @@ class CurriculumConfig:
             raise ValueError("sampling must be 'uniform' or 'weighted'")
         if self.transfer_every < 1 or self.transfer_margin < 0 or self.samples_per_iteration < 1:
             raise ValueError("transfer_every >= 1, transfer_margin >= 0, samples_per_iteration >= 1")
+        if self.transfer_episodes < 0:
+            raise ValueError("transfer_episodes must be at least 0 (0 = eval_episodes)")
         if self.episode_steps < 1 or self.terrain_seeds_per_env < 1 or self.novelty_k < 1:
             raise ValueError("episode_steps, terrain_seeds_per_env and novelty_k must be at least 1")
         MinimalCriterion(self.mc_lower, self.mc_upper)
@@ -347,10 +353,11 @@ class CurriculumRun:
         """The generator of this iteration's random choices (a pure function of seed, iteration, purpose)."""
         return np.random.default_rng([self.seed, state.iteration, purpose, 0xC0DE])
 
-    def score(self, pool, state: RunState, agents, envs, *, purpose: str):
-        """``scoring.score_agents`` with this run's settings; charges the steps to ``purpose``."""
+    def score(self, pool, state: RunState, agents, envs, *, purpose: str, episodes: int = 0):
+        """``scoring.score_agents`` with this run's settings (``episodes`` each, 0 = ``eval_episodes``);
+        charges the steps to ``purpose``."""
         code = PURPOSES.index(purpose)
-        table = score_agents(pool, agents, envs, episodes=self.config.eval_episodes, run_seed=self.seed,
+        table = score_agents(pool, agents, envs, episodes=episodes or self.config.eval_episodes, run_seed=self.seed,
                              purpose=code, settings=self.evaluation_settings, shaping=self.shaping)
         state.budget.add(purpose, table.steps)
         return table

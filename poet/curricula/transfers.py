@@ -31,7 +31,7 @@ def attempt_transfers(run, pool, state) -> int:
     members = state.population.members
     agents = [m.agent for m in members]
     envs = [state.archive.env(m.env_id) for m in members]
-    table = run.score(pool, state, agents, envs, purpose="transfer")
+    table = run.score(pool, state, agents, envs, purpose="transfer", episodes=run.config.transfer_episodes)
     chosen = choose_transfers(table.score, list(range(len(members))), margin=run.config.transfer_margin)
     winners = [agents[c].copy() for c in chosen]  # copies first: a winner may itself be replaced
     changed = 0
