@@ -1,6 +1,6 @@
 """How noisy is a transfer's comparison? The paired score difference of two agents on the episodes a transfer uses.
 
-    python docs/scripts/transfer_noise.py POLICY_A POLICY_B [--draws 10] [--json FILE]
+    python docs/scripts/transfer_noise.py POLICY_A POLICY_B [--draws 10] [--episodes N] [--json FILE]
 
 A transfer (poet/curricula/transfers.py) scores every agent on an env's
 ``eval_episodes`` (2) fixed episodes, the same for every agent, and moves the
@@ -33,6 +33,7 @@ from poet.workers import LocalPool  # noqa: E402
 parser = argparse.ArgumentParser()
 parser.add_argument("policies", nargs=2)
 parser.add_argument("--draws", type=int, default=10, help="envs made with run seeds 0 .. draws-1, per cell")
+parser.add_argument("--episodes", type=int, default=0, help="episodes per comparison (default: eval_episodes, 2)")
 parser.add_argument("--json", help="also write the numbers here")
 args = parser.parse_args()
 
@@ -43,11 +44,12 @@ for index, path in enumerate(args.policies):
     agents.append(Agent(f"agent_{index}", params, stats, origin=path))
 cells = [cell for cell in load_grid() if cell["level"] in (3, 6)]
 settings = config.evaluation_settings()
+episodes = args.episodes or config.eval_episodes
 pool = LocalPool()
-differences = np.zeros((len(cells), args.draws))  # (cells, draws): B minus A, mean of the 2 paired episodes
+differences = np.zeros((len(cells), args.draws))  # (cells, draws): B minus A, mean over the paired episodes
 for draw in range(args.draws):
     envs = [Environment.make(c, cell["encoding"], run_seed=draw, name=cell["name"]) for c, cell in enumerate(cells)]
-    table = score_agents(pool, agents, envs, episodes=config.eval_episodes, run_seed=draw, purpose=PURPOSES.index("transfer"),
+    table = score_agents(pool, agents, envs, episodes=episodes, run_seed=draw, purpose=PURPOSES.index("transfer"),
                          settings=settings, shaping=config.shaping())
     differences[:, draw] = table.score[1] - table.score[0]
     print(f"draw {draw}: " + " ".join(f"{d:+.1f}" for d in differences[:, draw]), flush=True)
@@ -58,7 +60,7 @@ from math import erf, sqrt  # noqa: E402
 
 passing = {margin: 0.5 * (1 - erf(margin / (noise * sqrt(2)))) for margin in (0.0, 1.0, 2.0, 4.0, 6.0)}
 report = {"policies": args.policies, "cells": [cell["name"] for cell in cells], "draws": args.draws,
-          "eval_episodes": config.eval_episodes, "mean_difference_per_cell": differences.mean(axis=1).round(2).tolist(),
+          "episodes": episodes, "mean_difference_per_cell": differences.mean(axis=1).round(2).tolist(),
           "noise_std": round(noise, 2),
           "p_equal_challenger_clears_margin": {str(m): round(p, 3) for m, p in passing.items()}}
 print(json.dumps(report, indent=1))
