@@ -102,7 +102,7 @@ def label_runs(runs: list[dict]) -> list[str]:
     settings = [{k: (None if k in preset and preset[k] == v else v) for k, v in run["config"].items()}
                 for run, preset in zip(runs, (_budget_preset(run["budget"]) for run in runs))]
     labels = []
-    for run, own in zip(runs, settings):
+    for run in runs:
         same = [s for r, s in zip(runs, settings) if r["algorithm"] == run["algorithm"]]
         # A key that an older run lacks (added to the config since) does not tell variants apart.
         keys = sorted({k for s in same for k in s if any(k in o and o[k] != s[k] for o in same)} - {"seed"})
