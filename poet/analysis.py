@@ -74,11 +74,12 @@ def read_run(run_dir) -> dict:
         raise AnalysisError(f"{run_dir} is not a readable run ({error})") from None
     if test.empty:
         raise AnalysisError(f"{run_dir} has no test-set row yet")
-    finished = run_status(run_dir)["status"] == "finished"
     budget = info.get("config", {}).get("budget_env_steps")
     if not (run_dir / "checkpoint.npz").exists() and budget and "env_steps" in metrics and not metrics.empty:
         # A run's CSVs copied without its checkpoint (as docs/ ships them): its rows say whether it got there.
         finished = int(metrics["env_steps"].iloc[-1]) >= int(budget)
+    else:
+        finished = run_status(run_dir)["status"] == "finished"
     return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
             "budget": info.get("budget"), "config": _flat(info.get("config", {})),
             "finished": finished, "test": test, "metrics": metrics}
@@ -99,8 +100,9 @@ def label_runs(runs: list[dict]) -> list[str]:
     """A curve label per run: its algorithm, plus the config keys (and the budget) in which runs of that
     algorithm differ, so variants of one algorithm are drawn apart and seeds of one variant together."""
     # A key at its budget's value is no variant of its own: runs of two budgets differ in it through the budget.
-    settings = [{k: (None if k in preset and preset[k] == v else v) for k, v in run["config"].items()}
-                for run, preset in zip(runs, (_budget_preset(run["budget"]) for run in runs))]
+    presets = {name: _budget_preset(name) for name in {run["budget"] for run in runs}}
+    settings = [{k: (None if k in presets[run["budget"]] and presets[run["budget"]][k] == v else v)
+                 for k, v in run["config"].items()} for run in runs]
     labels = []
     for run in runs:
         same = [s for r, s in zip(runs, settings) if r["algorithm"] == run["algorithm"]]
