@@ -15,18 +15,19 @@ columns = []
 for argument in sys.argv[1:]:
     name, _, path = argument.partition("=")
     with open(path) as stream:
-        columns.append((name, json.load(stream)["episodes"]))
-terrains = list(dict.fromkeys(row["terrain"] for _, episodes in columns for row in episodes))
+        columns.append((name, json.load(stream)["summary"]))  # poet evaluate's own totals, per terrain and in all
+terrains = list(dict.fromkeys(terrain for _, summary in columns for terrain in summary["per_terrain"]))
 
 
-def cell(episodes) -> str:
-    distance = sum(row["distance_m"] for row in episodes) / len(episodes)
-    return f"{distance:.2f} m, {sum(bool(row['fell']) for row in episodes)}/{len(episodes)}"
+def cell(scores: dict, episodes: int) -> str:
+    return f"{scores['mean_distance_m']:.2f} m, {scores['falls']}/{episodes}"
 
 
 print("| terrain | " + " | ".join(name for name, _ in columns) + " |")
 print("| --- |" + " --- |" * len(columns))
 for terrain in terrains:
-    print(f"| {terrain} | " + " | ".join(cell([r for r in episodes if r["terrain"] == terrain])
-                                        for _, episodes in columns) + " |")
-print("| all | " + " | ".join(f"**{cell(episodes)}**" for _, episodes in columns) + " |")
+    # Every terrain of a report has as many episodes (--episodes x --terrain-seeds).
+    print(f"| {terrain} | " + " | ".join(cell(summary["per_terrain"][terrain],
+                                              summary["episodes"] // len(summary["per_terrain"]))
+                                         for _, summary in columns) + " |")
+print("| all | " + " | ".join(f"**{cell(summary, summary['episodes'])}**" for _, summary in columns) + " |")

@@ -16,6 +16,7 @@ margin (a normal approximation). One core, no Ray.
 import argparse
 import json
 import sys
+from math import erf, sqrt
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
@@ -56,8 +57,6 @@ for draw in range(args.draws):
 pool.close()
 
 noise = float(np.sqrt(np.mean(np.var(differences, axis=1, ddof=1))))  # pooled within-cell std of a 2-episode diff
-from math import erf, sqrt  # noqa: E402
-
 passing = {margin: 0.5 * (1 - erf(margin / (noise * sqrt(2)))) for margin in (0.0, 1.0, 2.0, 4.0, 6.0)}
 report = {"policies": args.policies, "cells": [cell["name"] for cell in cells], "draws": args.draws,
           "episodes": episodes, "mean_difference_per_cell": differences.mean(axis=1).round(2).tolist(),
