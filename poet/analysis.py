@@ -133,8 +133,9 @@ def answers(test):
     agent is chosen on the other terrain seeds' episodes and scored on the
     held-out seed's, averaged over the held-out seeds (cross-fitting).  With
     one terrain seed there is nothing to hold out, and the best agent's own
-    score is used (optimistic for populations; the run's ``metrics.csv``
-    column ``test_distance_m`` is that number).
+    score is used (optimistic for populations).  A run's ``metrics.csv``
+    columns ``test_distance_m`` and ``test_falls`` are this answer too
+    (``poet.curricula.engine.test_summary``).
     """
     import pandas as pd
 

@@ -273,3 +273,18 @@ def test_criterion_with_one_distinct_agent_needs_no_second_set():
     run = _CriterionRun([[40, 20, 50], [40, 20, 50]], fresh=[0, 0, 0])
     child, best = admit_child(run, None, _criterion_state(agents), np.random.default_rng(0), agents)
     assert child is not None and best == 0 and run.pair_calls == []
+
+
+def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_seeds():
+    from poet.curricula.engine import test_summary
+
+    # (iteration, env_steps, agent, terrain, terrain_seed, episode, reward, distance_m, fell, final_heading_deg)
+    # a: lucky on seed 1 and fell on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
+    rows = [[4, 100, "a", "t1", 1, 0, 0.0, 2.2, 0, 0.0], [4, 100, "a", "t1", 2, 0, 0.0, 0.0, 1, 0.0],
+            [4, 100, "b", "t1", 1, 0, 0.0, 1.0, 0, 0.0], [4, 100, "b", "t1", 2, 0, 0.0, 1.0, 0, 0.0]]
+    summary = test_summary(rows, iteration=4, episodes_per_terrain=2)
+    # Not a's own 1.1 m: held out seed 1, b answers (1.0 m); held out seed 2, a answers (0.0 m and a fall).
+    assert summary == {"iteration": 4, "distance": pytest.approx(0.5), "falls": 1}
+    # One agent answers for itself, over all its episodes.
+    assert test_summary(rows[:2], iteration=4, episodes_per_terrain=2) == {
+        "iteration": 4, "distance": pytest.approx(1.1), "falls": 1}

@@ -72,6 +72,13 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     agents = sorted(p.stem for p in (out / "agents").glob("*.npz"))
     last_test = [row for row in test if row["iteration"] == test[-1]["iteration"]]
     assert agents and {row["agent"] for row in last_test} == set(agents)  # the last test: the agents left
+    # The score the run wrote is the one the comparison plots compute from test.csv.
+    from poet.analysis import read_run, test_curve
+
+    run_data = read_run(out)
+    assert float(last["test_distance_m"]) == pytest.approx(test_curve(run_data).iloc[-1]["value"], abs=1e-4)
+    answering_episodes = TINY["test_terrain_seeds"] * TINY["test_episodes"] * len({row["terrain"] for row in test})
+    assert int(last["test_falls"]) == round(test_curve(run_data, metric="falls").iloc[-1]["value"] * answering_episodes)
     from terrains import default_test_set
 
     assert {row["terrain"] for row in test} == {t["name"] for t in default_test_set()}

@@ -202,6 +202,7 @@ MEASURED_MINUTES: dict[tuple[str, str], float] = {
     ("levels", "quick"): 8.9,
     ("ramp", "quick"): 8.8,
     ("open-generalist", "long"): 161.3,  # the flagship, seed 0, over three sessions (part shared the machine)
+    ("close-poet", "long"): 154.2,  # seed 0, over two sessions (part shared the machine)
 }
 
 
@@ -265,6 +266,25 @@ METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p
 PROGRESS_COLUMNS = ("iteration", "env_steps", "name", "value")
 TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
                 "fell", "final_heading_deg")
+
+
+def test_summary(rows, *, iteration: int, episodes_per_terrain: int) -> dict:
+    """The run's test score from one test's ``test.csv`` rows (``TEST_COLUMNS`` order).
+
+    The same answer as ``poet plot compare`` (``poet.analysis.answers``): one
+    agent answers for itself; a population answers each terrain with an agent
+    chosen on the other terrain seeds and scored on the held-out one, so that
+    the number a run prints is not the best of many noisy means.  Returns the
+    mean distance over terrains and the falls among the answering episodes
+    (``episodes_per_terrain`` per terrain).
+    """
+    import pandas as pd
+
+    from poet.analysis import answers
+
+    answer = answers(pd.DataFrame(rows, columns=list(TEST_COLUMNS)))
+    return {"iteration": iteration, "distance": float(answer["distance_m"].mean()),
+            "falls": int(round(float(answer["fell"].sum()) * episodes_per_terrain))}
 
 
 class CurriculumRun:
@@ -461,17 +481,13 @@ class CurriculumRun:
                                                (agent.name, terrain["name"], terrain["seed"] + k, episode)))
         outcomes, steps = run_jobs(pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
         state.budget.add("test", steps)
+        rows = [[state.iteration, state.budget.charged, *job.label, round(outcome.reward, 4),
+                 round(outcome.distance, 4), int(outcome.fell), round(outcome.final_heading_deg, 2)]
+                for job, outcome in zip(jobs, outcomes)]
         with open(self.out / "test.csv", "a", newline="") as stream:
-            writer = csv.writer(stream)
-            for job, outcome in zip(jobs, outcomes):
-                writer.writerow([state.iteration, state.budget.charged, *job.label, round(outcome.reward, 4),
-                                 round(outcome.distance, 4), int(outcome.fell), round(outcome.final_heading_deg, 2)])
-        # The run's test score: per terrain the best agent's mean (one agent: its own), then over terrains.
-        distance = np.array([o.distance for o in outcomes]).reshape(len(agents), len(self.test_set), -1).mean(axis=2)
-        fell = np.array([o.fell for o in outcomes]).reshape(len(agents), len(self.test_set), -1)
-        best = distance.argmax(axis=0)
-        state.last_test = {"iteration": state.iteration, "distance": float(distance.max(axis=0).mean()),
-                           "falls": int(sum(fell[best[t], t].sum() for t in range(len(self.test_set))))}
+            csv.writer(stream).writerows(rows)
+        state.last_test = test_summary(rows, iteration=state.iteration,
+                                       episodes_per_terrain=self.config.test_terrain_seeds * self.config.test_episodes)
 
     def _append_metrics(self, state: RunState, row: dict) -> None:
         steps = state.budget.steps
