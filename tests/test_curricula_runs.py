@@ -45,8 +45,9 @@ def run_outcome(run_dir) -> dict:
         with np.load(path, allow_pickle=False) as data:
             agents[path.name] = data["params"].tobytes()
     progress = rows(run_dir / "progress.csv") if (run_dir / "progress.csv").exists() else None
+    transfers = rows(run_dir / "transfers.csv") if (run_dir / "transfers.csv").exists() else None
     return {"metrics": metrics, "test": rows(run_dir / "test.csv"), "archive": rows(run_dir / "archive.csv"),
-            "progress": progress,
+            "progress": progress, "transfers": transfers,
             "state": json.dumps(state, sort_keys=True), "arrays": arrays, "agents": agents}
 
 
@@ -97,6 +98,18 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
         assert max(float(row["value"]) for row in progress) > 0
     else:
         assert len(archive) == (2 if algorithm == "close-poet" else 32)
+    if algorithm in ("open-poet", "close-poet"):  # a row per active env at every transfer step
+        transfers = rows(out / "transfers.csv")
+        by_iteration = {}
+        for row in transfers:
+            by_iteration.setdefault(int(row["iteration"]), []).append(row)
+        assert sorted(by_iteration) == list(range(TINY["transfer_every"] - 1, len(metrics), TINY["transfer_every"]))
+        assert all(len(group) == int(metrics[i]["active_envs"]) for i, group in by_iteration.items())
+        assert all(sum(int(r["taken"]) for r in by_iteration.get(i, [])) == int(metrics[i]["transfers"])
+                   for i in range(len(metrics)))
+        assert all(float(r["challenger_score"]) >= float(r["incumbent_score"]) for r in transfers)
+    else:
+        assert not (out / "transfers.csv").exists()
     if algorithm == "levels":
         progress = rows(out / "progress.csv")
         assert {row["name"] for row in progress} == {f"level_{kind}" for kind in ("mountains", "steps", "hills", "stairs")}

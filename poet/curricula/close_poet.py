@@ -32,7 +32,7 @@ def initialise(run, pool):
 def iteration(run, pool, state, rng) -> dict:
     members = state.population.members
     row = run.ars_steps(pool, state, [m.agent for m in members], [[state.archive.env(m.env_id)] for m in members])
-    transfers = 0
+    transfers = []
     if (state.iteration + 1) % run.config.transfer_every == 0:
         transfers = attempt_transfers(run, pool, state)
-    return {**row, "transfers": transfers}
+    return {**row, "transfers": sum(t["taken"] for t in transfers), "transfer_log": transfers}

@@ -12,6 +12,10 @@ A run directory holds:
 * ``test.csv``: every test-set episode (iteration, env steps, agent,
   terrain, terrain seed, episode, reward, distance, fell, final heading);
 * ``archive.csv``: every env admitted, active or retired;
+* ``transfers.csv`` (open- and close-POET): at every transfer step, each
+  active env's incumbent agent and best challenger with their scores, and
+  whether the env changed agent;
+* ``progress.csv`` (levels, ramp): where each ladder or line stands;
 * ``agents/*.npz``: the current agents, policy files with provenance;
 * ``checkpoint.npz``: everything needed to resume (agents' arrays plus one
   JSON document: population, archive, counters), replaced atomically after
@@ -264,6 +268,8 @@ METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p
                    "max_score", "rollout_falls", "active_envs", "archive_size", "admitted", "transfers",
                    "test_distance_m", "test_falls")
 PROGRESS_COLUMNS = ("iteration", "env_steps", "name", "value")
+TRANSFER_COLUMNS = ("iteration", "env_steps", "env_id", "incumbent", "incumbent_score", "challenger",
+                    "challenger_score", "taken")
 TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
                 "fell", "final_heading_deg")
 
@@ -445,7 +451,8 @@ class CurriculumRun:
             for name, columns in (("metrics.csv", METRICS_COLUMNS), ("test.csv", TEST_COLUMNS)):
                 with open(self.out / name, "w", newline="") as stream:
                     csv.writer(stream).writerow(columns)
-            (self.out / "progress.csv").unlink(missing_ok=True)  # from an attempt killed before its first checkpoint
+            for name in ("progress.csv", "transfers.csv"):  # from an attempt killed before its first checkpoint
+                (self.out / name).unlink(missing_ok=True)
             state = self.algorithm.initialise(self, pool)
             self._test(pool, state)
             self._save(state)
@@ -507,6 +514,17 @@ class CurriculumRun:
                     writer.writerow(PROGRESS_COLUMNS)
                 for name, value in row["progress"].items():
                     writer.writerow([state.iteration - 1, state.budget.charged, name, _round(value)])
+        if row.get("transfer_log"):  # open- and close-POET: every env's incumbent and best challenger
+            path = self.out / "transfers.csv"
+            new = not path.is_file()
+            with open(path, "a", newline="") as stream:
+                writer = csv.writer(stream)
+                if new:
+                    writer.writerow(TRANSFER_COLUMNS)
+                for record in row["transfer_log"]:
+                    writer.writerow([state.iteration - 1, state.budget.charged, record["env_id"], record["incumbent"],
+                                     _round(record["incumbent_score"]), record["challenger"],
+                                     _round(record["challenger_score"]), record["taken"]])
 
     # ------------------------------------------------------------ checkpoints
     def _save(self, state: RunState) -> None:
@@ -558,9 +576,9 @@ class CurriculumRun:
     def _truncate(self, iteration: int) -> None:
         """Drop rows written after the checkpoint: they will be written again."""
         for name, keep in (("metrics.csv", lambda i: i < iteration), ("test.csv", lambda i: i <= iteration),
-                           ("progress.csv", lambda i: i < iteration)):
+                           ("progress.csv", lambda i: i < iteration), ("transfers.csv", lambda i: i < iteration)):
             path = self.out / name
-            if name == "progress.csv" and not path.is_file():
+            if name in ("progress.csv", "transfers.csv") and not path.is_file():
                 continue
             with open(path, newline="") as stream:
                 rows = list(csv.reader(stream))

@@ -42,7 +42,8 @@ def iteration(run, pool, state, rng) -> dict:
         retire_if_unused(state, state.population.add(Member(child.id, agent)))
     members = state.population.members
     row = run.ars_steps(pool, state, [m.agent for m in members], [[state.archive.env(m.env_id)] for m in members])
-    transfers = 0
+    transfers = []
     if (state.iteration + 1) % run.config.transfer_every == 0:
         transfers = attempt_transfers(run, pool, state)
-    return {**row, "admitted": int(child is not None), "transfers": transfers}
+    return {**row, "admitted": int(child is not None), "transfers": sum(t["taken"] for t in transfers),
+            "transfer_log": transfers}

@@ -22,11 +22,16 @@ def choose_transfers(scores, incumbents, *, margin: float) -> list[int]:
     return chosen
 
 
-def attempt_transfers(run, pool, state) -> int:
-    """POET's transfer step: every agent on every active env in one batch; returns how many envs changed agent.
+def attempt_transfers(run, pool, state) -> list[dict]:
+    """POET's transfer step: every agent on every active env in one batch.
 
-    An env that changes agent gets a copy of the winner (its pair keeps its
-    own agent name); the archive records each env's best agent and score.
+    Returns one record per active env: ``env_id``, its ``incumbent`` agent
+    and ``incumbent_score``, the best ``challenger`` and ``challenger_score``
+    (the incumbent itself when no other agent scores higher), and ``taken``
+    (whether the env changed agent).  An env that changes agent gets a copy
+    of the winner (its pair keeps its own agent name); the archive records
+    each env's best agent and score.  The engine writes the records to
+    ``transfers.csv``.
     """
     members = state.population.members
     agents = [m.agent for m in members]
@@ -34,11 +39,14 @@ def attempt_transfers(run, pool, state) -> int:
     table = run.score(pool, state, agents, envs, purpose="transfer", episodes=run.config.transfer_episodes)
     chosen = choose_transfers(table.score, list(range(len(members))), margin=run.config.transfer_margin)
     winners = [agents[c].copy() for c in chosen]  # copies first: a winner may itself be replaced
-    changed = 0
+    records = []
     for index, (member, winner, c) in enumerate(zip(members, winners, chosen)):
+        best = int(np.argmax(table.score[:, index]))
+        records.append({"env_id": member.env_id, "incumbent": agents[index].name,
+                        "incumbent_score": float(table.score[index, index]), "challenger": agents[best].name,
+                        "challenger_score": float(table.score[best, index]), "taken": int(c != index)})
         state.archive.record_best(member.env_id, agents[c].name, float(table.score[c, index]))
         if c != index:
             member.agent = winner.copy(name=member.agent.name,
                                        origin=f"transfer from {agents[c].name} at iteration {state.iteration}")
-            changed += 1
-    return changed
+    return records
