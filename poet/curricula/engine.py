@@ -505,26 +505,24 @@ class CurriculumRun:
                   _round(state.last_test.get("distance")), state.last_test.get("falls", "")]
         with open(self.out / "metrics.csv", "a", newline="") as stream:
             csv.writer(stream).writerow(values)
+        head = [state.iteration - 1, state.budget.charged]
         if row.get("progress"):  # levels and ramps: where each ladder or line stands after the iteration
-            path = self.out / "progress.csv"
-            new = not path.is_file()
-            with open(path, "a", newline="") as stream:
-                writer = csv.writer(stream)
-                if new:
-                    writer.writerow(PROGRESS_COLUMNS)
-                for name, value in row["progress"].items():
-                    writer.writerow([state.iteration - 1, state.budget.charged, name, _round(value)])
+            self._append_log("progress.csv", PROGRESS_COLUMNS,
+                             [head + [name, _round(value)] for name, value in row["progress"].items()])
         if row.get("transfer_log"):  # open- and close-POET: every env's incumbent and best challenger
-            path = self.out / "transfers.csv"
-            new = not path.is_file()
-            with open(path, "a", newline="") as stream:
-                writer = csv.writer(stream)
-                if new:
-                    writer.writerow(TRANSFER_COLUMNS)
-                for record in row["transfer_log"]:
-                    writer.writerow([state.iteration - 1, state.budget.charged, record["env_id"], record["incumbent"],
-                                     _round(record["incumbent_score"]), record["challenger"],
-                                     _round(record["challenger_score"]), record["taken"]])
+            self._append_log("transfers.csv", TRANSFER_COLUMNS, [
+                head + [t["env_id"], t["incumbent"], _round(t["incumbent_score"]), t["challenger"],
+                        _round(t["challenger_score"]), t["taken"]] for t in row["transfer_log"]])
+
+    def _append_log(self, name: str, columns, rows) -> None:
+        """Append rows to a log that only some algorithms write; its header comes with its first rows."""
+        path = self.out / name
+        new = not path.is_file()
+        with open(path, "a", newline="") as stream:
+            writer = csv.writer(stream)
+            if new:
+                writer.writerow(columns)
+            writer.writerows(rows)
 
     # ------------------------------------------------------------ checkpoints
     def _save(self, state: RunState) -> None:
