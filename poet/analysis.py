@@ -129,31 +129,36 @@ def answers(test):
 
     A single agent answers for itself.  In a population, picking the agent
     with the best test score and reporting that same score would reward
-    luck (the best of 32 noisy means is high even if all are equal), so the
-    agent is chosen on the other terrain seeds' episodes and scored on the
-    held-out seed's, averaged over the held-out seeds (cross-fitting).  With
-    one terrain seed there is nothing to hold out, and the best agent's own
-    score is used (optimistic for populations).  A run's ``metrics.csv``
-    columns ``test_distance_m`` and ``test_falls`` are this answer too
-    (``poet.curricula.engine.test_summary``).
+    luck (the best of 32 noisy means is high even if all are equal), so each
+    test episode (a terrain seed and an episode index) is answered by the
+    agent that did best on the episodes that share neither its terrain seed
+    nor its episode index, and the answers are averaged (cross-fitting).
+    Both are excluded because the test reuses an episode seed on every
+    terrain seed, and a terrain without randomness (plain stairs) gives the
+    same height map on every seed: there the episode on the next seed is a
+    copy, not a held-out one.  With too few episodes to exclude both, only
+    the terrain seed (then only the episode index) is excluded; with one
+    episode the best agent's own score is used (optimistic for
+    populations).  A run's ``metrics.csv`` columns ``test_distance_m`` and
+    ``test_falls`` are this answer too (``poet.curricula.engine.test_summary``).
     """
     import pandas as pd
 
     columns = ["reward", "distance_m", "fell"]
     out = []
     for (iteration, steps, terrain), group in test.groupby(["iteration", "env_steps", "terrain"], sort=False):
-        seeds = sorted(group["terrain_seed"].unique())
         if group["agent"].nunique() == 1:
             values = group[columns].mean()
-        elif len(seeds) > 1:
-            parts = []
-            for held in seeds:
-                chosen = group[group["terrain_seed"] != held].groupby("agent")["distance_m"].mean().idxmax()
-                parts.append(group[(group["terrain_seed"] == held) & (group["agent"] == chosen)][columns].mean())
-            values = pd.concat(parts, axis=1).mean(axis=1)
         else:
-            chosen = group.groupby("agent")["distance_m"].mean().idxmax()
-            values = group[group["agent"] == chosen][columns].mean()
+            parts = []
+            for (seed, episode), held in group.groupby(["terrain_seed", "episode"], sort=True):
+                other_seed, other_episode = group["terrain_seed"] != seed, group["episode"] != episode
+                for mask in (other_seed & other_episode, other_seed, other_episode, group["agent"].notna()):
+                    if mask.any():
+                        break
+                chosen = group[mask].groupby("agent")["distance_m"].mean().idxmax()
+                parts.append(held[held["agent"] == chosen][columns].mean())
+            values = pd.concat(parts, axis=1).mean(axis=1)
         out.append({"iteration": iteration, "env_steps": steps, "terrain": terrain, **values.to_dict()})
     return pd.DataFrame(out)
 

@@ -38,7 +38,10 @@ def evaluate_policy_file(
     Foot friction is drawn from U(0.4, 0.8) per episode unless ``friction``
     is given.  With ``terrain_seeds`` K > 1 each terrain is run on its own
     terrain seed and the K - 1 after it (one height map decides a lot), and
-    its summary pools them.  Returns ``{"episodes": [...], "summary": {...}}``.
+    its summary pools them.  The k-th terrain seed's episodes have the seeds
+    ``seed + k * episodes`` onwards, so every episode is distinct even on a
+    terrain without randomness (plain stairs), whose K maps are the same.
+    Returns ``{"episodes": [...], "summary": {...}}``.
     """
     from envs import A1TerrainEnv
 
@@ -56,9 +59,9 @@ def evaluate_policy_file(
         raise ValueError("terrain_seeds must be at least 1")
     rows = []
     try:
-        for terrain in [dict(t, seed=t["seed"] + k) for t in terrains for k in range(terrain_seeds)]:
+        for terrain, k in [(dict(t, seed=t["seed"] + k), k) for t in terrains for k in range(terrain_seeds)]:
             for index in range(episodes):
-                episode_seed = seed + index
+                episode_seed = seed + k * episodes + index
                 frames = None
                 if frames_dir is not None:
                     frames = Path(frames_dir) / f"{terrain['name']}_terrain{terrain['seed']}_seed{episode_seed}"

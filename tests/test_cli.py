@@ -171,3 +171,16 @@ def test_old_layout_policy_is_refused_by_every_command_and_migrates(tmp_path):
     assert isinstance(row["final_heading_deg"], float)
     again = run_poet("policy", "migrate", str(old), "--out", str(new))
     assert again.returncode == 2 and "exists" in again.stderr
+
+
+def test_evaluate_gives_every_terrain_seed_its_own_episodes():
+    from policies import PRETRAINED_FLAT
+    from poet.evaluate import evaluate_policy_file
+
+    # Plain stairs have no randomness: their two "terrain seeds" are one height map, so reusing the episode
+    # seeds would run the same episode twice and count its fall twice.
+    stairs = {"name": "stairs", "encoding": [0, 0, 0, 0, 0, 0, 0.4, 0.6], "seed": 102}
+    report = evaluate_policy_file(PRETRAINED_FLAT, [stairs], episodes=2, seed=10, terrain_seeds=2)
+    rows = report["episodes"]
+    assert [(r["terrain_seed"], r["seed"]) for r in rows] == [(102, 10), (102, 11), (103, 12), (103, 13)]
+    assert len({(r["distance_m"], r["foot_friction"]) for r in rows}) == 4

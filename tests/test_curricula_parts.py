@@ -288,3 +288,17 @@ def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_see
     # One agent answers for itself, over all its episodes.
     assert test_summary(rows[:2], iteration=4, episodes_per_terrain=2) == {
         "iteration": 4, "distance": pytest.approx(1.1), "falls": 1}
+
+
+def test_a_copy_of_an_episode_on_the_next_terrain_seed_is_not_held_out():
+    from poet.curricula.engine import test_summary
+
+    # Plain stairs: the map is the same on every terrain seed and the test reuses episode seeds, so each
+    # episode comes twice. a: 3.0 m on episode 0, a fall at 0.0 m on episode 1 (mean 1.5); b: 1.0 m always.
+    rows = [[2, 50, agent, "stairs", seed, episode, 0.0, distance, fell, 0.0]
+            for seed in (7, 8) for agent, outcomes in (("a", [(3.0, 0), (0.0, 1)]), ("b", [(1.0, 0), (1.0, 0)]))
+            for episode, (distance, fell) in enumerate(outcomes)]
+    # Choosing on the other seed alone would pick a on its copies and score it 1.5 m. Chosen on the episode
+    # that shares neither seed nor episode, b answers the episode-0 units and a the episode-1 units.
+    assert test_summary(rows, iteration=2, episodes_per_terrain=4) == {
+        "iteration": 2, "distance": pytest.approx(0.5), "falls": 2}
