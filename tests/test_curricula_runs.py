@@ -298,3 +298,23 @@ def test_transfer_episodes_default_to_eval_episodes_and_more_cost_more(tmp_path)
     assert outcomes["default"]["metrics"] == outcomes["same"]["metrics"]
     assert outcomes["default"]["agents"] == outcomes["same"]["agents"]
     assert transfer_steps["more"] > transfer_steps["default"] > 0
+
+
+@pytest.mark.parametrize("episode_seeds", ["shared", "per_terrain_seed"])
+def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
+    config = tmp_path / "config.json"
+    config.write_text(json.dumps({**TINY, "budget_env_steps": 200, "test_terrain_seeds": 2,
+                                  "test_episode_seeds": episode_seeds}))
+    out = tmp_path / "run"
+    result = run_poet("run", "open-generalist", "--out", str(out), "--config", str(config), "--local", "--no-progress")
+    assert result.returncode == 0, result.stderr
+    test = rows(out / "test.csv")
+    first = [r for r in test if r["iteration"] == "0"]
+    by_seed = {}
+    for row in first:  # plain stairs: one height map on every terrain seed
+        if row["terrain"] in ("stairs", "steep_stairs", "tall_stairs"):
+            by_seed.setdefault(row["terrain"], []).append((row["reward"], row["distance_m"]))
+    copies = [outcomes[0] == outcomes[1] for outcomes in by_seed.values()]
+    assert len(copies) == 3
+    # Shared episode seeds run each stairs episode twice; per-terrain-seed ones run distinct episodes.
+    assert all(copies) if episode_seeds == "shared" else not any(copies)

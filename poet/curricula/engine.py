@@ -105,6 +105,10 @@ class CurriculumConfig:
     test_every: int = 5
     test_episodes: int = 1
     test_terrain_seeds: int = 2
+    # "shared": episode i has one seed on every terrain seed, so on plain stairs (one map whatever the seed)
+    # the second seed's episodes are copies; every committed run was tested so.  "per_terrain_seed": each
+    # terrain seed has its own episode seeds (its first seed's episodes are the shared ones).
+    test_episode_seeds: str = "shared"
     # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, kicks, friction,
     # fall penalty, progress, tilt).
     reward: str = "thesis"
@@ -140,6 +144,8 @@ class CurriculumConfig:
             raise ValueError("ramp_step must be in (0, 1]")
         if self.levels_demote_m > self.levels_promote_m:
             raise ValueError("levels_demote_m must not exceed levels_promote_m")
+        if self.test_episode_seeds not in ("shared", "per_terrain_seed"):
+            raise ValueError("test_episode_seeds must be 'shared' or 'per_terrain_seed'")
         if self.generalist_step not in ("batched", "sequential"):
             raise ValueError("generalist_step must be 'batched' or 'sequential'")
         if self.sampling not in ("uniform", "weighted"):
@@ -478,13 +484,15 @@ class CurriculumRun:
     def _test(self, pool, state: RunState) -> None:
         """Every distinct agent on every test terrain and terrain seed; rows in test.csv (not charged)."""
         agents = state.agents()
+        shared = self.config.test_episode_seeds == "shared"
         jobs = []
         for a, agent in enumerate(agents):
             for terrain in self.test_set:
                 for k in range(self.config.test_terrain_seeds):
                     for episode in range(self.config.test_episodes):
+                        index = episode if shared else k * self.config.test_episodes + episode
                         jobs.append(EpisodeJob(a, tuple(terrain["encoding"]), terrain["seed"] + k,
-                                               derived_seed(self.seed, 0x7E57, episode),
+                                               derived_seed(self.seed, 0x7E57, index),
                                                (agent.name, terrain["name"], terrain["seed"] + k, episode)))
         outcomes, steps = run_jobs(pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
         state.budget.add("test", steps)
