@@ -163,18 +163,27 @@ def answers(test):
     return pd.DataFrame(out)
 
 
-def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False):
+def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False, exclude_terrains=()):
     """One run's test score at every test: a DataFrame with iteration, env_steps, wall_time, value
     (and terrain when ``per_terrain``).
 
     Per (test, terrain) the run's answer (``answers``: a generalist's own
     score; a population's agent chosen on held-out terrain seeds); without
     ``per_terrain`` the value is the mean over terrains (falls: the fraction
-    of the answering episodes that fell).
+    of the answering episodes that fell).  ``exclude_terrains``: test
+    terrains left out (for example the plain stairs, whose second terrain
+    seed is a copy of the first in runs with shared test episode seeds).
     """
     if metric not in METRICS:
         raise AnalysisError(f"unknown metric {metric!r}; choose from {', '.join(METRICS)}")
-    best = answers(run["test"])
+    test = run["test"]
+    unknown = sorted(set(exclude_terrains) - set(test["terrain"]))
+    if unknown:
+        raise AnalysisError(f"{run['path']}: no test terrain named {', '.join(unknown)} "
+                            f"(its test set has {', '.join(dict.fromkeys(test['terrain']))})")
+    if set(test["terrain"]) <= set(exclude_terrains):
+        raise AnalysisError(f"{run['path']}: every test terrain is excluded")
+    best = answers(test[~test["terrain"].isin(list(exclude_terrains))])
     column = _VALUE_COLUMNS[metric]
     if per_terrain:
         curve = best[["iteration", "env_steps", "terrain", column]].rename(columns={column: "value"})
@@ -212,7 +221,8 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 60):
     return pd.DataFrame(rows)
 
 
-def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False):
+def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
+                  exclude_terrains=()):
     """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, mean, std, n; run summaries).
 
     ``algorithm`` is the curve's label: the algorithm's name, with the config
@@ -226,7 +236,8 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
     frames = []
     for algorithm in dict.fromkeys(run["label"] for run in runs):
         own = [run for run in runs if run["label"] == algorithm]
-        curves = [test_curve(run, metric=metric, per_terrain=per_terrain) for run in own]
+        curves = [test_curve(run, metric=metric, per_terrain=per_terrain, exclude_terrains=exclude_terrains)
+                  for run in own]
         if per_terrain:
             for terrain in dict.fromkeys(curves[0]["terrain"]):
                 table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x)

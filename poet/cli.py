@@ -183,9 +183,13 @@ def cmd_plot_compare(args) -> int:
     from poet.analysis import compare_table, find_runs
     from poet.plots import plot_compare, plot_compare_per_terrain
 
-    table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain)
-    draw = plot_compare_per_terrain if args.per_terrain else plot_compare
-    draw(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x)
+    table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain,
+                                     exclude_terrains=args.exclude_terrain)
+    if args.per_terrain:
+        plot_compare_per_terrain(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x)
+    else:
+        plot_compare(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x,
+                     excluded=args.exclude_terrain)
     if args.csv:
         Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
         table.to_csv(args.csv, index=False)
@@ -572,6 +576,8 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--log-x", action="store_true",
                          help="symmetric-log x axis (a long run beside short ones); x = 0 stays in view")
     compare.add_argument("--csv", help="also write the aggregated table here")
+    compare.add_argument("--exclude-terrain", action="append", default=[], metavar="NAME",
+                         help="leave this test terrain out (repeatable)")
     compare.set_defaults(handler=cmd_plot_compare)
 
     plot_archive = plot.add_parser("archive", help="how a run's terrain archive spread over the encoding space")

@@ -164,8 +164,12 @@ def _log_x(axes, table, x: str) -> None:
             axis.set_xscale("symlog", linthresh=shortest / 10)
 
 
-def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False) -> Path:
-    """Each algorithm's test curve: mean over seeds, shaded +- one standard deviation."""
+def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
+                 excluded=()) -> Path:
+    """Each algorithm's test curve: mean over seeds, shaded +- one standard deviation.
+
+    ``excluded``: the test terrains left out of the mean, named in the title.
+    """
     from poet.analysis import METRICS, X_AXES
 
     plt = _pyplot()
@@ -177,6 +181,8 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
     axis.set_xlabel(X_AXES[x] + (" (symmetric log scale)" if log_x else ""))
     axis.set_ylabel(METRICS[metric])
     title = "held-out test set: mean +- std over seeds"
+    if excluded:
+        title += f", without {', '.join(excluded)}"
     notes = _notes(tails, summaries)
     if notes:
         title += "\n(" + "; ".join(notes) + ")"

@@ -306,3 +306,20 @@ def test_a_folder_of_runs_is_read_as_its_runs(tmp_path):
     (tmp_path / "empty").mkdir()
     with pytest.raises(AnalysisError, match="nor a folder of runs"):
         find_runs([tmp_path / "empty"])
+
+
+def test_excluded_test_terrains_leave_the_mean_and_an_unknown_one_is_refused(two_algorithms, tmp_path):
+    table, _ = compare_table([two_algorithms / "gen0"], exclude_terrains=["t2"])
+    # gen0 without t2: its t1 scores alone (1.0 then 1.2), not the means with t2 (1.0 then 1.0).
+    assert table["mean"].iloc[0] == pytest.approx(1.0) and table["mean"].iloc[-1] == pytest.approx(1.2)
+    with pytest.raises(AnalysisError, match="no test terrain named t3"):
+        compare_table([two_algorithms / "gen0"], exclude_terrains=["t3"])
+    with pytest.raises(AnalysisError, match="every test terrain is excluded"):
+        compare_table([two_algorithms / "gen0"], exclude_terrains=["t1", "t2"])
+    out = tmp_path / "without_t2.png"
+    result = run_poet("plot", "compare", str(two_algorithms / "gen0"), "--exclude-terrain", "t2", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.stat().st_size > 10_000
+    bad = run_poet("plot", "compare", str(two_algorithms / "gen0"), "--exclude-terrain", "t9", "--out",
+                   str(tmp_path / "bad.png"))
+    assert bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and not (tmp_path / "bad.png").exists()
