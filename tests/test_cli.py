@@ -2,7 +2,7 @@ import json
 
 import pytest
 
-from tests.conftest import run_poet
+from tests.conftest import ROOT, run_poet
 
 
 def test_help_on_every_subcommand():
@@ -184,3 +184,25 @@ def test_evaluate_gives_every_terrain_seed_its_own_episodes():
     rows = report["episodes"]
     assert [(r["terrain_seed"], r["seed"]) for r in rows] == [(102, 10), (102, 11), (103, 12), (103, 13)]
     assert len({(r["distance_m"], r["foot_friction"]) for r in rows}) == 4
+
+
+def test_every_shipped_config_in_runs_loads_as_what_it_is():
+    from poet.config import load_config
+    from poet.curricula.engine import budget_config
+    from poet.curricula.sources import load_grid
+    from poet.pretrain import PretrainConfig
+    from terrains import load_encodings
+
+    runs = ROOT / "runs"
+    pretraining = sorted(runs.glob("pretrain_*.json")) + sorted((runs / "heading_sweep").glob("*.json"))
+    terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json"}
+    curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files)
+    assert pretraining and curricula
+    for path in pretraining:  # as `poet pretrain --config` reads it
+        assert isinstance(load_config(PretrainConfig, path), PretrainConfig), path
+    for path in curricula:  # as `poet run --config` reads it: keys checked against the curriculum config
+        for budget in ("quick", "long"):
+            budget_config(budget, json.loads(path.read_text()))
+    assert len(load_grid(runs / "grid.json")) == 32
+    for path in (runs / "test_set.json", runs / "test_set_v1.json"):
+        assert load_encodings(path)
