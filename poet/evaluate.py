@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +60,8 @@ def evaluate_policy_file(
         raise ValueError("terrain_seeds must be at least 1")
     rows = []
     try:
-        for terrain, k in [(dict(t, seed=t["seed"] + k), k) for t in terrains for k in range(terrain_seeds)]:
+        for base, k in itertools.product(terrains, range(terrain_seeds)):
+            terrain = dict(base, seed=base["seed"] + k)
             for index in range(episodes):
                 episode_seed = seed + k * episodes + index
                 frames = None

@@ -274,6 +274,8 @@ METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p
                    "max_score", "rollout_falls", "active_envs", "archive_size", "admitted", "transfers",
                    "test_distance_m", "test_falls")
 PROGRESS_COLUMNS = ("iteration", "env_steps", "name", "value")
+# Logs only some algorithms write (levels and ramp; open- and close-POET), each with its header on first use.
+OPTIONAL_LOGS = ("progress.csv", "transfers.csv")
 TRANSFER_COLUMNS = ("iteration", "env_steps", "env_id", "incumbent", "incumbent_score", "challenger",
                     "challenger_score", "taken")
 TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
@@ -284,9 +286,10 @@ def test_summary(rows, *, iteration: int, episodes_per_terrain: int) -> dict:
     """The run's test score from one test's ``test.csv`` rows (``TEST_COLUMNS`` order).
 
     The same answer as ``poet plot compare`` (``poet.analysis.answers``): one
-    agent answers for itself; a population answers each terrain with an agent
-    chosen on the other terrain seeds and scored on the held-out one, so that
-    the number a run prints is not the best of many noisy means.  Returns the
+    agent answers for itself; a population answers each test episode with the
+    agent best on the episodes sharing neither its terrain seed nor its
+    episode index, so that the number a run prints is not the best of many
+    noisy means.  Returns the
     mean distance over terrains and the falls among the answering episodes
     (``episodes_per_terrain`` per terrain).
     """
@@ -457,7 +460,7 @@ class CurriculumRun:
             for name, columns in (("metrics.csv", METRICS_COLUMNS), ("test.csv", TEST_COLUMNS)):
                 with open(self.out / name, "w", newline="") as stream:
                     csv.writer(stream).writerow(columns)
-            for name in ("progress.csv", "transfers.csv"):  # from an attempt killed before its first checkpoint
+            for name in OPTIONAL_LOGS:  # from an attempt killed before its first checkpoint
                 (self.out / name).unlink(missing_ok=True)
             state = self.algorithm.initialise(self, pool)
             self._test(pool, state)
@@ -584,7 +587,7 @@ class CurriculumRun:
         for name, keep in (("metrics.csv", lambda i: i < iteration), ("test.csv", lambda i: i <= iteration),
                            ("progress.csv", lambda i: i < iteration), ("transfers.csv", lambda i: i < iteration)):
             path = self.out / name
-            if name in ("progress.csv", "transfers.csv") and not path.is_file():
+            if name in OPTIONAL_LOGS and not path.is_file():
                 continue
             with open(path, newline="") as stream:
                 rows = list(csv.reader(stream))
