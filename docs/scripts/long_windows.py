@@ -1,0 +1,35 @@
+"""Mean test-set distance and falls of `long` runs over windows of charged env steps.
+
+    python docs/scripts/long_windows.py RUN_DIR [RUN_DIR ...] [--window 5e6]
+
+For each run, each window [k*W, (k+1)*W) of charged env steps: the number of
+tests in it, their mean distance (m) and mean falls (of 48), as scored by
+`poet.analysis.answers` (the same score as `metrics.csv` and `poet plot compare`).
+"""
+import argparse
+
+import numpy as np
+
+from poet import analysis
+
+parser = argparse.ArgumentParser()
+parser.add_argument("runs", nargs="+")
+parser.add_argument("--window", type=float, default=5e6)
+args = parser.parse_args()
+
+for run_dir in args.runs:
+    run = analysis.read_run(run_dir)
+    test = run["test"]
+    # Episodes a test runs on one terrain (terrain seeds x episode indices), to turn fall shares into counts.
+    per_terrain = test.groupby(["env_steps", "terrain"])[["terrain_seed", "episode"]].value_counts().groupby(
+        level=[0, 1]).size().groupby(level=0).first()
+    scored = analysis.answers(test)
+    per_test = scored.groupby("env_steps").agg(distance=("distance_m", "mean"), falls=("fell", "sum"))
+    per_test["falls"] *= per_terrain.reindex(per_test.index)
+    window = np.floor(per_test.index.to_numpy() / args.window).astype(int)
+    print(run_dir)
+    for k, rows in per_test.groupby(window):
+        print(f"  {k * args.window / 1e6:5.1f}-{(k + 1) * args.window / 1e6:5.1f} M: {len(rows):3d} tests, "
+              f"{rows.distance.mean():.2f} m, {rows.falls.mean():.1f} falls")
+    last = per_test.iloc[-1]
+    print(f"  last test at {per_test.index[-1] / 1e6:.2f} M: {last.distance:.3f} m, {int(last.falls)} falls")
