@@ -3,7 +3,7 @@
     python docs/scripts/long_windows.py RUN_DIR [RUN_DIR ...] [--window 5e6]
 
 For each run, each window [k*W, (k+1)*W) of charged env steps: the number of
-tests in it, their mean distance (m) and mean falls (of 48), as scored by
+tests in it, their mean distance (m) and mean falls (of the test's episodes), as scored by
 `poet.analysis.answers` (the same score as `metrics.csv` and `poet plot compare`).
 """
 import argparse
@@ -19,13 +19,11 @@ args = parser.parse_args()
 
 for run_dir in args.runs:
     run = analysis.read_run(run_dir)
-    test = run["test"]
-    # Episodes a test runs on one terrain (terrain seeds x episode indices), to turn fall shares into counts.
-    per_terrain = test.groupby(["env_steps", "terrain"])[["terrain_seed", "episode"]].value_counts().groupby(
-        level=[0, 1]).size().groupby(level=0).first()
-    scored = analysis.answers(test)
+    # `answers` gives each terrain's fall share; a test runs this many episodes per terrain.
+    episodes_per_terrain = run["config"]["test_terrain_seeds"] * run["config"]["test_episodes"]
+    scored = analysis.answers(run["test"])
     per_test = scored.groupby("env_steps").agg(distance=("distance_m", "mean"), falls=("fell", "sum"))
-    per_test["falls"] *= per_terrain.reindex(per_test.index)
+    per_test["falls"] *= episodes_per_terrain
     window = np.floor(per_test.index.to_numpy() / args.window).astype(int)
     print(run_dir)
     for k, rows in per_test.groupby(window):
