@@ -91,7 +91,8 @@ def test_a_sweep_killed_in_its_second_run_finishes_every_run_once(tmp_path):
     assert run_outcome(second) == run_outcome(alone)
     # A second call with the same arguments changes nothing.
     everything = {path: path.read_bytes() for path in out.rglob("*") if path.is_file()}
-    assert run_poet(*args, "--resume").returncode == 0
+    again = run_poet(*args, "--resume")
+    assert again.returncode == 0 and "nothing left to run" in again.stdout
     assert {path: path.read_bytes() for path in out.rglob("*") if path.is_file()} == everything
 
 
