@@ -156,7 +156,7 @@ def cmd_sweep(args) -> int:
         config = read_config_object(args.config, "sweep config")
     sweep = Sweep(args.out, algorithms=[a.strip() for a in args.algorithms.split(",") if a.strip()],
                   seeds=parse_seeds(args.seeds), budget=args.budget, config=config, resume=args.resume)
-    if not sweep.fresh and all(s["status"] == "finished" for s in sweep.status()):
+    if all(s["status"] == "finished" for s in sweep.status()):
         # Nothing left to run: no Ray instance, no cluster connection.
         print(f"done: all {len(sweep.runs)} runs had already finished in {args.out}; nothing left to run")
         return 0
