@@ -12,18 +12,29 @@ fall with zero reward.
 Observation space: ``Box(-inf, inf, (43,))``, laid out in
 ``envs.observation`` (version ``OBSERVATION_VERSION``): joint angles and
 velocities, roll, pitch and body rates (the 29 proprioceptive values), phase
-features, body-frame base velocity, the command and the target direction in
-the base's heading frame (so the policy sees its heading error).
+features, body-frame base velocity and the command (forward, sideways, yaw
+rate), whose yaw rate is what the policy is told to turn at.
 
-Heading: the robot should walk along ``target_heading`` (rad, world frame,
-default 0 = +x).  It starts facing yaw 0, or the ``yaw`` reset option, or a
+Commands and heading (``envs.commands``): with ``heading_gain`` > 0 (the
+default) the heading loop holds ``target_heading`` (rad, world frame,
+default 0 = +x): every action's yaw-rate command is clip(-heading_gain *
+heading error, +-``max_yaw_rate_command``).  With ``heading_gain`` 0 the
+command is the constant ``yaw_rate_command`` and the commanded path's heading
+turns at that rate from ``target_heading``.  With ``turn_probability`` or
+``loop_probability`` > 0 (training) each episode draws its mode from the
+seed: a constant rate from U(-``max_turn_rate``, ``max_turn_rate``), the
+heading loop, or straight; the loop-off modes' path then starts along the
+start yaw.  The robot starts facing yaw 0, or the ``yaw`` reset option, or a
 yaw drawn from U(-``start_yaw_range``, ``start_yaw_range``).
-``info["heading_error"]`` is the signed yaw minus the target heading,
-wrapped to [-pi, pi); ``info["distance"]`` is the displacement along the
-target heading (along world x by default).
+``info["heading_error"]`` is the signed yaw minus the commanded heading,
+wrapped to [-pi, pi) (``info["unwrapped_heading_error"]`` without the wrap); ``info["yaw"]`` the base yaw unwrapped (rad, so that
+turns are counted whole); ``info["yaw_rate_command"]`` the command of the
+last action; ``info["distance"]`` the displacement along the commanded
+heading (along world x by default), summed along the path when it turns.
 
 Reward: per action, the sum of named parts returned in ``info["reward_parts"]``
-(``reward="thesis"``, the default, is equation 4.1; ``"energy"`` is the
+(``reward="thesis"``, the default, is equation 4.1 with its yaw-rate term
+tracking the command; ``"energy"`` is the
 energy-minimisation reward; see ``envs.rewards``).  After every step
 ``info["power_w"]`` is the joints' mechanical power (W): the sum over joints
 of |torque x joint velocity|, averaged over the step's physics steps.
@@ -111,10 +122,8 @@ with _quiet_stdout():
 
 from envs import a1
 from envs.kinematics import inverse_kinematics
-from envs.observation import (
-    ACTION_SIZE, FORWARD_COMMAND, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, target_direction,
-    wrap_angle,
-)
+from envs.commands import HEADING_GAIN, MAX_YAW_RATE_COMMAND, command_inputs, draw_command, heading_loop_command
+from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, wrap_angle
 from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
 from envs.rewards import REWARDS
 from terrains import CELL_SIZE, COLS, FLAT, ROWS, TerrainCache, validate_encoding
@@ -127,8 +136,7 @@ FALL_ANGLE = 1.0  # rad, roll or pitch
 # outside the box and the robot falls through it.
 HEIGHT_BOUND = 2.0
 PUSH_STD = 30.0  # N, per axis
-_COMMAND = list(FORWARD_COMMAND)
-_DIRECTION = OBSERVATION_SLICES["target_direction"]
+_COMMAND = OBSERVATION_SLICES["command"]
 
 
 class A1TerrainEnv(gymnasium.Env):
@@ -154,6 +162,12 @@ class A1TerrainEnv(gymnasium.Env):
         payload: float = 0.0,
         target_heading: float = 0.0,
         start_yaw_range: float = 0.0,
+        heading_gain: float = HEADING_GAIN,
+        max_yaw_rate_command: float = MAX_YAW_RATE_COMMAND,
+        yaw_rate_command: float = 0.0,
+        turn_probability: float = 0.0,
+        loop_probability: float = 0.0,
+        max_turn_rate: float = 0.5,
         max_steps: int = a1.EPISODE_STEPS,
         terrain_cache_size: int = 64,
         render_mode: str | None = None,
@@ -181,6 +195,13 @@ class A1TerrainEnv(gymnasium.Env):
         self.payload = payload
         self.target_heading = float(target_heading)
         self.start_yaw_range = float(start_yaw_range)
+        self.heading_gain = float(heading_gain)
+        self.max_yaw_rate_command = float(max_yaw_rate_command)
+        self.yaw_rate_command = float(yaw_rate_command)
+        self.turn_probability = float(turn_probability)
+        self.loop_probability = float(loop_probability)
+        self.max_turn_rate = float(max_turn_rate)
+        self._check_commands()
         self.max_steps = max_steps
         self.render_mode = render_mode
 
@@ -198,8 +219,21 @@ class A1TerrainEnv(gymnasium.Env):
     SETTINGS = (
         "reward", "random_pushes", "push_std", "randomize_friction", "friction_range", "foot_friction",
         "push_force", "push_time", "push_direction", "strong_push_probability",
-        "strong_push_force", "payload", "target_heading", "start_yaw_range", "max_steps",
+        "strong_push_force", "payload", "target_heading", "start_yaw_range", "heading_gain",
+        "max_yaw_rate_command", "yaw_rate_command", "turn_probability", "loop_probability", "max_turn_rate",
+        "max_steps",
     )
+
+    def _check_commands(self) -> None:
+        if self.heading_gain < 0 or self.max_yaw_rate_command < 0 or self.max_turn_rate < 0:
+            raise ValueError("heading_gain, max_yaw_rate_command and max_turn_rate must be at least 0")
+        if not (0 <= self.turn_probability and 0 <= self.loop_probability
+                and self.turn_probability + self.loop_probability <= 1):
+            raise ValueError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
+        if self.loop_probability > 0 and self.heading_gain == 0:
+            raise ValueError("loop_probability > 0 needs heading_gain > 0")
+        if not math.isfinite(self.yaw_rate_command):
+            raise ValueError("yaw_rate_command must be finite")
 
     def configure(self, **settings) -> None:
         """Change episode settings (any of ``SETTINGS``) for the next ``reset``, without rebuilding.
@@ -222,6 +256,10 @@ class A1TerrainEnv(gymnasium.Env):
                 setattr(self, name, value)
         if (self.push_force is None) != (self.push_time is None):
             raise ValueError("push_force and push_time go together")
+        for name in ("heading_gain", "max_yaw_rate_command", "yaw_rate_command", "turn_probability",
+                     "loop_probability", "max_turn_rate"):
+            setattr(self, name, float(getattr(self, name)))
+        self._check_commands()
 
     # ----------------------------------------------------------------- set-up
     def _build_simulation(self) -> None:
@@ -333,6 +371,16 @@ class A1TerrainEnv(gymnasium.Env):
         if yaw is None:
             yaw = rng.uniform(-self.start_yaw_range, self.start_yaw_range) if self.start_yaw_range > 0 else 0.0
         self.start_yaw = float(yaw)
+        # The episode's command: the settings' own, or (training) a draw made
+        # after every other one, so that episodes without it keep their streams.
+        mode = "loop" if self.heading_gain > 0 else ("turn" if self.yaw_rate_command != 0 else "straight")
+        rate, self._path_start = (0.0 if mode == "loop" else self.yaw_rate_command), self.target_heading
+        if self.turn_probability > 0 or self.loop_probability > 0:
+            mode, rate = draw_command(rng, turn_probability=self.turn_probability,
+                                      loop_probability=self.loop_probability, max_turn_rate=self.max_turn_rate)
+            if mode != "loop":
+                self._path_start = self.start_yaw  # a commanded path starts the way the robot faces
+        self.command_mode, self._constant_rate = mode, float(rate)
 
         c = self.client
         # Clear the contact manifolds (and their warm-start impulses) left by
@@ -357,7 +405,7 @@ class A1TerrainEnv(gymnasium.Env):
         self._previous_position = np.array(start)
         self._targets = (NOMINAL_FEET, NOMINAL_FEET, NOMINAL_FEET)  # this and the two previous foot targets
         self.fell = False
-        self.heading_error = wrap_angle(self.start_yaw - self.target_heading)
+        self.yaw, self._path_distance = self.start_yaw, 0.0
         observation, _ = self._observe(np.zeros(3))
         return observation, self._info({})
 
@@ -399,6 +447,7 @@ class A1TerrainEnv(gymnasium.Env):
             observation, _ = self._observe(np.zeros(3))
             return observation, 0.0, True, False, self._info({"invalid_action": 0.0})
         action = np.minimum(np.maximum(action, -1.0), 1.0)  # np.clip costs ~7 us on 16 values
+        command = self.yaw_rate_command_now  # the one the policy saw when it chose this action
         feet = self.tg.step(action)
         joint_targets = np.minimum(np.maximum(inverse_kinematics(feet).ravel(), a1.JOINT_LOWER), a1.JOINT_UPPER)
         self.joint_targets = joint_targets
@@ -420,7 +469,7 @@ class A1TerrainEnv(gymnasium.Env):
         self.steps += 1
         observation, state = self._observe(*self._velocity_and_orientation())
         parts = self._reward_fn(
-            state["velocity"], state["angular_velocity"], *self._targets, torque_sum, power
+            state["velocity"], state["angular_velocity"], *self._targets, torque_sum, power, command
         )
         reward = float(sum(parts.values()))
         self.fell = abs(state["roll"]) > FALL_ANGLE or abs(state["pitch"]) > FALL_ANGLE
@@ -432,7 +481,11 @@ class A1TerrainEnv(gymnasium.Env):
     def _velocity_and_orientation(self):
         position, orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self._cid)
         position = np.asarray(position)
-        displacement = (position - self._previous_position) / self.dt
+        step = position - self._previous_position
+        if self.command_mode != "loop" and self._constant_rate != 0.0:  # along the turning path's heading
+            heading = self.commanded_heading(self.steps - 0.5)
+            self._path_distance += float(step[0] * math.cos(heading) + step[1] * math.sin(heading))
+        displacement = step / self.dt
         self._previous_position = position
         return displacement, orientation
 
@@ -443,6 +496,7 @@ class A1TerrainEnv(gymnasium.Env):
         # getMatrixFromQuaternion gives R (body to world); body-frame vectors are R^T v.
         rotation_t = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3).T
         roll, pitch, yaw = pybullet.getEulerFromQuaternion(orientation)
+        self.yaw += wrap_angle(yaw - self.yaw)  # unwrapped: a whole turn counts as 2 pi
         angular = rotation_t @ pybullet.getBaseVelocity(self.robot, physicsClientId=cid)[1]
         velocity = rotation_t @ world_velocity
         states = pybullet.getJointStates(self.robot, self.joint_ids, physicsClientId=cid)
@@ -452,24 +506,42 @@ class A1TerrainEnv(gymnasium.Env):
             + [roll, pitch, angular[0], angular[1], angular[2]]
             + [0.0] * 8
             + [velocity[0], velocity[1], velocity[2]]
-            + _COMMAND
-            + [0.0, 0.0],
+            + [0.0] * 3,
             dtype=np.float32,
         )
         observation[29:37] = self.tg.features()
-        observation[_DIRECTION] = target_direction(yaw, self.target_heading)
-        self.heading_error = wrap_angle(yaw - self.target_heading)
+        self.unwrapped_heading_error = self.yaw - self.commanded_heading(self.steps)
+        self.heading_error = wrap_angle(self.unwrapped_heading_error)
+        if self.command_mode == "loop":
+            self.yaw_rate_command_now = heading_loop_command(self.heading_error, gain=self.heading_gain,
+                                                             max_rate=self.max_yaw_rate_command)
+        else:
+            self.yaw_rate_command_now = self._constant_rate
+        observation[_COMMAND] = command_inputs(self.yaw_rate_command_now)
         return observation, {"velocity": velocity, "angular_velocity": angular, "roll": roll, "pitch": pitch}
+
+    def commanded_heading(self, steps: float) -> float:
+        """The heading (rad, world frame) the robot is told to face after ``steps`` actions: fixed, or turning."""
+        if self.command_mode == "loop":
+            return self.target_heading
+        return self._path_start + self._constant_rate * steps * self.dt
 
     def _info(self, parts: dict) -> dict:
         position = self._previous_position
-        displacement = position - self.start_position
-        # Along the target heading; at heading 0 this is exactly the x displacement (cos 0 = 1, sin 0 = 0).
-        distance = float(displacement[0] * math.cos(self.target_heading) + displacement[1] * math.sin(self.target_heading))
+        if self.command_mode != "loop" and self._constant_rate != 0.0:
+            distance = self._path_distance
+        else:
+            # Along the fixed heading; at heading 0 this is exactly the x displacement (cos 0 = 1, sin 0 = 0).
+            heading, displacement = self.commanded_heading(0), position - self.start_position
+            distance = float(displacement[0] * math.cos(heading) + displacement[1] * math.sin(heading))
         return {
             "base_position": position.copy(),
             "distance": distance,
             "heading_error": float(self.heading_error),
+            "unwrapped_heading_error": float(self.unwrapped_heading_error),
+            "yaw": float(self.yaw),
+            "yaw_rate_command": float(self.yaw_rate_command_now),
+            "command_mode": self.command_mode,
             "fell": bool(self.fell),
             "steps": self.steps,
             "reward_parts": parts,

@@ -10,26 +10,26 @@ Index  Size  Content
 28     1     yaw rate (rad/s, body frame)
 29     8     trajectory-generator phases: cos, sin for FR, FL, RR, RL
 37     3     base linear velocity in the body frame (m/s), averaged over the last action
-40     1     command: forward speed (1 = walk forward)
-41     2     target direction in the base's heading frame: (cos, sin) of
-             (target heading - base yaw); (1, 0) = facing the way to go,
-             (cos e, -sin e) for a heading error e = yaw - target heading
+40     3     command: forward speed (1 = walk forward), lateral speed (0),
+             yaw rate (rad/s, positive = turn left): the yaw-rate command is
+             the one the policy tracks, set per episode or by the heading loop
 
 The first ``PROPRIOCEPTIVE_SIZE`` = 29 values feed the policy's GRU.
 
-Versions: ``a1-pmtg-obs-v1`` had the command (1, 0, 0) (forward speed,
-lateral speed, yaw rate) in 40-42, always that value, so the policy could not
-see its heading.  ``a1-pmtg-obs-v2`` keeps 40 and puts the target direction
-in 41-42; ``policies.migrate`` turns a v1 policy into a v2 one that acts as
-before (zero weights on 41-42).
+Versions: ``a1-pmtg-obs-v1`` had the command (1, 0, 0) in 40-42, always that
+value.  ``a1-pmtg-obs-v2`` kept 40 and put the target direction (cos, sin of
+target heading - yaw) in 41-42.  ``a1-pmtg-obs-v3`` (this one) is v1's layout
+with the yaw-rate command live: the heading is held outside the policy, by a
+proportional loop that sets the yaw-rate command (``envs.commands``).
+``policies.migrate`` turns a v1 or v2 policy into a v3 one.
 """
 
 from __future__ import annotations
 
 import math
 
-OBSERVATION_VERSION = "a1-pmtg-obs-v2"
-PREVIOUS_OBSERVATION_VERSIONS = ("a1-pmtg-obs-v1",)
+OBSERVATION_VERSION = "a1-pmtg-obs-v3"
+PREVIOUS_OBSERVATION_VERSIONS = ("a1-pmtg-obs-v1", "a1-pmtg-obs-v2")
 
 OBSERVATION_FIELDS = (
     ("joint_angles", 12),
@@ -41,8 +41,7 @@ OBSERVATION_FIELDS = (
     ("yaw_rate", 1),
     ("phase", 8),
     ("base_velocity", 3),
-    ("command", 1),
-    ("target_direction", 2),
+    ("command", 3),
 )
 
 
@@ -58,19 +57,14 @@ OBSERVATION_SLICES = _slices()
 OBSERVATION_SIZE = sum(size for _, size in OBSERVATION_FIELDS)
 PROPRIOCEPTIVE_SIZE = OBSERVATION_SLICES["yaw_rate"].stop
 ACTION_SIZE = 16
-FORWARD_COMMAND = (1.0,)
-# Inputs given to the network as they are, not normalised: the command and
-# the target direction are unit-scale already, and the command is constant,
-# so normalising would zero it (it is the bias-free network's bias input).
-PASS_THROUGH = slice(OBSERVATION_SLICES["command"].start, OBSERVATION_SLICES["target_direction"].stop)
+FORWARD_SPEED_INDEX = OBSERVATION_SLICES["command"].start
+YAW_RATE_COMMAND_INDEX = OBSERVATION_SLICES["command"].stop - 1
+# Inputs given to the network as they are, not normalised: the commands are
+# unit-scale already, and the forward command is constant, so normalising
+# would zero it (it is the bias-free network's bias input).
+PASS_THROUGH = OBSERVATION_SLICES["command"]
 
 
 def wrap_angle(angle: float) -> float:
     """``angle`` (rad) wrapped to [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def target_direction(yaw: float, target_heading: float) -> tuple[float, float]:
-    """The unit vector towards ``target_heading`` in the frame of a base with ``yaw`` (rad, world frame)."""
-    relative = target_heading - yaw
-    return math.cos(relative), math.sin(relative)

@@ -1,7 +1,9 @@
 """Reward functions.  Each returns its named parts, summed into the reward.
 
 ``thesis``: equation 4.1 of the thesis, as its code computes it, except that
-the smoothness term uses the foot targets in metres.
+the smoothness term uses the foot targets in metres and the yaw-rate term
+tracks the commanded yaw rate: exp(-15 (yaw rate - command)^2), the thesis's
+exp(-15 yaw rate^2) when the command is 0.
 ``energy``: forward-velocity tracking plus a survival bonus minus a
 mechanical-power cost, after the energy-minimisation paper.
 """
@@ -32,12 +34,14 @@ def thesis_reward_parts(
     before_previous_targets: np.ndarray,
     abs_torque_sum: float,
     power: float,
+    yaw_rate_command: float = 0.0,
 ) -> dict[str, float]:
     """Weighted parts of the thesis reward for one action.
 
     ``velocity`` (3,) and ``angular_velocity`` (3,) are in the body frame;
     the foot targets are (4, 3) arrays in metres for this action and the two
-    before it; ``abs_torque_sum`` is sum |tau| averaged over the physics steps.
+    before it; ``abs_torque_sum`` is sum |tau| averaged over the physics steps;
+    ``yaw_rate_command`` (rad/s) is the yaw rate the policy was told to turn at.
     """
     vx, vy = float(velocity[0]), float(velocity[1])
     if vx > TARGET_SPEED:
@@ -49,7 +53,7 @@ def thesis_reward_parts(
     w = THESIS_WEIGHTS
     return {
         "linear_velocity": w["linear_velocity"] * linear,
-        "angular_velocity": w["angular_velocity"] * math.exp(-15 * yaw_rate**2),
+        "angular_velocity": w["angular_velocity"] * math.exp(-15 * (yaw_rate - yaw_rate_command) ** 2),
         "smoothness": -w["smoothness"] * math.sqrt(float(second_difference @ second_difference)),
         "base_roll": w["base_roll"] * math.exp(-2 * abs(roll_rate)),
         "base_pitch": w["base_pitch"] * math.exp(-2 * abs(pitch_rate)),
@@ -68,8 +72,9 @@ def energy_reward_parts(
     before_previous_targets: np.ndarray,
     abs_torque_sum: float,
     power: float,
+    yaw_rate_command: float = 0.0,
 ) -> dict[str, float]:
-    """Energy-minimisation reward: track the target speed, stay alive, spend little power.
+    """Energy-minimisation reward: track the target speed, stay alive, spend little power (no yaw term).
 
     ``power`` is sum |tau * joint velocity| (W) averaged over the physics steps.
     """

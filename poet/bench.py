@@ -194,43 +194,75 @@ def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1, 
     }
 
 
-# The pre-trained policy's acceptance conditions (issue 3), each over ``episodes`` seeds on flat ground.
+# The pre-trained policy's acceptance conditions (issues 3 and 19), each over ``episodes`` seeds on flat ground
+# with the heading loop on.
 POLICY_CONDITIONS = {
     "flat": {},
     "random_pushes": {"pushes": True},
     "strong_push": {"push_force": 4000.0, "push_time": 3.5},
 }
+# Constant yaw-rate commands (rad/s, heading loop off) whose tracking the bench measures; the goal is on +-0.5.
+TRACKED_RATES = (-0.5, -0.25, 0.0, 0.25, 0.5)
+TRACKING_GOAL_RATES = (-0.5, 0.5)
 
 
-def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0) -> dict:
-    """Flat walking, random pushes and the thesis's strong push for one policy file.
+def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0, heading_gain: float | None = None) -> dict:
+    """Flat walking, random pushes and the thesis's strong push for one policy file, and yaw-rate tracking.
 
     Episodes use seeds ``seed`` .. ``seed + episodes - 1`` and foot friction
-    U(0.4, 0.8); the goals are 1.5 m mean distance with no fall on flat, no
-    fall under random pushes, survival in 80% of strong-push episodes, and on
-    flat ground a final heading error (|yaw| at the end) of at most 8 degrees
-    in the median and 20 at most.
+    U(0.4, 0.8), with the heading loop on (``heading_gain``, None = the
+    default gain).  ``tracking`` runs the same seeds at each constant command
+    of ``TRACKED_RATES`` with the loop off: per rate the mean and the mean
+    absolute error of (mean yaw rate after the first second - command), and
+    at 0 the policy's own drift (its final heading error without the loop).
+    The goals (issue 19): at least 1.8 m with no fall on flat, no fall under
+    random pushes, at most 20% falls under the strong push, after which the
+    median final |heading| is back within 8 degrees; on flat a final heading
+    error of at most 8 degrees in the median and 20 at most; each of +-0.5
+    rad/s tracked within 0.1 rad/s on average.
     Choose a policy on other seeds than the ones it is reported on.
     """
+    from envs.commands import HEADING_GAIN
     from poet.evaluate import evaluate_policy_file
     from terrains import FLAT
 
+    gain = HEADING_GAIN if heading_gain is None else heading_gain
     flat = [{"name": "flat", "encoding": list(FLAT), "seed": 0}]
-    report = {"policy": str(policy_path), "seeds": [seed, seed + episodes - 1]}
+    report = {"policy": str(policy_path), "seeds": [seed, seed + episodes - 1], "heading_gain": gain}
     for name, options in POLICY_CONDITIONS.items():
-        evaluation = evaluate_policy_file(policy_path, flat, episodes=episodes, seed=seed, **options)
+        evaluation = evaluate_policy_file(policy_path, flat, episodes=episodes, seed=seed, heading_gain=gain, **options)
         summary = evaluation["summary"]
         report[name] = {key: summary[key] for key in ("mean_distance_m", "falls", "episodes", "median_abs_heading_deg",
                                                       "max_abs_heading_deg")}
         if name == "strong_push":  # how far the kick turned it, against where it ended (it should turn back)
             report[name]["median_peak_abs_heading_deg"] = round(
                 float(np.median([row["max_abs_heading_deg"] for row in evaluation["episodes"]])), 2)
+            standing = [row["final_heading_deg"] for row in evaluation["episodes"] if not row["fell"]]
+            report[name]["median_final_abs_heading_deg_standing"] = (
+                round(float(np.median(np.abs(standing))), 2) if standing else None)
+    tracking = {}
+    for rate in TRACKED_RATES:
+        rows = evaluate_policy_file(policy_path, flat, episodes=episodes, seed=seed, heading_gain=0.0,
+                                    yaw_rate=rate)["episodes"]
+        errors = np.array([row["mean_yaw_rate"] - rate for row in rows])
+        tracking[f"{rate:+.2f}"] = {"mean_yaw_rate": round(float(np.mean([row["mean_yaw_rate"] for row in rows])), 4),
+                                    "mean_abs_error": round(float(np.mean(np.abs(errors))), 4),
+                                    "falls": int(sum(row["fell"] for row in rows)),
+                                    "mean_distance_m": round(float(np.mean([row["distance_m"] for row in rows])), 4)}
+        if rate == 0.0:  # the policy's own drift, without the loop
+            tracking[f"{rate:+.2f}"].update(
+                median_abs_heading_deg=round(float(np.median([abs(r["final_heading_deg"]) for r in rows])), 2))
+    report["tracking"] = tracking
+    strong = report["strong_push"]
     report["goals_met"] = {
-        "flat_distance": report["flat"]["mean_distance_m"] >= 1.5,
+        "flat_distance": report["flat"]["mean_distance_m"] >= 1.8,
         "flat_no_fall": report["flat"]["falls"] == 0,
         "random_pushes_no_fall": report["random_pushes"]["falls"] == 0,
-        "strong_push_survival": episodes - report["strong_push"]["falls"] >= 0.8 * episodes,
+        "strong_push_survival": episodes - strong["falls"] >= 0.8 * episodes,
+        "strong_push_turns_back": strong["median_final_abs_heading_deg_standing"] is not None
+        and strong["median_final_abs_heading_deg_standing"] <= 8.0,
         "flat_heading": report["flat"]["median_abs_heading_deg"] <= 8.0 and report["flat"]["max_abs_heading_deg"] <= 20.0,
+        "yaw_rate_tracking": all(tracking[f"{rate:+.2f}"]["mean_abs_error"] <= 0.1 for rate in TRACKING_GOAL_RATES),
     }
     return report
 

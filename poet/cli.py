@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -342,10 +343,19 @@ def cmd_evaluate(args) -> int:
         raise UserError("--push-force and --push-time go together")
     if args.episodes < 1 or args.terrain_seeds < 1:
         raise UserError("--episodes and --terrain-seeds must be at least 1")
+    heading_gain = args.heading_gain
+    if args.yaw_rate is not None:
+        if heading_gain not in (None, 0.0):
+            raise UserError("--yaw-rate turns the heading loop off; leave out --heading-gain or give 0")
+        if not math.isfinite(args.yaw_rate):
+            raise UserError("--yaw-rate must be a finite number (rad/s)")
+        heading_gain = 0.0
+    if heading_gain is not None and not (math.isfinite(heading_gain) and heading_gain >= 0):
+        raise UserError("--heading-gain must be a number at least 0")
     report = evaluate_policy_file(
         args.policy, _terrains_from_args(args), episodes=args.episodes, seed=args.seed, pushes=args.pushes,
         push_force=args.push_force, push_time=args.push_time, friction=args.friction, frames_dir=args.frames,
-        terrain_seeds=args.terrain_seeds,
+        terrain_seeds=args.terrain_seeds, heading_gain=heading_gain, yaw_rate=args.yaw_rate or 0.0,
     )
     if args.json:
         print(json.dumps(report))
@@ -357,7 +367,8 @@ def cmd_evaluate(args) -> int:
     summary = report["summary"]
     print(f"summary: mean distance {summary['mean_distance_m']:.3f} m, falls {summary['falls']}/{summary['episodes']}, "
           f"mean reward {summary['mean_reward']:.3f}, final |heading| median {summary['median_abs_heading_deg']:.1f} "
-          f"max {summary['max_abs_heading_deg']:.1f} deg")
+          f"max {summary['max_abs_heading_deg']:.1f} deg, mean |yaw rate - command| "
+          f"{summary['mean_abs_yaw_rate_error']:.3f} rad/s")
     return 0
 
 
@@ -365,8 +376,13 @@ def cmd_policy_migrate(args) -> int:
     from policies.migrate import migrate_policy_file
 
     metadata = migrate_policy_file(args.policy, args.out)
-    print(f"wrote {args.out}: {metadata['observation_version']}, acts as {args.policy} did "
-          "(zero weights on the new target-direction inputs)")
+    source = metadata["migrated_from"]
+    if source["exact"]:
+        how = "acts exactly as the old one did; it ignores the yaw-rate command until trained on it"
+    else:
+        how = ("acts as the old one did while on course; it used its heading input, which v3 no longer has "
+               "(the heading loop sets a yaw-rate command instead, which it ignores until trained on it)")
+    print(f"wrote {args.out}: {source['observation_version']} -> {metadata['observation_version']}, {how}")
     return 0
 
 
@@ -407,12 +423,15 @@ def cmd_bench_policy(args) -> int:
         raise UserError("--episodes must be at least 1")
     from policies import PRETRAINED_FLAT
 
+    if args.heading_gain is not None and not (math.isfinite(args.heading_gain) and args.heading_gain > 0):
+        raise UserError("--heading-gain must be a positive number")
     policies = args.policy or [PRETRAINED_FLAT]
     if len(policies) == 1:
-        return _print_report(bench_policy(policies[0], episodes=args.episodes, seed=args.seed), args.json)
+        return _print_report(bench_policy(policies[0], episodes=args.episodes, seed=args.seed,
+                                          heading_gain=args.heading_gain), args.json)
     # Several policies (choosing among snapshots): one line each, as they finish.
     for policy in policies:
-        report = bench_policy(policy, episodes=args.episodes, seed=args.seed)
+        report = bench_policy(policy, episodes=args.episodes, seed=args.seed, heading_gain=args.heading_gain)
         if args.json:
             print(json.dumps(report), flush=True)
         else:
@@ -420,7 +439,8 @@ def cmd_bench_policy(args) -> int:
                   f"{report['flat']['falls']}, random pushes {report['random_pushes']['falls']}, strong push "
                   f"{report['strong_push']['falls']} of {args.episodes}; flat |heading| median "
                   f"{report['flat']['median_abs_heading_deg']:.1f} max {report['flat']['max_abs_heading_deg']:.1f} deg; "
-                  f"all goals met: {all(report['goals_met'].values())}", flush=True)
+                  f"|yaw rate error| at +-0.5: {report['tracking']['+0.50']['mean_abs_error']:.3f}, "
+                  f"{report['tracking']['-0.50']['mean_abs_error']:.3f} rad/s; all goals met: {all(report['goals_met'].values())}", flush=True)
     return 0
 
 
@@ -547,6 +567,10 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--friction", type=float, help="fixed foot friction (default U(0.4, 0.8) per episode)")
     evaluate.add_argument("--terrain-seeds", type=int, default=1, metavar="K",
                           help="run each terrain on its terrain seed and the K-1 after it (default 1)")
+    evaluate.add_argument("--heading-gain", type=float,
+                          help="the heading loop's gain (1/s; default envs.commands.HEADING_GAIN; 0 = off)")
+    evaluate.add_argument("--yaw-rate", type=float,
+                          help="a constant yaw-rate command (rad/s, + = left) with the heading loop off")
     evaluate.add_argument("--frames", help="write PNG frames of every episode under this folder")
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(handler=cmd_evaluate)
@@ -554,8 +578,8 @@ def build_parser() -> argparse.ArgumentParser:
     policy = commands.add_parser("policy", help="policy files").add_subparsers(
         dest="policy_command", required=True, metavar="SUBCOMMAND"
     )
-    migrate = policy.add_parser("migrate", help="turn a policy of the old observation layout (v1) into today's (v2)")
-    migrate.add_argument("policy", help="a policy .npz file of layout a1-pmtg-obs-v1")
+    migrate = policy.add_parser("migrate", help="turn a policy of an old observation layout (v1, v2) into today's (v3)")
+    migrate.add_argument("policy", help="a policy .npz file of layout a1-pmtg-obs-v1 or a1-pmtg-obs-v2")
     migrate.add_argument("--out", required=True, help="the new policy file (must not exist)")
     migrate.set_defaults(handler=cmd_policy_migrate)
 
@@ -646,6 +670,8 @@ def build_parser() -> argparse.ArgumentParser:
                               help="policy .npz files (default: the shipped pre-trained one); several: one line each")
     bench_policy.add_argument("--episodes", type=int, default=10, help="episodes (seeds) per condition")
     bench_policy.add_argument("--seed", type=int, default=0, help="first episode seed")
+    bench_policy.add_argument("--heading-gain", type=float, help="the heading loop's gain (1/s; default "
+                              "envs.commands.HEADING_GAIN)")
     bench_policy.add_argument("--json", action="store_true")
     bench_policy.set_defaults(handler=cmd_bench_policy)
     bench_curriculum = bench.add_parser("curriculum", help="one open-poet iteration: worker time in episodes and terrain changes")

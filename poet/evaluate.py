@@ -32,12 +32,17 @@ def evaluate_policy_file(
     friction: float | None = None,
     payload: float = 0.0,
     terrain_seeds: int = 1,
+    heading_gain: float | None = None,
+    yaw_rate: float = 0.0,
     frames_dir=None,
 ) -> dict:
     """Run ``episodes`` episodes on each terrain (dicts with name, encoding, seed).
 
     Foot friction is drawn from U(0.4, 0.8) per episode unless ``friction``
-    is given.  With ``terrain_seeds`` K > 1 each terrain is run on its own
+    is given.  The heading loop holds the heading along +x with
+    ``heading_gain`` (None = ``envs.commands.HEADING_GAIN``); with
+    ``heading_gain`` 0 the yaw-rate command is the constant ``yaw_rate``
+    (rad/s) and the heading error is measured against the turning path.  With ``terrain_seeds`` K > 1 each terrain is run on its own
     terrain seed and the K - 1 after it (one height map decides a lot), and
     its summary pools them.  The k-th terrain seed's episodes have the seeds
     ``seed + k * episodes`` onwards, so every episode is distinct even on a
@@ -45,7 +50,11 @@ def evaluate_policy_file(
     Returns ``{"episodes": [...], "summary": {...}}``.
     """
     from envs import A1TerrainEnv
+    from envs.commands import HEADING_GAIN
 
+    heading_gain = HEADING_GAIN if heading_gain is None else heading_gain
+    if heading_gain > 0 and yaw_rate != 0:
+        raise ValueError("a constant yaw-rate command needs the heading loop off (heading gain 0)")
     params, stats, metadata = load_policy(policy_path)
     policy = GRUPolicy(params, Normalizer(stats))
     env = A1TerrainEnv(
@@ -55,6 +64,8 @@ def evaluate_policy_file(
         push_force=push_force,
         push_time=push_time,
         payload=payload,
+        heading_gain=heading_gain,
+        yaw_rate_command=yaw_rate,
     )
     if terrain_seeds < 1:
         raise ValueError("terrain_seeds must be at least 1")
@@ -78,6 +89,8 @@ def evaluate_policy_file(
                     "foot_friction": round(result.foot_friction, 4),
                     "final_heading_deg": round(result.final_heading_deg, 2),
                     "max_abs_heading_deg": round(result.max_abs_heading_deg, 2),
+                    "mean_yaw_rate": round(result.mean_yaw_rate, 4),
+                    "mean_yaw_rate_command": round(result.mean_yaw_rate_command, 4),
                 })
     finally:
         env.close()
@@ -87,6 +100,10 @@ def evaluate_policy_file(
         "episodes": len(rows),
         "mean_reward": round(float(np.mean([r["reward"] for r in rows])), 4),
         **heading_summary([r["final_heading_deg"] for r in rows]),
+        "mean_abs_yaw_rate_error": round(float(np.mean([abs(r["mean_yaw_rate"] - r["mean_yaw_rate_command"])
+                                                         for r in rows])), 4),
+        "heading_gain": heading_gain,
+        "yaw_rate_command": yaw_rate,
     }
     if len(terrains) > 1:
         summary["per_terrain"] = {

@@ -39,7 +39,7 @@ from terrains import FLAT
 METRICS_COLUMNS = (
     "iteration", "wall_time_s", "env_steps", "mean_rollout_reward", "max_rollout_reward", "mean_objective",
     "rollout_falls", "eval_reward", "eval_distance_m", "eval_falls", "step_size", "noise", "reward_std", "push_std",
-    "eval_abs_heading_deg",
+    "eval_abs_heading_deg", "eval_yaw_rate_error",
 )
 
 
@@ -75,9 +75,21 @@ class PretrainConfig:
     progress_cap: float = 2.5
     tilt_weight: float = 0.0  # per step, times roll^2 + pitch^2 (rad^2)
     heading_weight: float = 0.0  # per step, times 1 - cos(heading error)
+    tracking_weight: float = 0.0  # per step, times max(0, 1 - |unwrapped heading error| / pi)
     # Training episodes start facing a yaw drawn from U(-r, r) (rad), so the
     # policy learns to turn to its heading; evaluation episodes start at 0.
     start_yaw_range: float = 0.0
+    # Commands (envs.commands): the heading loop's gain (0 = off), and the
+    # share of training episodes that turn at a constant rate from
+    # U(-max_turn_rate, max_turn_rate) or run the heading loop (the rest walk
+    # straight with a zero command).  Evaluation runs the heading loop, and
+    # with eval_turn_rate > 0 also one episode each at +- that rate (loop
+    # off), whose mean |yaw rate - command| is the metrics' eval_yaw_rate_error.
+    heading_gain: float = 2.0
+    turn_probability: float = 0.0
+    loop_probability: float = 0.0
+    max_turn_rate: float = 0.5
+    eval_turn_rate: float = 0.0
     warmup_episodes: int = 4  # zero-policy episodes that initialise the normaliser
     eval_episodes: int = 2
     checkpoint_every: int = 1
@@ -91,6 +103,13 @@ class PretrainConfig:
             raise ValueError("strong_push_probability must be in [0, 1]")
         if not 0.0 <= self.start_yaw_range <= 3.14159 or self.heading_weight < 0:
             raise ValueError("start_yaw_range must be in [0, pi] and heading_weight >= 0")
+        if self.heading_gain < 0 or self.max_turn_rate < 0 or self.eval_turn_rate < 0:
+            raise ValueError("heading_gain, max_turn_rate and eval_turn_rate must be at least 0")
+        if not (0 <= self.turn_probability and 0 <= self.loop_probability
+                and self.turn_probability + self.loop_probability <= 1):
+            raise ValueError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
+        if self.loop_probability > 0 and self.heading_gain == 0:
+            raise ValueError("loop_probability > 0 needs heading_gain > 0")
 
 class RunDirectoryError(ValueError):
     pass
@@ -140,6 +159,7 @@ class Pretraining:
             fall_penalty=self.config.fall_penalty, reward_shift=self.config.reward_shift,
             progress_weight=self.config.progress_weight, progress_cap=self.config.progress_cap,
             tilt_weight=self.config.tilt_weight, heading_weight=self.config.heading_weight,
+            tracking_weight=self.config.tracking_weight,
         )
         self.ars = dataclasses.replace(self.config.ars, select_first=False) if self.config.init_policy else self.config.ars
         # Read now, so a bad file fails before anything is written; a resumed
@@ -159,7 +179,9 @@ class Pretraining:
         return {"random_pushes": self.config.random_pushes and push_std > 0, "push_std": push_std,
                 "randomize_friction": self.config.randomize_friction, "max_steps": self.config.episode_steps,
                 "strong_push_probability": self.config.strong_push_probability,
-                "strong_push_force": self.config.strong_push_force, "start_yaw_range": self.config.start_yaw_range}
+                "strong_push_force": self.config.strong_push_force, "start_yaw_range": self.config.start_yaw_range,
+                "heading_gain": self.config.heading_gain, "turn_probability": self.config.turn_probability,
+                "loop_probability": self.config.loop_probability, "max_turn_rate": self.config.max_turn_rate}
 
     def _start_fresh(self, pool) -> dict:
         from poet import __version__
@@ -244,16 +266,22 @@ class Pretraining:
             iteration = state["iteration"]
             pair = Pair(state["params"], state["stats"], FLAT, 0, self._settings(iteration), self.shaping)
             update = ars_iteration(pool, [pair], config=self.ars, run_seed=self.seed, iteration=iteration)[0]
-            evaluation = evaluate_policies(
+            evaluation_settings = {"random_pushes": False, "randomize_friction": True, "max_steps": config.episode_steps,
+                                   "heading_gain": config.heading_gain}
+            turns = [rate for rate in (config.eval_turn_rate, -config.eval_turn_rate) if config.eval_turn_rate > 0]
+            outcomes = evaluate_policies(
                 pool, [update.params], [update.stats],
                 [{"policy": 0, "seed": _seed(self.seed, 11, iteration, i), "encoding": FLAT, "terrain_seed": 0,
-                  "settings": {"random_pushes": False, "randomize_friction": True,
-                               "max_steps": config.episode_steps}}
-                 for i in range(config.eval_episodes)],
+                  "settings": evaluation_settings}
+                 for i in range(config.eval_episodes)]
+                + [{"policy": 0, "seed": _seed(self.seed, 13, iteration, i), "encoding": FLAT, "terrain_seed": 0,
+                    "settings": {**evaluation_settings, "heading_gain": 0.0, "yaw_rate_command": rate}}
+                   for i, rate in enumerate(turns)],
             )
+            evaluation, turning = outcomes[: config.eval_episodes], outcomes[config.eval_episodes :]
             state = {
                 "params": update.params, "stats": update.stats, "iteration": iteration + 1,
-                "env_steps": state["env_steps"] + update.env_steps + sum(e.steps for e in evaluation),
+                "env_steps": state["env_steps"] + update.env_steps + sum(e.steps for e in outcomes),
                 "wall_time": time.perf_counter() - started, "best_eval_reward": state["best_eval_reward"],
             }
             eval_reward = float(np.mean([e.reward for e in evaluation]))
@@ -262,7 +290,9 @@ class Pretraining:
                    round(update.max_reward, 4), round(update.mean_objective, 4), update.falls, round(eval_reward, 4),
                    round(eval_distance, 4), int(sum(e.fell for e in evaluation)), self.ars.step_at(iteration),
                    self.ars.noise_at(iteration), round(update.reward_std, 4), pair.settings["push_std"],
-                   round(float(np.mean([abs(e.final_heading_deg) for e in evaluation])), 2)]
+                   round(float(np.mean([abs(e.final_heading_deg) for e in evaluation])), 2),
+                   round(float(np.mean([abs(e.mean_yaw_rate - e.mean_yaw_rate_command) for e in turning])), 4)
+                   if turning else ""]
             with open(self.out / "metrics.csv", "a", newline="") as stream:
                 csv.writer(stream).writerow(row)
             if eval_reward > state["best_eval_reward"]:

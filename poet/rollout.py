@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.a1 import POLICY_HZ
 from envs.observation import ACTION_SIZE, OBSERVATION_SLICES
 
 
@@ -33,7 +34,11 @@ class Shaping:
     heading), to keep the robot on its course: about e^2 / 2 for small
     errors, at most 2 per step (facing backwards).  The distance is measured
     along the target heading, so an arc already earns less progress, but
-    only while the progress is below its cap.
+    only while the progress is below its cap.  + ``tracking_weight`` * sum
+    over steps of max(0, 1 - |e| / pi), e the heading error unwrapped (the
+    commanded heading turns with a constant yaw-rate command, so this scores
+    yaw-rate tracking too): a bonus linear in |e|, so that small errors still
+    count, and earned per step, so that a fall forfeits the rest of it.
     """
 
     fall_penalty: float = 0.0
@@ -42,17 +47,21 @@ class Shaping:
     progress_cap: float = float("inf")
     tilt_weight: float = 0.0
     heading_weight: float = 0.0
+    tracking_weight: float = 0.0
 
     def objective(self, reward: float, *, steps: int, fell: bool, distance: float, tilt: float,
-                  heading_cost: float = 0.0) -> float:
-        """``tilt``: sum over the episode's steps of roll^2 + pitch^2; ``heading_cost``: of 1 - cos(heading error)."""
+                  heading_cost: float = 0.0, tracking: float = 0.0) -> float:
+        """``tilt``: sum over the episode's steps of roll^2 + pitch^2; ``heading_cost``: of 1 - cos(heading error);
+        ``tracking``: of max(0, 1 - |unwrapped heading error| / pi)."""
         value = reward + self.reward_shift * steps - (self.fall_penalty if fell else 0.0)
-        value += self.progress_weight * min(distance, self.progress_cap)
+        value += self.progress_weight * min(distance, self.progress_cap) + self.tracking_weight * tracking
         return value - self.tilt_weight * tilt - self.heading_weight * heading_cost
 
 
 NO_SHAPING = Shaping()
 
+TRACKING_SKIP_S = 1.0
+TRACKING_SKIP_STEPS = int(TRACKING_SKIP_S * POLICY_HZ)
 _ROLL = OBSERVATION_SLICES["roll"].start
 _PITCH = OBSERVATION_SLICES["pitch"].start
 
@@ -69,6 +78,10 @@ class EpisodeResult:
     (yaw minus target heading, signed, degrees) at the episode's end and
     ``heading_cost`` the sum over steps of 1 - cos(heading error);
     ``max_abs_heading_deg`` the largest |heading error| after any step.
+    ``mean_yaw_rate`` (rad/s) is the base's yaw change over the episode after
+    its first ``TRACKING_SKIP_S`` seconds (the start from standing) divided by
+    that time, ``mean_yaw_rate_command`` the mean command over the same steps:
+    their difference is how well a constant command was tracked.
     ``observations`` (steps + 1, 43) is kept only when asked for.
     """
 
@@ -83,6 +96,8 @@ class EpisodeResult:
     final_heading_deg: float = 0.0
     max_abs_heading_deg: float = 0.0
     heading_cost: float = 0.0
+    mean_yaw_rate: float = 0.0
+    mean_yaw_rate_command: float = 0.0
     observations: np.ndarray | None = None
 
     def to_dict(self) -> dict:
@@ -113,6 +128,7 @@ def run_episode(
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
     total, tilt, heading_cost, max_heading, parts = 0.0, 0.0, 0.0, 0.0, {}
+    yaws, commands, tracking = [info["yaw"]], [], 0.0
     observations = [observation] if keep_observations else None
     if frames_dir is not None:
         frames_dir = Path(frames_dir)
@@ -125,6 +141,9 @@ def run_episode(
         tilt += float(observation[_ROLL]) ** 2 + float(observation[_PITCH]) ** 2
         heading_cost += 1.0 - math.cos(info["heading_error"])
         max_heading = max(max_heading, abs(info["heading_error"]))
+        yaws.append(info["yaw"])
+        tracking += max(0.0, 1.0 - abs(info["unwrapped_heading_error"]) / math.pi)
+        commands.append(info["yaw_rate_command"])
         for name, value in info["reward_parts"].items():
             parts[name] = parts.get(name, 0.0) + value
         if keep_observations:
@@ -136,8 +155,10 @@ def run_episode(
         if terminated or truncated:
             break
     fell = bool(info["fell"])
+    skip = TRACKING_SKIP_STEPS if len(commands) > 2 * TRACKING_SKIP_STEPS else 0
+    duration = max(1, len(commands) - skip) * env.dt
     objective = shaping.objective(total, steps=int(info["steps"]), fell=fell, distance=float(info["distance"]), tilt=tilt,
-                                  heading_cost=heading_cost)
+                                  heading_cost=heading_cost, tracking=tracking)
     return EpisodeResult(
         seed=int(seed),
         reward=float(total),
@@ -150,6 +171,8 @@ def run_episode(
         final_heading_deg=math.degrees(info["heading_error"]),
         max_abs_heading_deg=math.degrees(max_heading),
         heading_cost=heading_cost,
+        mean_yaw_rate=float((yaws[-1] - yaws[skip]) / duration),
+        mean_yaw_rate_command=float(np.mean(commands[skip:])) if commands else 0.0,
         observations=np.array(observations) if keep_observations else None,
     )
 

@@ -86,6 +86,8 @@ class EpisodeOutcome:
     steps: int
     stats: RunningStats | None
     final_heading_deg: float = 0.0
+    mean_yaw_rate: float = 0.0
+    mean_yaw_rate_command: float = 0.0
 
 
 class RolloutWorker:
@@ -139,7 +141,7 @@ class RolloutWorker:
             stats.push_batch(result.observations)
         self._episode_seconds += time.perf_counter() - started
         return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats,
-                              result.final_heading_deg)
+                              result.final_heading_deg, result.mean_yaw_rate, result.mean_yaw_rate_command)
 
     def pid(self) -> int:
         return os.getpid()

@@ -6,7 +6,11 @@ from policies.normalizer import Normalizer, RunningStats
 
 PRETRAINED_DIR = __import__("pathlib").Path(__file__).resolve().parent / "pretrained"
 PRETRAINED_FLAT = PRETRAINED_DIR / "a1_flat.npz"
-# The flagship: ``poet run open-generalist --budget long --seed 0`` from PRETRAINED_FLAT (docs/curricula.md).
+# The pre-trained policy before it learned to turn on command (issue 19), migrated to today's observation
+# layout (it acts exactly as before and ignores the yaw-rate command): the init of every run reported before.
+PRETRAINED_FLAT_NO_STEERING = PRETRAINED_DIR / "a1_flat_no_steering.npz"
+# The flagship: ``poet run open-generalist --budget long --seed 0`` from PRETRAINED_FLAT_NO_STEERING (as it was
+# then, layout v2), migrated to today's layout (docs/curricula.md).
 PRETRAINED_OPEN_GENERALIST = PRETRAINED_DIR / "a1_open_generalist.npz"
 
 __all__ = [
@@ -15,6 +19,7 @@ __all__ = [
     "Normalizer",
     "POLICY_LAYOUT",
     "PRETRAINED_FLAT",
+    "PRETRAINED_FLAT_NO_STEERING",
     "PRETRAINED_OPEN_GENERALIST",
     "PolicyFileError",
     "RunningStats",

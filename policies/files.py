@@ -100,7 +100,7 @@ def load_policy(path, *, observation_version: str = OBSERVATION_VERSION) -> tupl
     if found != observation_version:
         if observation_version == OBSERVATION_VERSION and found in PREVIOUS_OBSERVATION_VERSIONS:
             raise PolicyFileError(
-                f"policy file {path} has the old observation layout {found!r} (it cannot see its heading); "
+                f"policy file {path} has the old observation layout {found!r} (it has no yaw-rate command input); "
                 f"migrate it with 'poet policy migrate {path} --out NEW.npz' or retrain it"
             )
         raise PolicyFileError(

@@ -1,11 +1,21 @@
-"""Turning a policy file of an older observation layout into one of today's.
+"""Turning a policy file of an older observation layout into one of today's (``a1-pmtg-obs-v3``).
 
-``a1-pmtg-obs-v1`` -> ``a1-pmtg-obs-v2``: inputs 41 and 42 were the lateral
-speed and yaw-rate commands, always 0, and are now the target direction in
-the base's heading frame.  The migration zeroes the weights the first MLP
-layer gives them (and leaves every other parameter and the normaliser's
-statistics as they were), so the migrated policy acts exactly as the old one
-did; it only starts to use its heading once it is trained further.
+Observation values 40-42 were, and are (``envs.observation``):
+
+* v1: the command (1, 0, 0), always that value;
+* v2: the forward command 1 and the target direction (cos e, -sin e) for a
+  heading error e;
+* v3: the command (1, 0, yaw rate), with the yaw rate set by the heading loop
+  or a constant command.
+
+From v1 the migration zeroes the first MLP layer's weights on 41-42 (their
+inputs were always 0), so the policy acts exactly as before.  From v2 it adds
+the weights on the cosine (which is 1 on course) to those on the forward
+command (always 1) and zeroes 41-42: the policy acts exactly as the old one
+did while on course, and exactly everywhere if the old weights on the sine
+were zero (as in a policy migrated from v1 and never trained on its heading).
+Every other parameter and the normaliser's statistics stay as they were; the
+migrated policy ignores the yaw-rate command until it is trained on it.
 """
 
 from __future__ import annotations
@@ -14,40 +24,53 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.observation import OBSERVATION_VERSION
+from envs.observation import FORWARD_SPEED_INDEX, OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from policies.files import PolicyFileError, load_policy, save_policy
-from policies.network import parameter_mask
+from policies.network import input_column
 
-_V1 = "a1-pmtg-obs-v1"
+_V1, _V2 = PREVIOUS_OBSERVATION_VERSIONS
 
 
-def migrate_v1_params(params: np.ndarray) -> np.ndarray:
-    """The v2 parameters (NUM_PARAMETERS,) of v1 parameters: zero weights on the target-direction inputs."""
+def migrate_params(params: np.ndarray, version: str) -> tuple[np.ndarray, bool]:
+    """(v3 parameters (NUM_PARAMETERS,), whether they act exactly as before everywhere) of ``version`` ones."""
     migrated = np.array(params, dtype=np.float64)
-    migrated[parameter_mask("target_direction")] = 0.0
-    return migrated
+    lateral, yaw_rate = input_column(FORWARD_SPEED_INDEX + 1), input_column(FORWARD_SPEED_INDEX + 2)
+    exact = True
+    if version == _V2:
+        migrated[input_column(FORWARD_SPEED_INDEX)] += migrated[lateral]  # cos e = 1 on course
+        exact = bool(np.all(migrated[yaw_rate] == 0.0)) and bool(np.all(params[lateral] == 0.0))
+    elif version != _V1:
+        raise ValueError(f"no migration from observation layout {version!r}")
+    migrated[lateral] = 0.0
+    migrated[yaw_rate] = 0.0
+    return migrated, exact
 
 
 def migrate_policy_file(source, destination, *, overwrite: bool = False) -> dict:
-    """Write ``destination``: the v1 policy ``source`` in today's layout.  Returns the new metadata.
+    """Write ``destination``: the v1 or v2 policy ``source`` in today's layout.  Returns the new metadata.
 
     The old metadata is kept whole under ``migrated_from``, so the training
-    chain stays readable.  PolicyFileError if ``source`` is not a v1 policy
-    or ``destination`` exists (unless ``overwrite``).
+    chain stays readable; ``migrated_from["exact"]`` says whether the new file
+    acts exactly as the old one in every state.  PolicyFileError if
+    ``source`` is not a v1 or v2 policy or ``destination`` exists (unless
+    ``overwrite``).
     """
     source, destination = Path(source), Path(destination)
     if destination.exists() and not overwrite:
         raise PolicyFileError(f"{destination} exists; choose another --out")
-    try:
-        params, stats, metadata = load_policy(source, observation_version=_V1)
-    except PolicyFileError as error:
+    for version in PREVIOUS_OBSERVATION_VERSIONS:
         try:
-            load_policy(source)
+            params, stats, metadata = load_policy(source, observation_version=version)
+            break
         except PolicyFileError:
-            raise error from None
-        raise PolicyFileError(f"policy file {source} already has observation layout {OBSERVATION_VERSION!r}") from None
+            continue
+    else:
+        load_policy(source)  # raises what is wrong with the file (missing, corrupt, unknown layout) ...
+        raise PolicyFileError(f"policy file {source} already has observation layout {OBSERVATION_VERSION!r}")  # ... or this
+    new_params, exact = migrate_params(params, version)
     kept = {key: value for key, value in metadata.items() if key not in ("format", "layout", "observation_version", "project_version")}
     new_metadata = {**kept, "kind": "migrated",
-                    "migrated_from": {"path": str(source), "observation_version": _V1, "metadata": metadata}}
-    save_policy(destination, migrate_v1_params(params), stats, new_metadata)
+                    "migrated_from": {"path": str(source), "observation_version": version, "exact": exact,
+                                      "metadata": metadata}}
+    save_policy(destination, new_params, stats, new_metadata)
     return load_policy(destination)[2]

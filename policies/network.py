@@ -30,31 +30,36 @@ POLICY_LAYOUT = (
 NUM_PARAMETERS = sum(int(np.prod(shape)) for _, shape in POLICY_LAYOUT)
 
 
-TRAINABLE_CHOICES = ("all", "target_direction", "heading_gain", *[name for name, _ in POLICY_LAYOUT])
+TRAINABLE_CHOICES = ("all", "yaw_rate_command", "command_bias", *[name for name, _ in POLICY_LAYOUT])
+
+
+def input_column(index: int) -> np.ndarray:
+    """Indices into the flat vector (64,) of the first MLP layer's weights on observation value ``index``."""
+    views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
+    return views["mlp_0"][:, HIDDEN_SIZE + index].astype(int)
 
 
 def parameter_mask(trainable: str = "all") -> np.ndarray:
     """Which parameters (bool, (NUM_PARAMETERS,)) ARS may change.
 
-    ``"all"``; ``"target_direction"``: only the first MLP layer's weights on
-    the target-direction inputs (128 values: fine-tuning a migrated policy to
-    use its heading while the rest stays as it was); ``"heading_gain"``: only
-    those on the sine input (64 values), so that at zero heading error the
-    policy acts exactly as the migrated one (the cosine input is 1 there and
-    acts as a bias: training it changes the gait itself); or comma-separated
-    layer names of ``POLICY_LAYOUT``.
+    ``"all"``; ``"yaw_rate_command"``: only the first MLP layer's 64 weights
+    on the yaw-rate command input, so that at a zero command the policy acts
+    exactly as before (teaching a policy to turn on command while its gait
+    stays as it was); ``"command_bias"``: the 64 on the forward command,
+    which is always 1 and so acts as the first layer's bias; or
+    comma-separated layer names of ``POLICY_LAYOUT`` and these.
     """
-    from envs.observation import OBSERVATION_SLICES
+    from envs.observation import FORWARD_SPEED_INDEX, YAW_RATE_COMMAND_INDEX
 
     mask = np.zeros(NUM_PARAMETERS, dtype=bool)
     views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
     for part in (p.strip() for p in trainable.split(",")):
         if part == "all":
             mask[:] = True
-        elif part in ("target_direction", "heading_gain"):
-            direction = OBSERVATION_SLICES["target_direction"]  # (cos, sin) of the heading error
-            first = direction.start + (1 if part == "heading_gain" else 0)
-            mask[views["mlp_0"][:, HIDDEN_SIZE + first : HIDDEN_SIZE + direction.stop].astype(int).ravel()] = True
+        elif part == "yaw_rate_command":
+            mask[input_column(YAW_RATE_COMMAND_INDEX)] = True
+        elif part == "command_bias":
+            mask[input_column(FORWARD_SPEED_INDEX)] = True
         elif part in views:
             mask[views[part].astype(int).ravel()] = True
         else:

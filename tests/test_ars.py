@@ -147,19 +147,18 @@ def test_an_episode_does_not_depend_on_what_its_worker_ran_before():
     assert (again.reward, again.distance, again.steps) == (fresh.reward, fresh.distance, fresh.steps)
 
 
-def test_trainable_target_direction_changes_only_those_weights():
+def test_trainable_yaw_rate_command_changes_only_those_weights():
     from policies import load_policy
     from policies.network import HIDDEN_SIZE, parameter_mask, unflatten
 
-    mask = parameter_mask("target_direction")
-    assert mask.sum() == 2 * 64
+    mask = parameter_mask("yaw_rate_command")
+    assert mask.sum() == 64
     views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
-    assert set(np.flatnonzero(mask)) == set(views["mlp_0"][:, HIDDEN_SIZE + 41 : HIDDEN_SIZE + 43].astype(int).ravel())
+    assert set(np.flatnonzero(mask)) == set(views["mlp_0"][:, HIDDEN_SIZE + 42].astype(int))
+    bias = parameter_mask("command_bias")
+    assert bias.sum() == 64 and set(np.flatnonzero(bias)) == set(views["mlp_0"][:, HIDDEN_SIZE + 40].astype(int))
+    assert parameter_mask("yaw_rate_command,command_bias").sum() == 128
     assert parameter_mask("mlp_2").sum() == 16 * 64 and parameter_mask("all").all()
-    # The heading gain: the sine input's 64 weights only (input 42), a subset of the target direction's.
-    gain = parameter_mask("heading_gain")
-    assert gain.sum() == 64 and not (gain & ~mask).any()
-    assert set(np.flatnonzero(gain)) == set(views["mlp_0"][:, HIDDEN_SIZE + 42].astype(int))
     with pytest.raises(ValueError, match="unknown trainable"):
         ARSConfig(trainable="mlp_9")
     from policies import PRETRAINED_FLAT
@@ -167,8 +166,9 @@ def test_trainable_target_direction_changes_only_those_weights():
     params, stats, _ = load_policy(PRETRAINED_FLAT)
     pool = LocalPool()
     try:
-        config = ARSConfig(directions=3, top_directions=2, step_size=0.05, noise=0.05, trainable="target_direction")
-        update = ars_iteration(pool, [Pair(params, stats, settings=SHORT, shaping=Shaping(heading_weight=1.0))],
+        config = ARSConfig(directions=3, top_directions=2, step_size=0.05, noise=0.05, trainable="yaw_rate_command")
+        settings = {**SHORT, "heading_gain": 0.0, "yaw_rate_command": 0.5}
+        update = ars_iteration(pool, [Pair(params, stats, settings=settings, shaping=Shaping(tracking_weight=1.0))],
                                config=config, run_seed=0, iteration=0)[0]
     finally:
         pool.close()

@@ -74,7 +74,7 @@ def test_bench_policy_matches_evaluate(tmp_path):
     report = json.loads(result.stdout)
     assert report["seeds"] == [5, 6]
     assert set(report["goals_met"]) == {"flat_distance", "flat_no_fall", "random_pushes_no_fall", "strong_push_survival",
-                                        "flat_heading"}
+                                        "strong_push_turns_back", "flat_heading", "yaw_rate_tracking"}
     # Each condition is exactly `poet evaluate` on the same seeds.
     for name, extra in (("flat", []), ("random_pushes", ["--pushes"]),
                         ("strong_push", ["--push-force", "4000", "--push-time", "3.5"])):
@@ -87,6 +87,17 @@ def test_bench_policy_matches_evaluate(tmp_path):
         assert summary["max_abs_heading_deg"] == pytest.approx(max(headings), abs=0.01)
         assert summary["median_abs_heading_deg"] == pytest.approx(float(np.median(headings)), abs=0.01)
     assert report["goals_met"]["flat_no_fall"] == (report["flat"]["falls"] == 0)
+    # Tracking at a constant command is `poet evaluate --yaw-rate R` (the heading loop off) on the same seeds.
+    evaluated = run_poet("evaluate", "--policy", str(policy), "--episodes", "2", "--seed", "5", "--json",
+                         "--yaw-rate", "0.5")
+    rows = json.loads(evaluated.stdout)["episodes"]
+    assert all(row["mean_yaw_rate_command"] == 0.5 for row in rows)
+    tracked = report["tracking"]["+0.50"]
+    assert tracked["mean_abs_error"] == pytest.approx(np.mean([abs(r["mean_yaw_rate"] - 0.5) for r in rows]), abs=1e-3)
+    assert report["goals_met"]["yaw_rate_tracking"] == (
+        max(report["tracking"]["+0.50"]["mean_abs_error"], report["tracking"]["-0.50"]["mean_abs_error"]) <= 0.1)
+    both = run_poet("evaluate", "--policy", str(policy), "--yaw-rate", "0.5", "--heading-gain", "2")
+    assert both.returncode == 2 and "--yaw-rate" in both.stderr
     missing = run_poet("bench", "policy", "--policy", str(tmp_path / "none.npz"))
     assert missing.returncode == 2 and "does not exist" in missing.stderr
 
@@ -194,7 +205,7 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
     from terrains import load_encodings
 
     runs = ROOT / "runs"
-    pretraining = sorted(runs.glob("pretrain_*.json")) + sorted((runs / "heading_sweep").glob("*.json"))
+    pretraining = sorted(runs.glob("pretrain_*.json")) + sorted((runs / "turning").glob("pretrain_*.json"))
     terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json"}
     curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files)
     assert pretraining and curricula

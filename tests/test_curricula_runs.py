@@ -60,7 +60,7 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     assert {p.name for p in out.iterdir()} >= {"run.json", "metrics.csv", "test.csv", "archive.csv", "agents",
                                                "checkpoint.npz"}
     run = json.loads((out / "run.json").read_text())
-    assert run["algorithm"] == algorithm and run["seed"] == 3 and run["observation_version"] == "a1-pmtg-obs-v2"
+    assert run["algorithm"] == algorithm and run["seed"] == 3 and run["observation_version"] == "a1-pmtg-obs-v3"
     assert run["init_policy"]["path"].endswith("a1_flat.npz")
     metrics = rows(out / "metrics.csv")
     assert metrics and int(metrics[-1]["env_steps"]) >= TINY["budget_env_steps"]
@@ -185,9 +185,10 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):
     from policies import PRETRAINED_FLAT
 
     old.write_bytes(PRETRAINED_FLAT.read_bytes())
-    rewrite(old, observation_version="a1-pmtg-obs-v1")
-    result = run_poet("run", "open-poet", "--out", str(out), "--init", str(old), "--local")
-    assert result.returncode == 2 and "poet policy migrate" in result.stderr and not out.exists()
+    for version in ("a1-pmtg-obs-v1", "a1-pmtg-obs-v2"):
+        rewrite(old, observation_version=version)
+        result = run_poet("run", "open-poet", "--out", str(out), "--init", str(old), "--local")
+        assert result.returncode == 2 and "poet policy migrate" in result.stderr and not out.exists()
 
 
 def test_list_names_every_algorithm_and_budget():

@@ -6,6 +6,7 @@ from gymnasium.utils.env_checker import check_env
 import envs
 from envs import A1TerrainEnv, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, PROPRIOCEPTIVE_SIZE
 from envs.a1 import EPISODE_STEPS
+from envs.commands import HEADING_GAIN
 from envs.rewards import THESIS_WEIGHTS
 from poet.rollout import ZeroPolicy, run_episode
 
@@ -40,17 +41,16 @@ def test_registered_with_gymnasium():
 
 
 def test_observation_layout_and_version(flat_env):
-    assert OBSERVATION_VERSION == "a1-pmtg-obs-v2"
+    assert OBSERVATION_VERSION == "a1-pmtg-obs-v3"
     assert OBSERVATION_SIZE == 43 and PROPRIOCEPTIVE_SIZE == 29
     sizes = {name: s.stop - s.start for name, s in OBSERVATION_SLICES.items()}
     assert sizes == {
         "joint_angles": 12, "joint_velocities": 12, "roll": 1, "pitch": 1, "roll_rate": 1,
-        "pitch_rate": 1, "yaw_rate": 1, "phase": 8, "base_velocity": 3, "command": 1,
-        "target_direction": 2,
+        "pitch_rate": 1, "yaw_rate": 1, "phase": 8, "base_velocity": 3, "command": 3,
     }
     observation, _ = flat_env.reset(seed=0)
-    np.testing.assert_allclose(observation[OBSERVATION_SLICES["command"]], [1])
-    np.testing.assert_allclose(observation[OBSERVATION_SLICES["target_direction"]], [1, 0])  # facing the target
+    # Forward, no sideways speed, and the heading loop's yaw rate: 0 when facing the target.
+    np.testing.assert_allclose(observation[OBSERVATION_SLICES["command"]], [1, 0, 0])
     np.testing.assert_allclose(observation[OBSERVATION_SLICES["joint_angles"]], flat_env.nominal_angles, atol=1e-6)
     phase = observation[OBSERVATION_SLICES["phase"]].reshape(4, 2)
     np.testing.assert_allclose(np.hypot(phase[:, 0], phase[:, 1]), 1.0, atol=1e-6)
@@ -272,21 +272,58 @@ def test_spawn_stands_clear_of_the_terrain():
     env.close()
 
 
-@pytest.mark.parametrize("yaw,target", [(0.4, 0.0), (-1.2, 0.0), (0.3, 0.5), (3.0, -3.0)])
-def test_heading_observation_at_a_yaw_set_at_reset(flat_env, yaw, target):
-    flat_env.configure(target_heading=target)
+@pytest.mark.parametrize("yaw,target,command", [
+    (0.1, 0.0, -0.2),  # 0.1 rad left of the course: turn right at gain 2 x 0.1
+    (-0.2, 0.0, 0.4),
+    (0.4, 0.0, -0.5),  # clipped at the loop's bound
+    (0.3, 0.5, 0.4),
+    (3.0, -3.0, 0.5),  # 6 rad wraps to 6 - 2 pi = -0.28: turn left, clipped
+])
+def test_heading_loop_command_in_the_observation_at_a_yaw_set_at_reset(flat_env, yaw, target, command):
+    flat_env.configure(target_heading=target, heading_gain=2.0, max_yaw_rate_command=0.5)
     try:
         observation, info = flat_env.reset(seed=0, options={"yaw": yaw})
         client = flat_env.client
         assert client.getEulerFromQuaternion(client.getBasePositionAndOrientation(flat_env.robot)[1])[2] == pytest.approx(yaw)
-        # The target direction in the base's heading frame: the target is at angle (target - yaw) from its nose.
-        np.testing.assert_allclose(observation[OBSERVATION_SLICES["target_direction"]],
-                                   [np.cos(target - yaw), np.sin(target - yaw)], atol=1e-6)
-        error = (yaw - target + np.pi) % (2 * np.pi) - np.pi  # (3.0, -3.0): 6 rad wraps to 6 - 2 pi
+        error = (yaw - target + np.pi) % (2 * np.pi) - np.pi
         assert info["heading_error"] == pytest.approx(error, abs=1e-9)
         assert abs(info["heading_error"]) <= np.pi
+        assert observation[OBSERVATION_SLICES["command"]][2] == pytest.approx(command, abs=1e-6)
+        assert info["yaw_rate_command"] == pytest.approx(command, abs=1e-9) and info["command_mode"] == "loop"
     finally:
         flat_env.configure(target_heading=0.0)
+
+
+def test_a_constant_yaw_rate_command_turns_the_commanded_heading(flat_env):
+    flat_env.configure(heading_gain=0.0, yaw_rate_command=0.3)
+    try:
+        observation, info = flat_env.reset(seed=0)
+        assert info["command_mode"] == "turn"
+        for _ in range(60):
+            observation, _, _, _, info = flat_env.step(np.zeros(16))
+    finally:
+        flat_env.configure(heading_gain=HEADING_GAIN, yaw_rate_command=0.0)
+    np.testing.assert_allclose(observation[OBSERVATION_SLICES["command"]], [1, 0, 0.3], atol=1e-6)
+    # After 1 s the commanded heading is 0.3 rad: a robot stepping in place lags it by 0.3 minus its own turn.
+    assert flat_env.commanded_heading(60) == pytest.approx(0.3)
+    assert info["unwrapped_heading_error"] == pytest.approx(info["yaw"] - 0.3, abs=1e-9)
+
+
+def test_training_command_draws_come_from_the_episode_seed(flat_env):
+    plain = rollout_observations(flat_env, seed=5, steps=20)
+    flat_env.configure(turn_probability=0.5, loop_probability=0.25, max_turn_rate=0.6)
+    try:
+        draws = []
+        for seed in range(40):
+            flat_env.reset(seed=seed)
+            draws.append((flat_env.command_mode, flat_env._constant_rate))
+        again = [(flat_env.reset(seed=seed), flat_env.command_mode)[1] for seed in range(5)]
+    finally:
+        flat_env.configure(turn_probability=0.0, loop_probability=0.0)
+    modes = [mode for mode, _ in draws]
+    assert set(modes) == {"turn", "loop", "straight"} and again == modes[:5]
+    assert all(abs(rate) <= 0.6 for _, rate in draws) and all(rate == 0 for mode, rate in draws if mode != "turn")
+    np.testing.assert_array_equal(rollout_observations(flat_env, seed=5, steps=20), plain)
 
 
 def test_distance_is_measured_along_the_target_heading(flat_env):

@@ -104,7 +104,7 @@ def test_policy_file_round_trip(tmp_path):
     np.testing.assert_array_equal(loaded_stats.mean, stats.mean)
     np.testing.assert_array_equal(loaded_stats.m2, stats.m2)
     assert loaded_stats.count == stats.count
-    assert metadata["observation_version"] == "a1-pmtg-obs-v2"
+    assert metadata["observation_version"] == "a1-pmtg-obs-v3"
     assert metadata["seed"] == 3 and metadata["config"] == {"a": 1}
     assert "project_version" in metadata and metadata["layout"][0] == ["gru_input", [24, 29]]
     assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary file
@@ -175,40 +175,66 @@ def test_nan_policy_output_ends_the_episode_as_a_fall():
     assert result.fell and result.steps == 0 and result.reward == 0.0  # the NaN action is never applied
 
 
-def test_shipped_pretrained_policy_loads_and_walks():
-    from envs import A1TerrainEnv
-    from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, load_policy
-    from poet.rollout import run_episode
-
-    params, stats, metadata = load_policy(PRETRAINED_FLAT)
-    assert metadata["observation_version"] == "a1-pmtg-obs-v2"
-    # Its metadata leads back, phase by phase and through the migration from
-    # the first observation layout, to a run from zero parameters.
+def _chain(metadata):
+    """(training phases, migrations, the first phase's metadata) of a policy's provenance."""
     phases, migrations, entry = 1, 0, metadata
     while entry.get("init_policy") or entry.get("migrated_from"):
         if entry.get("migrated_from"):
             entry, migrations = entry["migrated_from"]["metadata"], migrations + 1
-            assert entry["observation_version"] == "a1-pmtg-obs-v1"
         else:
             entry, phases = entry["init_policy"]["metadata"], phases + 1
-    assert migrations == 1 and phases == 4
-    assert entry["trained_by"] == "poet pretrain" and not entry["config"].get("init_policy")
+    return phases, migrations, entry
+
+
+def test_policy_before_steering_is_the_old_one_migrated_exactly():
+    from policies import PRETRAINED_FLAT_NO_STEERING, load_policy
+    from policies.network import input_column
+
+    params, _, metadata = load_policy(PRETRAINED_FLAT_NO_STEERING)
+    assert metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v2" and metadata["migrated_from"]["exact"]
+    assert np.all(params[input_column(42)] == 0.0)  # it ignores the yaw-rate command
+    phases, migrations, first = _chain(metadata)
+    assert (phases, migrations) == (4, 2)  # four phases from zero, migrated v1 -> v2 -> v3
+    assert first["trained_by"] == "poet pretrain" and not first["config"].get("init_policy")
+
+
+def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
+    from envs import A1TerrainEnv
+    from policies import PRETRAINED_FLAT, PRETRAINED_FLAT_NO_STEERING, GRUPolicy, Normalizer, load_policy
+    from poet.rollout import run_episode
+
+    params, stats, metadata = load_policy(PRETRAINED_FLAT)
+    assert metadata["observation_version"] == "a1-pmtg-obs-v3"
+    # Its metadata leads back, phase by phase, to the policy before steering and on to a run from zero parameters.
+    assert metadata["init_policy"]["metadata"] == load_policy(PRETRAINED_FLAT_NO_STEERING)[2]
+    phases, migrations, first = _chain(metadata)
+    assert migrations == 2 and phases >= 5
+    assert first["trained_by"] == "poet pretrain" and not first["config"].get("init_policy")
     env = A1TerrainEnv(randomize_friction=True)
-    result = run_episode(env, GRUPolicy(params, Normalizer(stats)), seed=0)
-    env.close()
+    policy = GRUPolicy(params, Normalizer(stats))
+    result = run_episode(env, policy, seed=0)
     assert not result.fell and result.distance > 1.0
+    env.configure(heading_gain=0.0, yaw_rate_command=0.5)
+    left = run_episode(env, policy, seed=0)
+    env.configure(yaw_rate_command=-0.5)
+    right = run_episode(env, policy, seed=0)
+    env.close()
+    assert not left.fell and not right.fell and left.mean_yaw_rate > 0.3 and right.mean_yaw_rate < -0.3
 
 
 def test_shipped_open_generalist_comes_from_the_flagship_run_and_walks_on_stairs():
     from envs import A1TerrainEnv
-    from policies import PRETRAINED_FLAT, PRETRAINED_OPEN_GENERALIST, GRUPolicy, Normalizer, load_policy
+    from policies import PRETRAINED_FLAT_NO_STEERING, PRETRAINED_OPEN_GENERALIST, GRUPolicy, Normalizer, load_policy
     from poet.rollout import run_episode
     from terrains.test_set import default_test_set
 
     params, stats, metadata = load_policy(PRETRAINED_OPEN_GENERALIST)
-    assert metadata["trained_by"] == "poet run open-generalist" and metadata["budget"] == "long"
-    assert metadata["env_steps"] >= 20_000_000
-    assert metadata["init_policy"]["metadata"] == load_policy(PRETRAINED_FLAT)[2]  # started from the shipped one
+    assert metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v2"
+    trained = metadata["migrated_from"]["metadata"]
+    assert trained["trained_by"] == "poet run open-generalist" and trained["budget"] == "long"
+    assert trained["env_steps"] >= 20_000_000
+    # Started from the pre-trained policy of its time: the one kept, migrated, as a1_flat_no_steering.npz.
+    assert trained["init_policy"]["metadata"] == load_policy(PRETRAINED_FLAT_NO_STEERING)[2]["migrated_from"]["metadata"]
     stairs = next(t for t in default_test_set() if t["name"] == "stairs")
     env = A1TerrainEnv(encoding=stairs["encoding"], terrain_seed=stairs["seed"])
     result = run_episode(env, GRUPolicy(params, Normalizer(stats)), seed=0)
@@ -216,63 +242,104 @@ def test_shipped_open_generalist_comes_from_the_flagship_run_and_walks_on_stairs
     assert not result.fell and result.distance > 1.0
 
 
-def make_v1_file(tmp_path, name="old.npz"):
-    """A policy file as the first observation layout wrote it (random weights on every input)."""
+def make_old_file(tmp_path, version, name="old.npz"):
+    """A policy file as an older observation layout wrote it (random weights on every input)."""
     path, params, stats = make_file(tmp_path, name)
-    rewrite(path, observation_version="a1-pmtg-obs-v1")
+    rewrite(path, observation_version=version)
     return path, params, stats
 
 
-def test_old_observation_layout_is_refused_with_what_to_do(tmp_path):
-    path, _, _ = make_v1_file(tmp_path)
+@pytest.mark.parametrize("version", ["a1-pmtg-obs-v1", "a1-pmtg-obs-v2"])
+def test_old_observation_layout_is_refused_with_what_to_do(tmp_path, version):
+    path, _, _ = make_old_file(tmp_path, version)
     with pytest.raises(PolicyFileError) as error:
         load_policy(path)
     message = str(error.value)
-    assert "'a1-pmtg-obs-v1'" in message and "poet policy migrate" in message and "retrain" in message
-    assert "\n" not in message
+    assert f"'{version}'" in message and "poet policy migrate" in message and "retrain" in message
+    assert "yaw-rate command" in message and "\n" not in message
 
 
-def test_migration_acts_exactly_as_before_at_zero_heading_error(tmp_path):
+def _acts_alike(old_params, old_stats, new_params, new_stats, old_inputs, new_inputs, seed=9):
+    """Whether the old policy fed ``old_inputs`` (40-42) and the new one fed ``new_inputs()`` act the same for 20 steps."""
     from envs import OBSERVATION_SLICES
+
+    rng = np.random.default_rng(seed)
+    old_policy, new_policy = GRUPolicy(old_params, Normalizer(old_stats)), GRUPolicy(new_params, Normalizer(new_stats))
+    command = OBSERVATION_SLICES["command"]
+    for _ in range(20):
+        observation = rng.normal(size=OBSERVATION_SIZE)
+        old_observation, new_observation = observation.copy(), observation.copy()
+        old_observation[command], new_observation[command] = old_inputs, new_inputs(rng)
+        if not np.array_equal(new_policy.act(new_observation), old_policy.act(old_observation)):
+            return False
+    return True
+
+
+def any_command(rng):
+    return (1.0, 0.0, rng.uniform(-0.6, 0.6))
+
+
+def test_migration_from_v1_acts_exactly_as_before_whatever_the_yaw_rate_command(tmp_path):
     from policies.migrate import migrate_policy_file
 
-    old, params, stats = make_v1_file(tmp_path)
+    old, params, stats = make_old_file(tmp_path, "a1-pmtg-obs-v1")
     new = tmp_path / "new.npz"
     metadata = migrate_policy_file(old, new)
-    assert metadata["observation_version"] == "a1-pmtg-obs-v2"
-    assert metadata["migrated_from"]["metadata"]["seed"] == 3 and metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v1"
+    assert metadata["observation_version"] == "a1-pmtg-obs-v3"
+    assert metadata["migrated_from"]["metadata"]["seed"] == 3
+    assert metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v1" and metadata["migrated_from"]["exact"]
     new_params, new_stats, _ = load_policy(new)
     np.testing.assert_array_equal(new_stats.mean, stats.mean)
     changed = np.flatnonzero(new_params != params)
-    assert 0 < len(changed) <= 2 * 64  # only mlp_0's two target-direction columns
-    assert np.all(new_params[changed] == 0.0)
+    assert 0 < len(changed) <= 2 * 64 and np.all(new_params[changed] == 0.0)  # mlp_0's columns on 41-42
+    # v1 saw (1, 0, 0) there; the migrated policy acts so at any yaw-rate command.
+    assert _acts_alike(params, stats, new_params, new_stats, (1.0, 0.0, 0.0), any_command)
+    # The old weights there were not zero: unmigrated, the policy would react to the command.
+    assert not _acts_alike(params, stats, params, stats, (1.0, 0.0, 0.0), any_command)
 
-    rng = np.random.default_rng(9)
-    old_policy, new_policy = GRUPolicy(params, Normalizer(stats)), GRUPolicy(new_params, Normalizer(new_stats))
-    direction = OBSERVATION_SLICES["target_direction"]
-    for step in range(20):
-        observation = rng.normal(size=OBSERVATION_SIZE)
-        observation[OBSERVATION_SLICES["command"]] = 1.0
-        v1_observation = observation.copy()
-        v1_observation[direction] = 0.0  # what v1 saw there: the lateral and yaw-rate commands, 0
-        observation[direction] = (1.0, 0.0)  # v2 at zero heading error
-        np.testing.assert_array_equal(new_policy.act(observation), old_policy.act(v1_observation))
-    # The old policy's weights on those inputs were not zero, so without the migration it would act otherwise.
-    assert np.any(unflatten(params)["mlp_0"][:, 8 + direction.start : 8 + direction.stop] != 0.0)
+
+def test_migration_from_v2_acts_as_before_on_course(tmp_path):
+    from policies.migrate import migrate_policy_file
+
+    old, params, stats = make_old_file(tmp_path, "a1-pmtg-obs-v2")
+    metadata = migrate_policy_file(old, tmp_path / "new.npz")
+    assert metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v2"
+    assert not metadata["migrated_from"]["exact"]  # the old policy used its heading: off course it acted otherwise
+    new_params, new_stats, _ = load_policy(tmp_path / "new.npz")
+    # On course v2 saw (1, cos 0, sin 0) = (1, 1, 0).
+    assert _acts_alike(params, stats, new_params, new_stats, (1.0, 1.0, 0.0), any_command)
+    assert not _acts_alike(params, stats, new_params, new_stats, (1.0, np.cos(0.5), -np.sin(0.5)), any_command)
+
+
+def test_migration_from_v2_is_exact_for_a_policy_that_never_used_its_heading(tmp_path):
+    from policies.migrate import migrate_policy_file
+    from policies.network import input_column
+
+    path, params, stats = make_file(tmp_path, "old.npz")
+    params = params.copy()
+    params[input_column(41)] = params[input_column(42)] = 0.0
+    save_policy(path, params, stats, {"seed": 3})
+    rewrite(path, observation_version="a1-pmtg-obs-v2")
+    metadata = migrate_policy_file(path, tmp_path / "new.npz")
+    assert metadata["migrated_from"]["exact"]
+    np.testing.assert_array_equal(load_policy(tmp_path / "new.npz")[0], params)
 
 
 def test_migration_refuses_what_it_cannot_migrate(tmp_path):
     from policies.migrate import migrate_policy_file
 
-    old, _, _ = make_v1_file(tmp_path)
+    old, _, _ = make_old_file(tmp_path, "a1-pmtg-obs-v1")
     current, _, _ = make_file(tmp_path, "current.npz")
     with pytest.raises(PolicyFileError, match="already has observation layout"):
         migrate_policy_file(current, tmp_path / "out.npz")
     with pytest.raises(PolicyFileError, match="exists"):
         migrate_policy_file(old, current)
-    assert load_policy(current)[2]["observation_version"] == "a1-pmtg-obs-v2"  # untouched
+    assert load_policy(current)[2]["observation_version"] == "a1-pmtg-obs-v3"  # untouched
     broken = tmp_path / "broken.npz"
     broken.write_bytes(b"not a policy")
     with pytest.raises(PolicyFileError, match="not a readable"):
         migrate_policy_file(broken, tmp_path / "out.npz")
+    unknown, _, _ = make_old_file(tmp_path, "a1-pmtg-obs-v0", "unknown.npz")
+    with pytest.raises(PolicyFileError, match="'a1-pmtg-obs-v0'"):
+        migrate_policy_file(unknown, tmp_path / "out.npz")
     assert not (tmp_path / "out.npz").exists()

@@ -173,7 +173,7 @@ def test_run_of_the_old_observation_layout_is_not_resumed(tmp_path, tiny_config)
     assert run_poet("pretrain", "--out", str(out), "--iterations", "1", "--local", "--no-progress",
                     "--config", str(tiny_config)).returncode == 0
     run = json.loads((out / "run.json").read_text())
-    assert run["observation_version"] == "a1-pmtg-obs-v2"
+    assert run["observation_version"] == "a1-pmtg-obs-v3"
     del run["observation_version"]  # as runs from before it was recorded
     (out / "run.json").write_text(json.dumps(run))
     before = tree_digest(out)

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.commands import HEADING_GAIN
 from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from poet.ars import ARSConfig, Pair, ars_iteration
 from poet.config import ConfigError, from_dict, to_dict
@@ -118,6 +119,9 @@ class CurriculumConfig:
     strong_push_probability: float = 0.5
     strong_push_force: float = 4000.0
     start_yaw_range: float = 0.0
+    # The heading loop (envs.commands) in training and in every evaluation, holding the heading along +x;
+    # 0 turns it off (the yaw-rate command is then 0 throughout).
+    heading_gain: float = HEADING_GAIN
     fall_penalty: float = 10.0
     progress_weight: float = 10.0
     progress_cap: float = 2.5
@@ -125,6 +129,7 @@ class CurriculumConfig:
     # 0 while the shipped policy does not hold its heading: with 0.8 its
     # scores are mostly the heading term (docs/curricula.md, grid calibration).
     heading_weight: float = 0.0
+    tracking_weight: float = 0.0  # per step, times max(0, 1 - |heading error| / pi) (poet.rollout.Shaping)
     episode_steps: int = 420  # shorter only for tests
 
     def __post_init__(self):
@@ -138,6 +143,8 @@ class CurriculumConfig:
             raise ValueError(f"unknown reward {self.reward!r}; choose from {sorted(REWARDS)}")
         if self.push_std < 0 or self.strong_push_force < 0 or not 0 <= self.strong_push_probability <= 1:
             raise ValueError("push_std and strong_push_force must be at least 0, strong_push_probability in [0, 1]")
+        if self.heading_gain < 0 or self.tracking_weight < 0:
+            raise ValueError("heading_gain and tracking_weight must be at least 0")
         if self.ramp_target:
             parse_target(self.ramp_target)
         if not 0.0 < self.ramp_step <= 1.0:
@@ -163,18 +170,19 @@ class CurriculumConfig:
     def shaping(self) -> Shaping:
         return Shaping(fall_penalty=self.fall_penalty, progress_weight=self.progress_weight,
                        progress_cap=self.progress_cap, tilt_weight=self.tilt_weight,
-                       heading_weight=self.heading_weight)
+                       heading_weight=self.heading_weight, tracking_weight=self.tracking_weight)
 
     def training_settings(self) -> dict:
         return {"reward": self.reward, "random_pushes": self.random_pushes, "push_std": self.push_std,
                 "randomize_friction": self.randomize_friction, "strong_push_probability": self.strong_push_probability,
                 "strong_push_force": self.strong_push_force, "start_yaw_range": self.start_yaw_range,
-                "max_steps": self.episode_steps}
+                "heading_gain": self.heading_gain, "max_steps": self.episode_steps}
 
     def evaluation_settings(self) -> dict:
         """Evaluation, criterion, transfers and the test set: no pushes, facing the target, random friction."""
         return {"reward": self.reward, "random_pushes": False, "randomize_friction": True,
-                "strong_push_probability": 0.0, "start_yaw_range": 0.0, "max_steps": self.episode_steps}
+                "strong_push_probability": 0.0, "start_yaw_range": 0.0, "heading_gain": self.heading_gain,
+                "max_steps": self.episode_steps}
 
     def criterion(self) -> MinimalCriterion:
         return MinimalCriterion(self.mc_lower, self.mc_upper)
