@@ -27,9 +27,11 @@ heading loop, or straight; the loop-off modes' path then starts along the
 start yaw.  The robot starts facing yaw 0, or the ``yaw`` reset option, or a
 yaw drawn from U(-``start_yaw_range``, ``start_yaw_range``).
 ``info["heading_error"]`` is the signed yaw minus the commanded heading,
-wrapped to [-pi, pi) (``info["unwrapped_heading_error"]`` without the wrap); ``info["yaw"]`` the base yaw unwrapped (rad, so that
-turns are counted whole); ``info["yaw_rate_command"]`` the command of the
-last action; ``info["distance"]`` the displacement along the commanded
+wrapped to [-pi, pi) (``info["unwrapped_heading_error"]`` without the
+wrap); ``info["yaw"]`` the base yaw unwrapped (rad, so that turns are
+counted whole); ``info["yaw_rate_command"]`` the command of the last action
+and ``info["command_mode"]`` the episode's mode ("loop", "turn" or
+"straight"); ``info["distance"]`` the displacement along the commanded
 heading (along world x by default), summed along the path when it turns.
 
 Reward: per action, the sum of named parts returned in ``info["reward_parts"]``
