@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.commands import HEADING_GAIN
 from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
@@ -85,7 +86,7 @@ class PretrainConfig:
     # straight with a zero command).  Evaluation runs the heading loop, and
     # with eval_turn_rate > 0 also one episode each at +- that rate (loop
     # off), whose mean |yaw rate - command| is the metrics' eval_yaw_rate_error.
-    heading_gain: float = 2.0
+    heading_gain: float = HEADING_GAIN
     turn_probability: float = 0.0
     loop_probability: float = 0.0
     max_turn_rate: float = 0.5

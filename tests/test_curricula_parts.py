@@ -302,3 +302,16 @@ def test_a_copy_of_an_episode_on_the_next_terrain_seed_is_not_held_out():
     # that shares neither seed nor episode, b answers the episode-0 units and a the episode-1 units.
     assert test_summary(rows, iteration=2, episodes_per_terrain=4) == {
         "iteration": 2, "distance": pytest.approx(0.5), "falls": 2}
+
+
+def test_curricula_train_and_test_with_the_heading_loop_on_by_default():
+    from envs.commands import HEADING_GAIN
+
+    config = budget_config("quick", {})
+    assert config.heading_gain == HEADING_GAIN > 0
+    assert config.training_settings()["heading_gain"] == HEADING_GAIN
+    assert config.evaluation_settings()["heading_gain"] == HEADING_GAIN
+    off = budget_config("quick", {"heading_gain": 0.0})
+    assert off.training_settings()["heading_gain"] == off.evaluation_settings()["heading_gain"] == 0.0
+    with pytest.raises(ValueError, match="heading_gain"):
+        budget_config("quick", {"heading_gain": -1.0})

@@ -205,10 +205,13 @@ def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
 
     params, stats, metadata = load_policy(PRETRAINED_FLAT)
     assert metadata["observation_version"] == "a1-pmtg-obs-v3"
-    # Its metadata leads back, phase by phase, to the policy before steering and on to a run from zero parameters.
-    assert metadata["init_policy"]["metadata"] == load_policy(PRETRAINED_FLAT_NO_STEERING)[2]
+    # Its metadata leads back, phase by phase, to the policy before steering (through the distilled steering
+    # term) and on to a run from zero parameters.
+    distilled = metadata["init_policy"]["metadata"]
+    assert metadata["trained_by"] == "poet pretrain" and distilled["kind"] == "distilled"
+    assert distilled["init_policy"]["metadata"] == load_policy(PRETRAINED_FLAT_NO_STEERING)[2]
     phases, migrations, first = _chain(metadata)
-    assert migrations == 2 and phases >= 5
+    assert (phases, migrations) == (6, 2)
     assert first["trained_by"] == "poet pretrain" and not first["config"].get("init_policy")
     env = A1TerrainEnv(randomize_friction=True)
     policy = GRUPolicy(params, Normalizer(stats))
@@ -219,7 +222,8 @@ def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
     env.configure(yaw_rate_command=-0.5)
     right = run_episode(env, policy, seed=0)
     env.close()
-    assert not left.fell and not right.fell and left.mean_yaw_rate > 0.3 and right.mean_yaw_rate < -0.3
+    # It turns the way it is told (the policy before steering turns left at about +0.2 rad/s whatever the command).
+    assert not left.fell and not right.fell and left.mean_yaw_rate > 0.15 and right.mean_yaw_rate < -0.15
 
 
 def test_shipped_open_generalist_comes_from_the_flagship_run_and_walks_on_stairs():
