@@ -35,6 +35,17 @@ def heading_loop_command(heading_error: float, *, gain: float = HEADING_GAIN,
     return min(max(-gain * wrap_angle(heading_error), -max_rate), max_rate)
 
 
+def check_command_settings(*, heading_gain: float, turn_probability: float, loop_probability: float,
+                           max_turn_rate: float, max_yaw_rate_command: float = MAX_YAW_RATE_COMMAND) -> None:
+    """ValueError (one line) unless the command settings make sense together."""
+    if heading_gain < 0 or max_yaw_rate_command < 0 or max_turn_rate < 0:
+        raise ValueError("heading_gain, max_yaw_rate_command and max_turn_rate must be at least 0")
+    if not (0 <= turn_probability and 0 <= loop_probability and turn_probability + loop_probability <= 1):
+        raise ValueError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
+    if loop_probability > 0 and heading_gain == 0:
+        raise ValueError("loop_probability > 0 needs heading_gain > 0")
+
+
 def draw_command(rng, *, turn_probability: float, loop_probability: float, max_turn_rate: float) -> tuple[str, float]:
     """One training episode's (mode, constant yaw-rate command) from ``rng`` (a numpy Generator).
 

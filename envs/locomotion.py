@@ -124,7 +124,9 @@ with _quiet_stdout():
 
 from envs import a1
 from envs.kinematics import inverse_kinematics
-from envs.commands import HEADING_GAIN, MAX_YAW_RATE_COMMAND, command_inputs, draw_command, heading_loop_command
+from envs.commands import (
+    HEADING_GAIN, MAX_YAW_RATE_COMMAND, check_command_settings, command_inputs, draw_command, heading_loop_command,
+)
 from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, wrap_angle
 from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
 from envs.rewards import REWARDS
@@ -227,13 +229,9 @@ class A1TerrainEnv(gymnasium.Env):
     )
 
     def _check_commands(self) -> None:
-        if self.heading_gain < 0 or self.max_yaw_rate_command < 0 or self.max_turn_rate < 0:
-            raise ValueError("heading_gain, max_yaw_rate_command and max_turn_rate must be at least 0")
-        if not (0 <= self.turn_probability and 0 <= self.loop_probability
-                and self.turn_probability + self.loop_probability <= 1):
-            raise ValueError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
-        if self.loop_probability > 0 and self.heading_gain == 0:
-            raise ValueError("loop_probability > 0 needs heading_gain > 0")
+        check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,
+                               loop_probability=self.loop_probability, max_turn_rate=self.max_turn_rate,
+                               max_yaw_rate_command=self.max_yaw_rate_command)
         if not math.isfinite(self.yaw_rate_command):
             raise ValueError("yaw_rate_command must be finite")
 

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.commands import HEADING_GAIN
+from envs.commands import HEADING_GAIN, check_command_settings
 from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
@@ -104,13 +104,10 @@ class PretrainConfig:
             raise ValueError("strong_push_probability must be in [0, 1]")
         if not 0.0 <= self.start_yaw_range <= 3.14159 or self.heading_weight < 0:
             raise ValueError("start_yaw_range must be in [0, pi] and heading_weight >= 0")
-        if self.heading_gain < 0 or self.max_turn_rate < 0 or self.eval_turn_rate < 0:
-            raise ValueError("heading_gain, max_turn_rate and eval_turn_rate must be at least 0")
-        if not (0 <= self.turn_probability and 0 <= self.loop_probability
-                and self.turn_probability + self.loop_probability <= 1):
-            raise ValueError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
-        if self.loop_probability > 0 and self.heading_gain == 0:
-            raise ValueError("loop_probability > 0 needs heading_gain > 0")
+        check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,
+                               loop_probability=self.loop_probability, max_turn_rate=self.max_turn_rate)
+        if self.eval_turn_rate < 0:
+            raise ValueError("eval_turn_rate must be at least 0")
 
 class RunDirectoryError(ValueError):
     pass

@@ -55,3 +55,22 @@ def test_draw_command_is_seeded_and_covers_every_mode():
     assert 70 < counts["turn"] < 130 and 25 < counts["loop"] < 75 and 25 < counts["straight"] < 75
     rates = [rate for mode, rate in draws if mode == "turn"]
     assert max(rates) <= 0.6 and min(rates) >= -0.6 and max(rates) > 0.4 and min(rates) < -0.4
+
+
+@pytest.mark.parametrize("settings,message", [
+    ({"heading_gain": -1.0}, "at least 0"),
+    ({"turn_probability": 0.7, "loop_probability": 0.5}, "sum to at most 1"),
+    ({"heading_gain": 0.0, "loop_probability": 0.5}, "needs heading_gain"),
+])
+def test_bad_command_settings_are_refused_by_the_env_and_the_pretraining_config(settings, message):
+    from envs import A1TerrainEnv
+    from poet.pretrain import PretrainConfig
+
+    with pytest.raises(ValueError, match=message):
+        PretrainConfig(**settings)
+    env = A1TerrainEnv(max_steps=5)
+    try:
+        with pytest.raises(ValueError, match=message):
+            env.configure(**settings)
+    finally:
+        env.close()
