@@ -42,8 +42,9 @@ def evaluate_policy_file(
     is given.  The heading loop holds the heading along +x with
     ``heading_gain`` (None = ``envs.commands.HEADING_GAIN``); with
     ``heading_gain`` 0 the yaw-rate command is the constant ``yaw_rate``
-    (rad/s) and the heading error is measured against the turning path.  With ``terrain_seeds`` K > 1 each terrain is run on its own
-    terrain seed and the K - 1 after it (one height map decides a lot), and
+    (rad/s) and the heading error is measured against the turning path.
+    With ``terrain_seeds`` K > 1 each terrain is run on its own terrain
+    seed and the K - 1 after it (one height map decides a lot), and
     its summary pools them.  The k-th terrain seed's episodes have the seeds
     ``seed + k * episodes`` onwards, so every episode is distinct even on a
     terrain without randomness (plain stairs), whose K maps are the same.
