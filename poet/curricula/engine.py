@@ -126,8 +126,8 @@ class CurriculumConfig:
     progress_weight: float = 10.0
     progress_cap: float = 2.5
     tilt_weight: float = 0.2
-    # 0 while the shipped policy does not hold its heading: with 0.8 its
-    # scores are mostly the heading term (docs/curricula.md, grid calibration).
+    # 0: the heading loop holds the heading; with 0.8 the scores of the policy before steering were mostly
+    # this term (docs/curricula.md, grid calibration).
     heading_weight: float = 0.0
     tracking_weight: float = 0.0  # per step, times max(0, 1 - |heading error| / pi) (poet.rollout.Shaping)
     episode_steps: int = 420  # shorter only for tests
