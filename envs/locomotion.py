@@ -482,7 +482,7 @@ class A1TerrainEnv(gymnasium.Env):
         position, orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self._cid)
         position = np.asarray(position)
         step = position - self._previous_position
-        if self.command_mode != "loop" and self._constant_rate != 0.0:  # along the turning path's heading
+        if self._path_turns:  # along the turning path's heading
             heading = self.commanded_heading(self.steps - 0.5)
             self._path_distance += float(step[0] * math.cos(heading) + step[1] * math.sin(heading))
         displacement = step / self.dt
@@ -520,6 +520,11 @@ class A1TerrainEnv(gymnasium.Env):
         observation[_COMMAND] = command_inputs(self.yaw_rate_command_now)
         return observation, {"velocity": velocity, "angular_velocity": angular, "roll": roll, "pitch": pitch}
 
+    @property
+    def _path_turns(self) -> bool:
+        """Whether the commanded heading turns (a constant non-zero command): distance is then summed along it."""
+        return self.command_mode != "loop" and self._constant_rate != 0.0
+
     def commanded_heading(self, steps: float) -> float:
         """The heading (rad, world frame) the robot is told to face after ``steps`` actions: fixed, or turning."""
         if self.command_mode == "loop":
@@ -528,7 +533,7 @@ class A1TerrainEnv(gymnasium.Env):
 
     def _info(self, parts: dict) -> dict:
         position = self._previous_position
-        if self.command_mode != "loop" and self._constant_rate != 0.0:
+        if self._path_turns:
             distance = self._path_distance
         else:
             # Along the fixed heading; at heading 0 this is exactly the x displacement (cos 0 = 1, sin 0 = 0).
