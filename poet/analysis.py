@@ -15,9 +15,17 @@ import numpy as np
 
 X_AXES = {"env_steps": "env steps (charged)", "iteration": "iteration", "wall_time": "wall time (s)"}
 METRICS = {"reward": "test reward per episode", "distance": "test distance (m in 7 s)",
-           "falls": "test falls (fraction of episodes)"}
+           "falls": "test falls (fraction of episodes)", "success": "test success (fraction of episodes)"}
 # Per (iteration, terrain) one agent answers for a population (``answers``: chosen on held-out terrain seeds).
-_VALUE_COLUMNS = {"reward": "reward", "distance": "distance_m", "falls": "fell"}
+_VALUE_COLUMNS = {"reward": "reward", "distance": "distance_m", "falls": "fell", "success": "success"}
+# A test episode succeeds (TeachMyAgent's "mastered") when it does not fall and walks at least this far in 7 s:
+# half of what the pre-trained policy walks on flat ground (docs/curricula.md says how it was chosen).
+SUCCESS_DISTANCE_M = 1.0
+
+
+def success(distance_m, fell):
+    """1.0 for an episode that did not fall and walked at least ``SUCCESS_DISTANCE_M``, else 0.0 (arrays too)."""
+    return ((np.asarray(fell) == 0) & (np.asarray(distance_m, dtype=np.float64) >= SUCCESS_DISTANCE_M)).astype(np.float64)
 
 
 class AnalysisError(ValueError):
@@ -74,6 +82,9 @@ def read_run(run_dir) -> dict:
         raise AnalysisError(f"{run_dir} is not a readable run ({error})") from None
     if test.empty:
         raise AnalysisError(f"{run_dir} has no test-set row yet")
+    if "test_set" not in test:  # written before issue 20: the hand-made set only, no budget test
+        test["test_set"], test["at_budget"] = "handmade", 0
+    test["success"] = success(test["distance_m"], test["fell"])
     budget = info.get("config", {}).get("budget_env_steps")
     if not (run_dir / "checkpoint.npz").exists() and budget and "env_steps" in metrics and not metrics.empty:
         # A run's CSVs copied without its checkpoint (as docs/ ships them): its rows say whether it got there.
@@ -144,7 +155,7 @@ def answers(test):
     """
     import pandas as pd
 
-    columns = ["reward", "distance_m", "fell"]
+    columns = [c for c in ("reward", "distance_m", "fell", "success") if c in test]
     out = []
     for (iteration, steps, terrain), group in test.groupby(["iteration", "env_steps", "terrain"], sort=False):
         if group["agent"].nunique() == 1:
@@ -163,20 +174,32 @@ def answers(test):
     return pd.DataFrame(out)
 
 
-def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False, exclude_terrains=()):
+def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False, exclude_terrains=(),
+               test_set: str = "handmade", within_budget: bool = True):
     """One run's test score at every test: a DataFrame with iteration, env_steps, wall_time, value
     (and terrain when ``per_terrain``).
 
     Per (test, terrain) the run's answer (``answers``: a generalist's own
     score; a population's agent chosen on held-out terrain seeds); without
     ``per_terrain`` the value is the mean over terrains (falls: the fraction
-    of the answering episodes that fell).  ``exclude_terrains``: test
+    of the answering episodes that fell).  Only the terrains of ``test_set``
+    that every test of the run has (the periodic tests take part of the broad
+    set, the budget test all of it).  ``within_budget``: tests after the
+    run's budget (the one that ends its last iteration) left out, so that
+    runs compare at equal charged steps.  ``exclude_terrains``: test
     terrains left out (for example the plain stairs, whose second terrain
     seed is a copy of the first in runs with shared test episode seeds).
     """
     if metric not in METRICS:
         raise AnalysisError(f"unknown metric {metric!r}; choose from {', '.join(METRICS)}")
-    test = run["test"]
+    test = run["test"][run["test"]["test_set"] == test_set]
+    if test.empty:
+        raise AnalysisError(f"{run['path']} has no test on the {test_set} test set")
+    budget = run["config"].get("budget_env_steps")
+    if within_budget and budget:
+        test = test[test["env_steps"] <= int(budget)]
+    per_test = test.groupby("iteration")["terrain"].agg(lambda names: frozenset(names))
+    test = test[test["terrain"].isin(frozenset.intersection(*per_test))]
     unknown = sorted(set(exclude_terrains) - set(test["terrain"]))
     if unknown:
         raise AnalysisError(f"{run['path']}: no test terrain named {', '.join(unknown)} "
@@ -196,34 +219,71 @@ def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False
     return curve.sort_values("iteration").reset_index(drop=True)
 
 
-def aggregate(curves: list, *, x: str = "env_steps", points: int = 60):
-    """Mean and standard deviation over seeds of curves (x, value) on a common x grid.
+# Bootstrap replicates for the bands of ``aggregate`` (one replicate draws an IQM at every grid point).
+BAND_REPS = 500
 
-    Each curve is interpolated linearly between its own tests and never
-    extrapolated: at a grid point only the seeds that got that far count
-    (column ``n``).  Returns a DataFrame with x, mean, std, n.
+
+def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int = BAND_REPS, seed: int = 0):
+    """The interquartile mean over seeds and terrains of per-terrain curves on a common x grid, with 95%
+    stratified bootstrap intervals (``poet.compare``).
+
+    ``curves``: one DataFrame per run with x, terrain and value (``test_curve``
+    with ``per_terrain``).  Each (run, terrain) curve is interpolated linearly
+    between its own tests and never extrapolated: at a grid point only the
+    seeds that got that far count (column ``n``); the interval (``low``,
+    ``high``) is given where all of them count, as one bootstrap over the
+    runs within each terrain.  Returns a DataFrame with x, iqm, low, high,
+    mean, n.
     """
     import pandas as pd
+    from scipy.stats import trim_mean
+
+    from poet.compare import bootstrap, iqm_per_point
 
     if x not in X_AXES:
         raise AnalysisError(f"unknown x axis {x!r}; choose from {', '.join(X_AXES)}")
-    series = [(c[x].to_numpy(dtype=float), c["value"].to_numpy(dtype=float)) for c in curves]
-    series = [(xs[~np.isnan(xs)], ys[~np.isnan(xs)]) for xs, ys in series]
-    end = max(xs.max() for xs, _ in series if len(xs))
+    terrains = sorted(set.intersection(*[set(c["terrain"]) for c in curves]))
+    runs = []
+    for curve in curves:
+        series = []
+        for terrain in terrains:
+            own = curve[curve["terrain"] == terrain]
+            xs, ys = own[x].to_numpy(dtype=float), own["value"].to_numpy(dtype=float)
+            keep = ~np.isnan(xs)
+            series.append((xs[keep], ys[keep]))
+        runs.append(series)
+    ends = [max((xs.max() for xs, _ in series if len(xs)), default=np.nan) for series in runs]
+    end = np.nanmax(ends)
     # Iterations are where the tests were; env steps and time differ between seeds, so add an even grid.
     extra = [] if x == "iteration" else [np.linspace(0.0, end, points)]
-    grid = np.unique(np.concatenate(extra + [xs for xs, _ in series]))
+    tested = [xs for series in runs for xs, _ in series[:1]]
+    grid = np.unique(np.concatenate(extra + (tested if x == "iteration" else [])))
+    values = np.full((len(runs), len(terrains), len(grid)), np.nan)
+    for r, series in enumerate(runs):
+        for t, (xs, ys) in enumerate(series):
+            inside = (grid >= xs.min()) & (grid <= xs.max()) if len(xs) else np.zeros(len(grid), dtype=bool)
+            values[r, t, inside] = np.interp(grid[inside], xs, ys)
+    counted = ~np.isnan(values).any(axis=1)  # (runs, points): the run covers the point on every terrain
+    n = counted.sum(axis=0)
+    full = n == len(runs)
+    low = np.full(len(grid), np.nan)
+    high = np.full(len(grid), np.nan)
+    if full.any():
+        _, intervals = bootstrap({"curve": values[:, :, full]}, iqm_per_point, reps=reps, seed=seed)
+        low[full], high[full] = intervals["curve"]
     rows = []
-    for point in grid:
-        values = [np.interp(point, xs, ys) for xs, ys in series if len(xs) and xs.min() <= point <= xs.max()]
-        if values:
-            rows.append({x: point, "mean": float(np.mean(values)), "std": float(np.std(values)), "n": len(values)})
+    for p, point in enumerate(grid):
+        if n[p]:
+            own = values[counted[:, p], :, p]
+            rows.append({x: point, "iqm": float(trim_mean(own, 0.25, axis=None)), "low": low[p], "high": high[p],
+                         "mean": float(own.mean()), "n": int(n[p])})
     return pd.DataFrame(rows)
 
 
 def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
-                  exclude_terrains=()):
-    """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, mean, std, n; run summaries).
+                  exclude_terrains=(), test_set: str = "handmade", reps: int = BAND_REPS):
+    """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, iqm, low, high, mean, n;
+    run summaries).
 
     ``algorithm`` is the curve's label: the algorithm's name, with the config
     keys its runs differ in when one algorithm comes in several variants.
@@ -236,19 +296,19 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
     frames = []
     for algorithm in dict.fromkeys(run["label"] for run in runs):
         own = [run for run in runs if run["label"] == algorithm]
-        curves = [test_curve(run, metric=metric, per_terrain=per_terrain, exclude_terrains=exclude_terrains)
-                  for run in own]
+        curves = [test_curve(run, metric=metric, per_terrain=True, exclude_terrains=exclude_terrains,
+                             test_set=test_set) for run in own]
         if per_terrain:
             for terrain in dict.fromkeys(curves[0]["terrain"]):
-                table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x)
+                table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x, reps=reps)
                 frames.append(table.assign(algorithm=algorithm, terrain=terrain))
         else:
-            frames.append(aggregate(curves, x=x).assign(algorithm=algorithm))
+            frames.append(aggregate(curves, x=x, reps=reps).assign(algorithm=algorithm))
     table = pd.concat(frames, ignore_index=True)
     leading = ["algorithm", "terrain"] if per_terrain else ["algorithm"]
     summaries = [{"algorithm": run["label"], "seed": run["seed"], "finished": run["finished"],
                   "path": str(run["path"])} for run in runs]
-    return table[leading + [x, "mean", "std", "n"]], summaries
+    return table[leading + [x, "iqm", "low", "high", "mean", "n"]], summaries
 
 
 # ---------------------------------------------------------------- the archive

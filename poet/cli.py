@@ -40,12 +40,12 @@ def read_config_object(path, what: str) -> dict:
 
 
 def cmd_terrain_render(args) -> int:
-    from terrains import default_test_set, heightfield, load_encodings
+    from terrains import heightfield, load_encodings, named_test_set
     from terrains.render import render_heightmaps
 
     items = []
     if args.test_set:
-        items += default_test_set()
+        items += named_test_set(args.test_set)
     if args.encodings:
         items += load_encodings(args.encodings)
     for text in args.encoding:
@@ -58,6 +58,24 @@ def cmd_terrain_render(args) -> int:
         pictures.append((label, heightfield(item["encoding"], item["seed"])))
     path = render_heightmaps(pictures, args.out)
     print(f"wrote {path} ({len(pictures)} terrains)")
+    return 0
+
+
+def cmd_terrain_sample(args) -> int:
+    from terrains.test_set import draw_broad_test_set
+
+    out = Path(args.out)
+    if out.exists():
+        raise UserError(f"{out} exists; choose another --out")
+    terrains = draw_broad_test_set(args.count, seed=args.seed, first_terrain_seed=args.first_terrain_seed)
+    document = {"version": 1, "description": (
+        f"Broad held-out test terrains: {args.count} encodings drawn by 'poet terrain sample --count {args.count} "
+        f"--seed {args.seed} --first-terrain-seed {args.first_terrain_seed}' (terrains.test_set.draw_broad_test_set: "
+        "k of the four types present, k uniform in 1..4, the k types uniform among subsets of that size, their "
+        "parameters uniform in [0, 1]). Never trained on."), "seed": args.seed, "terrains": terrains}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(document, indent=1) + "\n")
+    print(f"wrote {out} ({len(terrains)} terrains)")
     return 0
 
 
@@ -188,13 +206,16 @@ def cmd_plot_compare(args) -> int:
     from poet.analysis import compare_table, find_runs
     from poet.plots import plot_compare, plot_compare_per_terrain
 
+    if args.reps < 1:
+        raise UserError("--reps must be at least 1")
     table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain,
-                                     exclude_terrains=args.exclude_terrain)
+                                     exclude_terrains=args.exclude_terrain, test_set=args.test_set, reps=args.reps)
     if args.per_terrain:
-        plot_compare_per_terrain(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x)
+        plot_compare_per_terrain(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x,
+                                 test_set=args.test_set)
     else:
         plot_compare(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x,
-                     excluded=args.exclude_terrain)
+                     excluded=args.exclude_terrain, test_set=args.test_set)
     if args.csv:
         Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
         table.to_csv(args.csv, index=False)
@@ -202,6 +223,62 @@ def cmd_plot_compare(args) -> int:
     print(f"wrote {args.out}: {len(summaries)} runs of {len(set(s['algorithm'] for s in summaries))} algorithm(s)"
           + (f", {running} still in progress" if running else "") + (f"; table in {args.csv}" if args.csv else ""))
     return 0
+
+
+def cmd_compare(args) -> int:
+    import numpy as np
+    import pandas as pd
+
+    from poet.compare import COMPARE_METRICS, available_test_sets, compare, load_comparison, performance_profiles
+    from poet.plots import plot_comparison
+
+    if args.metric not in COMPARE_METRICS:
+        raise UserError(f"unknown metric {args.metric!r}; choose from {', '.join(COMPARE_METRICS)}")
+    if args.reps < 1:
+        raise UserError("--reps must be at least 1")
+    runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps)
+    test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
+    if not test_sets:
+        raise UserError("the runs share no test set")
+    tables, figures = [], []
+    for test_set in test_sets:
+        table, matrices, terrains = compare(runs, metric=args.metric, test_set=test_set, at_steps=at_steps,
+                                            reference=args.reference, seed=args.seed, reps=args.reps)
+        tables.append(table)
+        top = max(float(np.max(m)) for m in matrices.values())
+        taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
+        figures.append((test_set, table, performance_profiles(matrices, taus, seed=args.seed), taus))
+        _print_comparison(table, len(terrains))
+    if args.csv:
+        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
+        pd.concat(tables, ignore_index=True).to_csv(args.csv, index=False)
+        print(f"wrote {args.csv}")
+    if args.out:
+        for path in plot_comparison(figures, args.out, metric=args.metric):
+            print(f"wrote {path}")
+    return 0
+
+
+def _print_comparison(table, terrains: int) -> None:
+    from poet.compare import COMPARE_METRICS
+
+    first = table.iloc[0]
+    lower = "" if COMPARE_METRICS[first["metric"]][1] else ", lower is better"
+    print(f"{first['test_set']} test set, {first['metric']}{lower}, at {int(first['at_steps'])} charged env steps "
+          f"(each run's last test at or before them), {terrains} terrains; IQM over runs x terrains and "
+          f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals")
+    width = max(len(str(a)) for a in table["algorithm"]) + 2
+    for row in table.itertuples():
+        steps = (f"{row.env_steps_min / 1e6:.2f}M" if row.env_steps_min == row.env_steps_max
+                 else f"{row.env_steps_min / 1e6:.2f}-{row.env_steps_max / 1e6:.2f}M")
+        better = ("  (reference)" if _missing(getattr(row, "improvement", float("nan")))
+                  else f"  P(better) {row.improvement:.2f} [{row.improvement_low:.2f}, {row.improvement_high:.2f}]")
+        print(f"  {row.algorithm:<{width}}{row.runs} runs at {steps:<12} IQM {row.iqm:.3f} "
+              f"[{row.iqm_low:.3f}, {row.iqm_high:.3f}]  mean {row.mean:.3f}{better}")
+
+
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
 
 
 def _archive_run(run_dir):
@@ -323,13 +400,13 @@ def cmd_robustness(args) -> int:
 
 
 def _terrains_from_args(args) -> list[dict]:
-    from terrains import default_test_set, load_encodings
+    from terrains import load_encodings, named_test_set
 
-    chosen = [bool(args.encoding), bool(args.encodings), args.test_set]
+    chosen = [bool(args.encoding), bool(args.encodings), bool(args.test_set)]
     if sum(chosen) > 1:
         raise UserError("give at most one of --encoding, --encodings and --test-set")
     if args.test_set:
-        return default_test_set()
+        return named_test_set(args.test_set)
     if args.encodings:
         return load_encodings(args.encodings)
     text = args.encoding or "0,0,0,0,0,0,0,0"
@@ -488,6 +565,9 @@ def cmd_bench_env(args) -> int:
 
 # --------------------------------------------------------------------- parser
 def build_parser() -> argparse.ArgumentParser:
+    from terrains.test_set import TEST_SETS
+
+    test_set_names = tuple(TEST_SETS)
     parser = argparse.ArgumentParser(prog="poet", description="Open-ended curriculum learning of legged locomotion.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -497,10 +577,17 @@ def build_parser() -> argparse.ArgumentParser:
     render = terrain.add_parser("render", help="draw heightmaps of encodings to a PNG")
     render.add_argument("encoding", nargs="*", help="8 comma-separated values in [0,1]")
     render.add_argument("--seed", type=int, default=0, help="terrain seed for encodings given here")
-    render.add_argument("--test-set", action="store_true", help="also draw the shipped test set")
+    render.add_argument("--test-set", nargs="?", const="handmade", choices=test_set_names, metavar="NAME",
+                        help="also draw a shipped test set: handmade (the default) or broad")
     render.add_argument("--encodings", help="a JSON file of terrains to draw")
     render.add_argument("--out", required=True, help="PNG file to write")
     render.set_defaults(handler=cmd_terrain_render)
+    sample = terrain.add_parser("sample", help="draw a broad test set: encodings from the broad test distribution")
+    sample.add_argument("--count", type=int, default=60, help="terrains to draw (default 60)")
+    sample.add_argument("--seed", type=int, required=True, help="the draw's seed")
+    sample.add_argument("--first-terrain-seed", type=int, default=200, help="terrain seed of the first terrain")
+    sample.add_argument("--out", required=True, help="JSON file to write (never overwritten)")
+    sample.set_defaults(handler=cmd_terrain_sample)
 
     rollout = commands.add_parser("rollout", help="run one zero-action episode (trajectory generators alone)")
     rollout.add_argument("--encoding", default="0,0,0,0,0,0,0,0", help="8 comma-separated values in [0,1]")
@@ -558,7 +645,8 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--policy", required=True, help="a policy .npz file")
     evaluate.add_argument("--encoding", help="8 comma-separated values in [0,1] (default flat)")
     evaluate.add_argument("--encodings", help="a JSON file of terrains")
-    evaluate.add_argument("--test-set", action="store_true", help="the shipped held-out test set")
+    evaluate.add_argument("--test-set", nargs="?", const="handmade", choices=test_set_names, metavar="NAME",
+                          help="a shipped held-out test set: handmade (the default) or broad")
     evaluate.add_argument("--episodes", type=int, default=10, help="episodes per terrain")
     evaluate.add_argument("--seed", type=int, default=0, help="first episode seed (and terrain seed for --encoding)")
     evaluate.add_argument("--pushes", action="store_true", help="random N(0, 30 N) pushes at every action")
@@ -595,11 +683,15 @@ def build_parser() -> argparse.ArgumentParser:
     plot_pretrain.add_argument("--window", type=int, default=10, help="rolling-mean window (iterations)")
     plot_pretrain.set_defaults(handler=cmd_plot_pretrain)
 
-    compare = plot.add_parser("compare", help="test-set curves of runs and sweeps, mean +- std over seeds per algorithm")
+    compare = plot.add_parser("compare", help="test-set curves of runs and sweeps: IQM over seeds x terrains and "
+                              "its 95%% stratified bootstrap interval per algorithm")
     compare.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
     compare.add_argument("--out", required=True, help="PNG file to write")
     compare.add_argument("--x", default="env_steps", choices=["env_steps", "iteration", "wall_time"])
-    compare.add_argument("--metric", default="distance", help="reward, distance or falls")
+    compare.add_argument("--metric", default="distance", help="reward, distance, success or falls")
+    compare.add_argument("--test-set", default="handmade", choices=test_set_names,
+                         help="the test set the curves are on (default handmade)")
+    compare.add_argument("--reps", type=int, default=500, help="bootstrap replicates of the bands (default 500)")
     compare.add_argument("--per-terrain", action="store_true", help="one panel per test terrain")
     compare.add_argument("--log-x", action="store_true",
                          help="symmetric-log x axis (a long run beside short ones); x = 0 stays in view")
@@ -607,6 +699,22 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--exclude-terrain", action="append", default=[], metavar="NAME",
                          help="leave this test terrain out (repeatable)")
     compare.set_defaults(handler=cmd_plot_compare)
+
+    stats = commands.add_parser("compare", help="algorithms at equal charged env steps: IQM, probability of "
+                                "improvement and performance profiles with 95%% stratified bootstrap intervals")
+    stats.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
+    stats.add_argument("--metric", default="distance", help="distance, success or falls (default distance)")
+    stats.add_argument("--test-set", choices=test_set_names,
+                       help="one test set (default: every one all the runs were tested on)")
+    stats.add_argument("--at-steps", type=int, help="charged env steps to compare at: each run's last test at or "
+                       "before them (default: the smallest budget among the runs)")
+    stats.add_argument("--reference", help="the algorithm the others are compared with (default random)")
+    stats.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")
+    stats.add_argument("--reps", type=int, default=10_000, help="bootstrap replicates of the IQM (default 10000; "
+                       "the probability of improvement and the profiles take 2000)")
+    stats.add_argument("--out", help="PNG file of the interval estimates (beside it *_profile.png)")
+    stats.add_argument("--csv", help="write the table here")
+    stats.set_defaults(handler=cmd_compare)
 
     plot_archive = plot.add_parser("archive", help="how a run's terrain archive spread over the encoding space")
     plot_archive.add_argument("run", help="a run directory")

@@ -128,7 +128,7 @@ def _in_progress_note(summaries, algorithm: str) -> str:
 def _all_seeds_and_tail(rows):
     """(rows where every seed of the algorithm counts, the rest from the last such row on).
 
-    Seeds end at different env steps; beyond the first seed's end the mean is
+    Seeds end at different env steps; beyond the first seed's end the IQM is
     over fewer seeds and jumps, so it is drawn apart (dotted, no band).
     """
     full = rows["n"].to_numpy() == rows["n"].max()
@@ -136,14 +136,13 @@ def _all_seeds_and_tail(rows):
     return rows.iloc[: last + 1], rows.iloc[last:]
 
 
-def _draw_mean_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2):
-    """The mean (+- std band) where all seeds count, and the fewer-seed tail dotted. True if it drew a tail."""
+def _draw_iqm_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2):
+    """The IQM and its 95% interval where all seeds count, and the fewer-seed tail dotted. True if it drew a tail."""
     full, tail = _all_seeds_and_tail(rows)
-    line, = axis.plot(full[x], full["mean"], color=colour, label=label)
-    axis.fill_between(full[x], full["mean"] - full["std"], full["mean"] + full["std"], alpha=alpha,
-                      color=line.get_color(), linewidth=0)
+    line, = axis.plot(full[x], full["iqm"], color=colour, label=label)
+    axis.fill_between(full[x], full["low"], full["high"], alpha=alpha, color=line.get_color(), linewidth=0)
     if len(tail) > 1:
-        axis.plot(tail[x], tail["mean"], color=line.get_color(), linestyle=":", linewidth=1.0)
+        axis.plot(tail[x], tail["iqm"], color=line.get_color(), linestyle=":", linewidth=1.0)
     return len(tail) > 1
 
 
@@ -165,8 +164,8 @@ def _log_x(axes, table, x: str) -> None:
 
 
 def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
-                 excluded=()) -> Path:
-    """Each algorithm's test curve: mean over seeds, shaded +- one standard deviation.
+                 excluded=(), test_set: str = "handmade") -> Path:
+    """Each algorithm's test curve: the IQM over seeds and terrains, shaded its 95% stratified bootstrap interval.
 
     ``excluded``: the test terrains left out of the mean, named in the title.
     """
@@ -174,13 +173,13 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
 
     plt = _pyplot()
     figure, axis = plt.subplots(figsize=(7.5, 4.5))
-    tails = [_draw_mean_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
+    tails = [_draw_iqm_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
              for algorithm, rows in table.groupby("algorithm", sort=False)]
     if log_x:
         _log_x([axis], table, x)
     axis.set_xlabel(X_AXES[x] + (" (symmetric log scale)" if log_x else ""))
     axis.set_ylabel(METRICS[metric])
-    title = "held-out test set: mean +- std over seeds"
+    title = f"{test_set} test set: IQM over seeds x terrains, 95% stratified bootstrap interval"
     if excluded:
         title += f", without {', '.join(excluded)}"
     notes = _notes(tails, summaries)
@@ -193,8 +192,9 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
     return _save(figure, out_png)
 
 
-def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False) -> Path:
-    """One panel per test terrain, each algorithm's mean curve (+- std) in it."""
+def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
+                             test_set: str = "handmade") -> Path:
+    """One panel per test terrain, each algorithm's IQM curve over seeds (and its 95% interval) in it."""
     from poet.analysis import METRICS, X_AXES
 
     plt = _pyplot()
@@ -207,7 +207,7 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, 
     tails = []
     for axis, terrain in zip(axes.ravel(), terrains):
         for algorithm, rows in table[table["terrain"] == terrain].groupby("algorithm", sort=False):
-            tails.append(_draw_mean_and_band(axis, rows, x=x, colour=colours[algorithm],
+            tails.append(_draw_iqm_and_band(axis, rows, x=x, colour=colours[algorithm],
                                              label=_in_progress_note(summaries, algorithm), alpha=0.15))
         axis.set_title(terrain, fontsize=9)
         axis.grid(alpha=0.3)
@@ -222,9 +222,66 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, 
     axes.ravel()[0].legend(fontsize=7)
     notes = _notes(tails, summaries)
     note = f" ({'; '.join(notes)})" if notes else ""
-    figure.suptitle(f"per test terrain: mean +- std over seeds{note}", fontsize=10)
+    figure.suptitle(f"per {test_set} test terrain: IQM over seeds, 95% stratified bootstrap interval{note}",
+                    fontsize=10)
     figure.tight_layout()
     return _save(figure, out_png)
+
+
+def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
+    """``poet compare``'s figures with rliable's plots: the IQM and the probability of improvement per test set
+    (``out_png``), and the performance profiles (``*_profile.png``).
+
+    ``figures``: (test set, the table of ``poet.compare.compare``, its performance profiles, taus) per test set.
+    """
+    import numpy as np
+    from rliable import plot_utils
+
+    from poet.compare import COMPARE_METRICS
+
+    plt = _pyplot()
+    label = COMPARE_METRICS[metric][2]
+    out_png = Path(out_png)
+    count = len(figures)
+    figure, axes = plt.subplots(2, count, figsize=(5.2 * count, 2.2 + 0.45 * len(figures[0][1])), squeeze=False)
+    for column, (test_set, table, _, _) in enumerate(figures):
+        algorithms = list(table["algorithm"])
+        colours = {a: f"C{i}" for i, a in enumerate(algorithms)}
+        axis = axes[0, column]
+        for i, row in enumerate(table.itertuples()):
+            axis.barh(i, row.iqm_high - row.iqm_low, left=row.iqm_low, height=0.6, color=colours[row.algorithm],
+                      alpha=0.75)
+            axis.vlines(row.iqm, i - 0.3, i + 0.3, color="k", linewidth=1.2)
+        axis.set_yticks(range(len(algorithms)), algorithms, fontsize=8)
+        axis.set_xlabel(f"IQM of {label}", fontsize=8)
+        axis.set_title(f"{test_set} test set at {int(table['at_steps'].iloc[0]):,} steps", fontsize=9)
+        others = table.dropna(subset=["improvement"]) if "improvement" in table else table.iloc[:0]
+        axis = axes[1, column]
+        if len(others):
+            reference = table["reference"].iloc[0]
+            plot_utils.plot_probability_of_improvement(
+                {f"{a},{reference}": p for a, p in zip(others["algorithm"], others["improvement"])},
+                {f"{a},{reference}": np.array([lo, hi]) for a, lo, hi in
+                 zip(others["algorithm"], others["improvement_low"], others["improvement_high"])},
+                ax=axis, colors=[colours[a] for a in others["algorithm"]],
+                xlabel="P(X better than Y)")
+        else:
+            axis.axis("off")
+    figure.tight_layout()
+    paths = [_save(figure, out_png)]
+    figure, axes = plt.subplots(1, count, figsize=(5.2 * count, 3.6), squeeze=False)
+    for axis, (test_set, table, profiles, taus) in zip(axes[0], figures):
+        algorithms = list(table["algorithm"])
+        plot_utils.plot_performance_profiles(
+            {a: profiles[a][0] for a in algorithms}, taus,
+            performance_profile_cis={a: np.array([profiles[a][1], profiles[a][2]]) for a in algorithms},
+            ax=axis, colors={a: f"C{i}" for i, a in enumerate(algorithms)}, xlabel=f"{label} (tau)",
+            ylabel="share of run x terrain scores > tau", labelsize="small", ticklabelsize="small")
+        axis.set_title(f"{test_set} test set", fontsize=9)
+        axis.legend(algorithms, fontsize=7)
+    figure.tight_layout()
+    paths.append(_save(figure, out_png.with_name(out_png.stem + "_profile.png")))
+    return paths
 
 
 def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:

@@ -11,7 +11,7 @@ from terrains.generate import (
     validate_encoding,
 )
 from terrains.cache import TerrainCache
-from terrains.test_set import load_encodings, default_test_set
+from terrains.test_set import TEST_SETS, broad_test_set, default_test_set, draw_broad_test_set, load_encodings, named_test_set
 
 FLAT = (0.0,) * ENCODING_SIZE
 
@@ -23,9 +23,13 @@ __all__ = [
     "FLAT",
     "ROWS",
     "TerrainCache",
+    "TEST_SETS",
+    "broad_test_set",
     "default_test_set",
+    "draw_broad_test_set",
     "heightfield",
     "layer_parameters",
     "load_encodings",
+    "named_test_set",
     "validate_encoding",
 ]

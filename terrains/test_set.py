@@ -9,6 +9,10 @@ from terrains.generate import validate_encoding
 
 RUNS_DIR = Path(__file__).resolve().parent.parent / "runs"
 DEFAULT_TEST_SET = RUNS_DIR / "test_set.json"
+BROAD_TEST_SET = RUNS_DIR / "test_set_broad.json"
+# The shipped test sets by the name comparisons use: the hand-made hard frontier and the broad draw.
+TEST_SETS = {"handmade": DEFAULT_TEST_SET, "broad": BROAD_TEST_SET}
+TYPE_NAMES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
 
 
 def read_json(path, what: str):
@@ -64,3 +68,43 @@ def load_encodings(path) -> list[dict]:
 def default_test_set() -> list[dict]:
     """The held-out test terrains shipped in ``runs/test_set.json`` (12 since version 2; version 1 is ``runs/test_set_v1.json``)."""
     return load_encodings(DEFAULT_TEST_SET)
+
+
+def named_test_set(name: str) -> list[dict]:
+    """A shipped test set by its name in ``TEST_SETS``; ValueError naming the choices for another name."""
+    if name not in TEST_SETS:
+        raise ValueError(f"unknown test set {name!r}; choose from {', '.join(TEST_SETS)}")
+    return load_encodings(TEST_SETS[name])
+
+
+def broad_test_set() -> list[dict]:
+    """The broad held-out test set shipped in ``runs/test_set_broad.json`` (``draw_broad_test_set``)."""
+    return load_encodings(BROAD_TEST_SET)
+
+
+def draw_broad_test_set(count: int, *, seed: int, first_terrain_seed: int = 200) -> list[dict]:
+    """``count`` terrains drawn from the broad test distribution, as ``load_encodings`` returns them.
+
+    Each terrain: the number of terrain types present, k, uniform in 1..4;
+    which k of the four types, uniform among the subsets of that size; each
+    present type's two parameters uniform in [0, 1], the absent types' 0.
+    So a quarter are single-type terrains and a quarter mix all four, unlike
+    domain randomisation's box (each type present with probability 0.5, so
+    flat ground 1/16 of the time and all four types also 1/16).  Terrain i
+    has the terrain seed ``first_terrain_seed + i``.  Deterministic in
+    ``seed``.
+    """
+    import numpy as np
+
+    if count < 1:
+        raise ValueError("count must be at least 1")
+    rng = np.random.default_rng(seed)
+    terrains = []
+    for index in range(count):
+        present = rng.choice(len(TYPE_NAMES), size=int(rng.integers(1, len(TYPE_NAMES) + 1)), replace=False)
+        values = rng.random(2 * len(TYPE_NAMES))
+        encoding = [round(float(values[i]), 3) if i // 2 in present else 0.0 for i in range(2 * len(TYPE_NAMES))]
+        kinds = sorted(TYPE_NAMES[t] for t in present)
+        terrains.append({"name": f"broad_{index:02d}_{'+'.join(kinds)}", "kind": "single" if len(kinds) == 1 else "mixed",
+                         "encoding": encoding, "seed": first_terrain_seed + index})
+    return terrains

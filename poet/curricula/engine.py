@@ -52,7 +52,7 @@ from poet.rollout import Shaping
 from policies.files import PolicyFileError, atomic_save_npz, load_policy, save_policy
 from policies.normalizer import RunningStats
 from terrains import load_encodings
-from terrains.test_set import DEFAULT_TEST_SET
+from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
 
 
 class RunDirectoryError(ValueError):
@@ -71,7 +71,8 @@ class CurriculumConfig:
     ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
     population: int = 8  # pairs (POET) or env-list length (open generalist); close-POET takes this many grid cells
     grid_file: str = ""  # "" = runs/grid.json
-    test_set_file: str = ""  # "" = runs/test_set.json
+    test_set_file: str = ""  # "" = runs/test_set.json, the hand-made hard frontier
+    broad_test_set_file: str = ""  # "" = runs/test_set_broad.json, 60 terrains drawn over the whole encoding space
     terrain_seeds_per_env: int = 4
     eval_episodes: int = 2  # per (agent, env): criterion, transfers, grid scores
     # Open-ended generation.
@@ -102,14 +103,17 @@ class CurriculumConfig:
     ramp_target: str = ""  # "" = one line per terrain type to the grid's hardest cell; else 8 comma-separated values
     ramp_step: float = 0.1
     ramp_success_m: float = 1.3
-    # The test set: every ``test_every`` iterations, not charged to the budget.
+    # The test sets, not charged to the budget: every ``test_every`` iterations the hand-made set on
+    # ``test_terrain_seeds`` terrain seeds and the broad set's first ``broad_test_terrains`` terrains on their
+    # own seed; at the budget (the last iteration that ends within it) both sets whole (``CurriculumRun.run``).
     test_every: int = 5
     test_episodes: int = 1
     test_terrain_seeds: int = 2
-    # "shared": episode i has one seed on every terrain seed, so on plain stairs (one map whatever the seed)
-    # the second seed's episodes are copies; every committed run was tested so.  "per_terrain_seed": each
-    # terrain seed has its own episode seeds (its first seed's episodes are the shared ones).
-    test_episode_seeds: str = "shared"
+    broad_test_terrains: int = 12
+    # "per_terrain_seed": each terrain seed has its own episode seeds.  "shared": episode i has one seed on every
+    # terrain seed, so on plain stairs (one map whatever the seed) the second seed's episodes are copies; the
+    # runs committed before issue 20 were tested so.
+    test_episode_seeds: str = "per_terrain_seed"
     # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, kicks, friction,
     # fall penalty, progress, tilt).
     reward: str = "thesis"
@@ -151,6 +155,8 @@ class CurriculumConfig:
             raise ValueError("ramp_step must be in (0, 1]")
         if self.levels_demote_m > self.levels_promote_m:
             raise ValueError("levels_demote_m must not exceed levels_promote_m")
+        if self.broad_test_terrains < 0:
+            raise ValueError("broad_test_terrains must be at least 0")
         if self.test_episode_seeds not in ("shared", "per_terrain_seed"):
             raise ValueError("test_episode_seeds must be 'shared' or 'per_terrain_seed'")
         if self.generalist_step not in ("batched", "sequential"):
@@ -287,7 +293,7 @@ OPTIONAL_LOGS = ("progress.csv", "transfers.csv")
 TRANSFER_COLUMNS = ("iteration", "env_steps", "env_id", "incumbent", "incumbent_score", "challenger",
                     "challenger_score", "taken")
 TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
-                "fell", "final_heading_deg")
+                "fell", "final_heading_deg", "test_set", "at_budget")
 
 
 def test_summary(rows, *, iteration: int, episodes_per_terrain: int) -> dict:
@@ -347,10 +353,23 @@ class CurriculumRun:
         # Read the grid and test set now: a bad file fails before anything is written.
         self.grid = load_grid(self.config.grid_file or DEFAULT_GRID) if algorithm.uses_grid else []
         self.test_set = load_encodings(self.config.test_set_file or DEFAULT_TEST_SET)
-        if resume and "test_set" in self._stored and self._stored["test_set"] != self.test_set:
-            # Scores on another test set would not be comparable with the rows already in test.csv.
-            raise RunDirectoryError(f"{self.out} was scored on another test set than "
-                                    f"{self.config.test_set_file or DEFAULT_TEST_SET}: it cannot be resumed on this one")
+        self.broad_test_set = load_encodings(self.config.broad_test_set_file or BROAD_TEST_SET)
+        if self.config.broad_test_terrains > len(self.broad_test_set):
+            raise ValueError(f"broad_test_terrains is {self.config.broad_test_terrains} but the broad test set has "
+                             f"{len(self.broad_test_set)} terrains")
+        for key, terrains, path in (("test_set", self.test_set, self.config.test_set_file or DEFAULT_TEST_SET),
+                                    ("broad_test_set", self.broad_test_set,
+                                     self.config.broad_test_set_file or BROAD_TEST_SET)):
+            if resume and self._stored.get(key) != terrains:
+                # Scores on another test set would not be comparable with the rows already in test.csv.
+                raise RunDirectoryError(f"{self.out} was scored on another test set than {path}: "
+                                        "it cannot be resumed on this one")
+        if resume and (self.out / "test.csv").is_file():
+            with open(self.out / "test.csv", newline="") as stream:
+                header = next(csv.reader(stream), [])
+            if tuple(header) != TEST_COLUMNS:
+                raise RunDirectoryError(f"{self.out}/test.csv has the columns of an older version "
+                                        f"({','.join(header)}): this run cannot be resumed by this version")
         self.shaping = self.config.shaping()
         self.training_settings = self.config.training_settings()
         self.evaluation_settings = self.config.evaluation_settings()
@@ -379,7 +398,7 @@ class CurriculumRun:
             "algorithm": self.algorithm.name, "budget": self.budget_name, "seed": self.seed,
             "config": to_dict(self.config), "project_version": __version__,
             "observation_version": OBSERVATION_VERSION, "init_policy": self.init_metadata,
-            "test_set": self.test_set}, indent=2))
+            "test_set": self.test_set, "broad_test_set": self.broad_test_set}, indent=2))
 
     # ------------------------------------------------------------ helpers for algorithms
     def new_state(self, population: Population, *, generalist: Agent | None = None) -> RunState:
@@ -479,9 +498,13 @@ class CurriculumRun:
                    desc=f"{self.algorithm.name}", position=bar_position, leave=bar_position is None)
         while not state.budget.exhausted:
             before = state.budget.charged
+            # The agents as they are within the budget: if this iteration crosses it, they take the budget test.
+            within = (state.iteration, before, [agent.copy() for agent in state.agents()])
             row = self.algorithm.iteration(self, pool, state, self.rng(state))
             state.iteration += 1
             state.wall_time = time.perf_counter() - started
+            if state.budget.exhausted:
+                self._budget_test(pool, state, *within)
             if state.iteration % self.config.test_every == 0 or state.budget.exhausted:
                 self._test(pool, state)
             self._append_metrics(state, row)
@@ -492,28 +515,58 @@ class CurriculumRun:
         bar.close()
         return state
 
-    def _test(self, pool, state: RunState) -> None:
-        """Every distinct agent on every test terrain and terrain seed; rows in test.csv (not charged)."""
-        agents = state.agents()
+    def test_terrains(self, *, whole: bool = False) -> list[tuple[str, dict, int]]:
+        """(test set name, terrain, terrain seeds) of a periodic test, or of the budget test (``whole``)."""
+        broad = self.broad_test_set if whole else self.broad_test_set[: self.config.broad_test_terrains]
+        return ([("handmade", terrain, self.config.test_terrain_seeds) for terrain in self.test_set]
+                + [("broad", terrain, 1) for terrain in broad])
+
+    def _test(self, pool, state: RunState, *, iteration: int | None = None, env_steps: int | None = None,
+              agents: list[Agent] | None = None, terrains=None) -> None:
+        """Every distinct agent on every test terrain and terrain seed; rows in test.csv (not charged).
+
+        By default the periodic test of the run as it is now; the budget test
+        passes the agents within the budget, their iteration and env steps,
+        and the terrains they still lack (its rows are marked ``at_budget``).
+        """
+        at_budget = agents is not None
+        agents = state.agents() if agents is None else agents
+        iteration = state.iteration if iteration is None else iteration
+        env_steps = state.budget.charged if env_steps is None else env_steps
         shared = self.config.test_episode_seeds == "shared"
         jobs = []
         for a, agent in enumerate(agents):
-            for terrain in self.test_set:
-                for k in range(self.config.test_terrain_seeds):
+            for test_set, terrain, seeds in (self.test_terrains() if terrains is None else terrains):
+                for k in range(seeds):
                     for episode in range(self.config.test_episodes):
                         index = episode if shared else k * self.config.test_episodes + episode
                         jobs.append(EpisodeJob(a, tuple(terrain["encoding"]), terrain["seed"] + k,
                                                derived_seed(self.seed, 0x7E57, index),
-                                               (agent.name, terrain["name"], terrain["seed"] + k, episode)))
+                                               (agent.name, terrain["name"], terrain["seed"] + k, episode, test_set)))
         outcomes, steps = run_jobs(pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
         state.budget.add("test", steps)
-        rows = [[state.iteration, state.budget.charged, *job.label, round(outcome.reward, 4),
-                 round(outcome.distance, 4), int(outcome.fell), round(outcome.final_heading_deg, 2)]
+        rows = [[iteration, env_steps, *job.label[:4], round(outcome.reward, 4), round(outcome.distance, 4),
+                 int(outcome.fell), round(outcome.final_heading_deg, 2), job.label[4], int(at_budget)]
                 for job, outcome in zip(jobs, outcomes)]
         with open(self.out / "test.csv", "a", newline="") as stream:
             csv.writer(stream).writerows(rows)
-        state.last_test = test_summary(rows, iteration=state.iteration,
-                                       episodes_per_terrain=self.config.test_terrain_seeds * self.config.test_episodes)
+        if not at_budget:
+            handmade = [row for row in rows if row[10] == "handmade"]
+            state.last_test = test_summary(handmade, iteration=state.iteration, episodes_per_terrain=(
+                self.config.test_terrain_seeds * self.config.test_episodes))
+
+    def _budget_test(self, pool, state: RunState, iteration: int, env_steps: int, agents: list[Agent]) -> None:
+        """Both test sets whole for the agents of the last iteration that ended within the budget.
+
+        Comparisons at the budget use the test at or before it, so every run
+        has one there, whatever ``test_every`` is; a periodic test already
+        taken at that iteration is completed, not repeated.
+        """
+        tested = iteration % self.config.test_every == 0
+        already = {(name, terrain["name"]) for name, terrain, _ in self.test_terrains()} if tested else set()
+        missing = [item for item in self.test_terrains(whole=True) if (item[0], item[1]["name"]) not in already]
+        if missing:
+            self._test(pool, state, iteration=iteration, env_steps=env_steps, agents=agents, terrains=missing)
 
     def _append_metrics(self, state: RunState, row: dict) -> None:
         steps = state.budget.steps
@@ -592,14 +645,18 @@ class CurriculumRun:
 
     def _truncate(self, iteration: int) -> None:
         """Drop rows written after the checkpoint: they will be written again."""
-        for name, keep in (("metrics.csv", lambda i: i < iteration), ("test.csv", lambda i: i <= iteration),
-                           ("progress.csv", lambda i: i < iteration), ("transfers.csv", lambda i: i < iteration)):
+        # The budget test of iteration i is written during iteration i + 1, before that one's checkpoint.
+        def test_row(row):
+            return int(row[0]) < iteration or (int(row[0]) == iteration and row[-1] != "1")
+        for name, keep in (("metrics.csv", lambda row: int(row[0]) < iteration), ("test.csv", test_row),
+                           ("progress.csv", lambda row: int(row[0]) < iteration),
+                           ("transfers.csv", lambda row: int(row[0]) < iteration)):
             path = self.out / name
             if name in OPTIONAL_LOGS and not path.is_file():
                 continue
             with open(path, newline="") as stream:
                 rows = list(csv.reader(stream))
-            kept = [rows[0]] + [row for row in rows[1:] if row and keep(int(row[0]))]
+            kept = [rows[0]] + [row for row in rows[1:] if row and keep(row)]
             temporary = path.with_name(f".{name}.tmp")
             with open(temporary, "w", newline="") as stream:
                 csv.writer(stream).writerows(kept)

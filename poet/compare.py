@@ -1,0 +1,245 @@
+"""Comparisons of algorithms at equal charged env steps, with interval estimates (Agarwal et al. 2021).
+
+A run's score on one test terrain is its answer there (``poet.analysis.answers``:
+a generalist's own episodes, a population's agent chosen on held-out terrain
+seeds), averaged over the terrain's episodes, at the last test taken at or
+before ``at_steps`` charged env steps.  An algorithm's scores form a matrix
+(runs, terrains).  From it, with ``rliable``:
+
+* the interquartile mean over all (run, terrain) scores, with a 95%
+  stratified bootstrap interval (runs resampled within each terrain);
+* the probability of improvement of each algorithm over a reference, P(X > Y)
+  averaged over terrains (the Mann-Whitney statistic over runs), with its
+  interval from the same bootstrap;
+* performance profiles: the share of (run, terrain) scores above each
+  threshold tau, with intervals.
+
+Every random choice is seeded: the same inputs and ``seed`` give the same
+intervals.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+
+from poet.analysis import AnalysisError, answers, label_runs, read_run
+
+# (column of ``answers``, True when higher is better, label)
+COMPARE_METRICS = {
+    "distance": ("distance_m", True, "test distance (m in 7 s)"),
+    "success": ("success", True, "success rate"),
+    "falls": ("fell", False, "fall rate"),
+}
+DEFAULT_REFERENCE = "random"
+IQM_REPS = 10_000  # rliable's default is 50000; 10000 moves a bound by about 0.005 m here, at a fifth of the time
+IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per terrain
+
+
+def bootstrap(score_dict: dict, func, *, reps: int, seed: int):
+    """``rliable.library.get_interval_estimates`` (95% percentile intervals, runs resampled within each
+    terrain) with a seeded generator; arch's warning that RandomState is deprecated is silenced."""
+    import warnings
+
+    from rliable import library as rly
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        return rly.get_interval_estimates(score_dict, func, reps=reps, random_state=np.random.RandomState(seed))
+
+
+def probability_of_improvement(scores_x, scores_y) -> float:
+    """P(X > Y) + P(X = Y) / 2 over pairs of runs, averaged over terrains: rliable's
+    ``metrics.probability_of_improvement`` (the Mann-Whitney U over runs per terrain), vectorised, since the
+    bootstrap calls it thousands of times.  ``scores_x`` (runs_x, terrains), ``scores_y`` (runs_y, terrains)."""
+    x, y = np.asarray(scores_x)[:, None, :], np.asarray(scores_y)[None, :, :]
+    return float(np.mean((x > y) + 0.5 * (x == y)))
+
+
+def iqm_per_point(scores):
+    """The IQM of (runs, terrains, points) scores at each point: an array (points,)."""
+    from rliable import metrics
+
+    return np.array([metrics.aggregate_iqm(scores[..., point]) for point in range(scores.shape[-1])])
+
+
+class CompareError(AnalysisError):
+    """Runs that cannot be compared; the message is one line."""
+
+
+def _fingerprint(document) -> str:
+    return hashlib.sha256(json.dumps(document, sort_keys=True).encode()).hexdigest()[:12]
+
+
+def _run_info(run: dict) -> dict:
+    try:
+        return json.loads((Path(run["path"]) / "run.json").read_text())
+    except (OSError, json.JSONDecodeError) as error:
+        raise CompareError(f"{run['path']}/run.json is unreadable ({error})") from None
+
+
+def scores_at(run: dict, *, test_set: str, at_steps: int):
+    """One run's per-terrain answer at the last test at or before ``at_steps`` on ``test_set``.
+
+    Returns (DataFrame with terrain, distance_m, fell, success; the test's env steps).
+    """
+    test = run["test"]
+    test = test[(test["test_set"] == test_set) & (test["env_steps"] <= at_steps)]
+    if test.empty:
+        raise CompareError(f"{run['path']} has no test on the {test_set} test set at or before {at_steps} env steps")
+    iteration = int(test["iteration"].max())
+    chosen = test[test["iteration"] == iteration]
+    table = answers(chosen)
+    return table[["terrain", "distance_m", "fell", "success"]], int(chosen["env_steps"].iloc[0])
+
+
+def check_comparable(runs: list[dict], *, test_set: str, at_steps: int) -> None:
+    """CompareError unless every run was tested on the same ``test_set``, started from the same init policy
+    and has a budget that reaches ``at_steps`` (and, if unfinished, has got there)."""
+    key = {"handmade": "test_set", "broad": "broad_test_set"}[test_set]
+    first = None
+    for run in runs:
+        info = _run_info(run)
+        terrains = info.get(key)
+        if terrains is None:
+            names = sorted(set(run["test"].loc[run["test"]["test_set"] == test_set, "terrain"]))
+            terrains = names or None
+        if terrains is None:
+            raise CompareError(f"{run['path']} has no test on the {test_set} test set")
+        mark = {"test": _fingerprint(terrains), "init": _fingerprint(info.get("init_policy", {}).get("metadata")),
+                "init_path": Path(str(info.get("init_policy", {}).get("path", "?"))).name}
+        if first is None:
+            first = (run, mark)
+        elif mark["test"] != first[1]["test"]:
+            raise CompareError(f"{run['path']} and {first[0]['path']} were tested on different {test_set} test sets")
+        elif mark["init"] != first[1]["init"]:
+            raise CompareError(f"{run['path']} and {first[0]['path']} started from different init policies "
+                               f"({mark['init_path']} and {first[1]['init_path']})")
+        budget = int(run["config"].get("budget_env_steps", 0))
+        if budget < at_steps:
+            raise CompareError(f"{run['path']} has a budget of {budget} env steps, which does not reach "
+                               f"--at-steps {at_steps}")
+        reached = int(run["metrics"]["env_steps"].max()) if not run["metrics"].empty else 0
+        if not run["finished"] and reached < at_steps:
+            raise CompareError(f"{run['path']} is still running and has reached {reached} of {at_steps} env steps")
+
+
+def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: int):
+    """Per label, the scores (runs, terrains) on the terrains every run was tested on, and the env steps used.
+
+    Returns (``{label: array}``, terrain names, ``{label: [env steps of each run's test]}``).
+    """
+    column = COMPARE_METRICS[metric][0]
+    tables = {}
+    for run in runs:
+        table, steps = scores_at(run, test_set=test_set, at_steps=at_steps)
+        tables.setdefault(run["label"], []).append((table.set_index("terrain")[column], steps))
+    common = sorted(set.intersection(*[set(t.index) for own in tables.values() for t, _ in own]))
+    if not common:
+        raise CompareError(f"the runs share no terrain of the {test_set} test set")
+    matrices = {label: np.array([[float(t[name]) for name in common] for t, _ in own]) for label, own in tables.items()}
+    steps = {label: [s for _, s in own] for label, own in tables.items()}
+    return matrices, common, steps
+
+
+def _signed(matrices: dict, higher_is_better: bool) -> dict:
+    return matrices if higher_is_better else {k: -v for k, v in matrices.items()}
+
+
+def interval_estimates(matrices: dict, *, reps: int = IQM_REPS, seed: int = 0) -> dict:
+    """``{label: (IQM, low, high)}``: the interquartile mean of each (runs, terrains) matrix and its 95%
+    stratified bootstrap interval."""
+    from rliable import metrics
+
+    points, intervals = bootstrap(matrices, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps, seed=seed)
+    return {k: (float(points[k][0]), float(intervals[k][0][0]), float(intervals[k][1][0])) for k in matrices}
+
+
+def improvement(matrices: dict, reference: str, *, higher_is_better: bool = True, reps: int = IMPROVEMENT_REPS,
+                seed: int = 0) -> dict:
+    """``{label: (P(label > reference), low, high)}`` for every label but ``reference``; with
+    ``higher_is_better`` False (falls) "better" means lower."""
+    signed = _signed(matrices, higher_is_better)
+    pairs = {label: (signed[label], signed[reference]) for label in matrices if label != reference}
+    if not pairs:
+        return {}
+    points, intervals = bootstrap(pairs, probability_of_improvement, reps=reps, seed=seed)
+    return {k: (float(points[k]), *(float(v) for v in np.ravel(intervals[k]))) for k in pairs}
+
+
+def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, seed: int = 0) -> dict:
+    """``{label: (share above each tau, low, high)}`` over (run, terrain) scores, each an array (len(taus),)."""
+    taus = np.asarray(taus, dtype=np.float64)
+
+    def share_above(scores):
+        return np.array([np.mean(scores > tau) for tau in taus])
+
+    points, intervals = bootstrap(matrices, share_above, reps=reps, seed=seed)
+    return {k: (points[k], intervals[k][0], intervals[k][1]) for k in matrices}
+
+
+def load_comparison(paths, *, at_steps: int | None = None):
+    """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
+    (``at_steps``, by default the smallest budget among them)."""
+    from poet.analysis import find_runs
+
+    runs = [read_run(path) for path in find_runs(paths)]
+    for run, label in zip(runs, label_runs(runs)):
+        run["label"] = label
+    budgets = [int(run["config"].get("budget_env_steps", 0)) for run in runs]
+    if at_steps is None:
+        at_steps = min(budgets)
+    if at_steps < 1:
+        raise CompareError(f"--at-steps must be positive, got {at_steps}")
+    return runs, at_steps
+
+
+def available_test_sets(runs: list[dict]) -> list[str]:
+    """The test sets every run was tested on, hand-made first."""
+    return [name for name in ("handmade", "broad") if all((run["test"]["test_set"] == name).any() for run in runs)]
+
+
+def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, reference: str | None = None,
+            seed: int = 0, reps: int = IQM_REPS, improvement_reps: int = IMPROVEMENT_REPS):
+    """The comparison of labelled runs on one test set: a DataFrame, one row per algorithm, and the matrices.
+
+    Columns: algorithm, runs, terrains, env_steps_min, env_steps_max, iqm, iqm_low, iqm_high, mean,
+    reference, improvement, improvement_low, improvement_high (empty for the reference itself).
+    """
+    import pandas as pd
+
+    if metric not in COMPARE_METRICS:
+        raise CompareError(f"unknown metric {metric!r}; choose from {', '.join(COMPARE_METRICS)}")
+    check_comparable(runs, test_set=test_set, at_steps=at_steps)
+    matrices, terrains, steps = score_matrices(runs, metric=metric, test_set=test_set, at_steps=at_steps)
+    labels = list(matrices)
+    if reference is None:
+        reference = DEFAULT_REFERENCE if DEFAULT_REFERENCE in labels else labels[0]
+    elif reference not in labels:
+        raise CompareError(f"unknown reference {reference!r}; the runs hold {', '.join(labels)}")
+    higher = COMPARE_METRICS[metric][1]
+    iqm = interval_estimates(matrices, reps=reps, seed=seed)
+    better = improvement(matrices, reference, higher_is_better=higher, reps=improvement_reps, seed=seed)
+    rows = []
+    for label in labels:
+        row = {"algorithm": label, "runs": len(matrices[label]), "terrains": len(terrains),
+               "env_steps_min": min(steps[label]), "env_steps_max": max(steps[label]),
+               "iqm": iqm[label][0], "iqm_low": iqm[label][1], "iqm_high": iqm[label][2],
+               "mean": float(matrices[label].mean()), "reference": reference}
+        if label in better:
+            row.update(improvement=better[label][0], improvement_low=better[label][1],
+                       improvement_high=better[label][2])
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    table.insert(0, "test_set", test_set)
+    table.insert(1, "metric", metric)
+    table.insert(2, "at_steps", at_steps)
+    return table, matrices, terrains
+
+
+__all__ = ["COMPARE_METRICS", "CompareError", "compare", "improvement", "interval_estimates", "load_comparison",
+           "probability_of_improvement",
+           "performance_profiles", "score_matrices", "scores_at"]
