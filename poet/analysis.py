@@ -257,7 +257,7 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
     # Iterations are where the tests were; env steps and time differ between seeds, so add an even grid.
     extra = [] if x == "iteration" else [np.linspace(0.0, end, points)]
     tested = [xs for series in runs for xs, _ in series[:1]]
-    grid = np.unique(np.concatenate(extra + (tested if x == "iteration" else [])))
+    grid = np.unique(np.concatenate(extra + tested))
     values = np.full((len(runs), len(terrains), len(grid)), np.nan)
     for r, series in enumerate(runs):
         for t, (xs, ys) in enumerate(series):

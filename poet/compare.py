@@ -41,14 +41,24 @@ IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per ter
 
 def bootstrap(score_dict: dict, func, *, reps: int, seed: int):
     """``rliable.library.get_interval_estimates`` (95% percentile intervals, runs resampled within each
-    terrain) with a seeded generator; arch's warning that RandomState is deprecated is silenced."""
+    terrain), seeded.
+
+    rliable 1.2.0's stratified bootstraps draw their indices from NumPy's
+    global generator whatever ``random_state`` says, so the global generator
+    is seeded for the call and put back as it was after it.
+    """
     import warnings
 
     from rliable import library as rly
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        return rly.get_interval_estimates(score_dict, func, reps=reps, random_state=np.random.RandomState(seed))
+    saved = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)  # arch: RandomState is deprecated
+            return rly.get_interval_estimates(score_dict, func, reps=reps, random_state=np.random.RandomState(seed))
+    finally:
+        np.random.set_state(saved)
 
 
 def probability_of_improvement(scores_x, scores_y) -> float:

@@ -63,10 +63,18 @@ def test_the_best_agent_per_terrain_answers_and_seeds_aggregate_without_extrapol
     table, summaries = compare_table(runs, metric="distance", x="env_steps")
     pop = table[table["algorithm"] == "pop"].set_index("env_steps")
     # pop0 at 0 steps: t1 best is a (1.0), t2 best is b (0.5): mean 0.75; pop1: (1.0 + 0.5) / 2 = 0.75.
-    assert pop.loc[0.0, "mean"] == pytest.approx(0.75) and pop.loc[0.0, "std"] == pytest.approx(0.0)
-    # At 50 steps: pop0 interpolated halfway to (2.0 + 1.0) / 2 = 1.5, i.e. 1.125; pop1 got there with 1.0.
+    # The IQM of the four (seed, terrain) scores 1.0, 0.5, 1.0, 0.5 is the mean of the middle two; both seeds
+    # agree on each terrain, so every bootstrap draw gives the same and the interval has no width.
+    assert pop.loc[0.0, "mean"] == pytest.approx(0.75) and pop.loc[0.0, "iqm"] == pytest.approx(0.75)
+    assert pop.loc[0.0, "low"] == pytest.approx(0.75) and pop.loc[0.0, "high"] == pytest.approx(0.75)
+    # At 50 steps: pop0 interpolated halfway on t1 (1.5) and t2 (0.75, answered by a at 100); pop1 has 1.5, 0.5.
     assert pop.loc[50.0, "mean"] == pytest.approx((1.125 + 1.0) / 2) and pop.loc[50.0, "n"] == 2
+    assert pop.loc[50.0, "iqm"] == pytest.approx((0.75 + 1.5) / 2)
+    # Runs resampled within each terrain: t1 is always 1.5, 1.5; t2 is 0.75, 0.5 or one of them twice, and
+    # both 0.5 (a quarter of the draws) gives the interval's low end, an IQM of (0.5 + 1.5) / 2.
+    assert pop.loc[50.0, "low"] == pytest.approx(1.0) and pop.loc[50.0, "high"] == pytest.approx(1.125)
     assert pop.loc[100.0, "n"] == 1 and pop.loc[100.0, "mean"] == pytest.approx(1.5)  # pop1 stopped at 50
+    assert np.isnan(pop.loc[100.0, "low"])  # no interval where not every seed counts
     assert [s["finished"] for s in summaries] == [True, False, True]
     falls, _ = compare_table(runs, metric="falls", x="iteration")
     gen = falls[falls["algorithm"] == "gen"].set_index("iteration")
