@@ -18,7 +18,8 @@ ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-gene
 TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "children": 3, "ars_steps": 1,
         "eval_episodes": 1, "ars": {"directions": 2, "top_directions": 1}, "test_every": 2, "test_episodes": 1,
         "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0,
-        "levels_promote_m": 0.005, "levels_demote_m": -1.0, "ramp_success_m": 0.005, "ramp_step": 0.25}
+        "levels_promote_m": 0.005, "levels_demote_m": -1.0, "ramp_success_m": 0.005, "ramp_step": 0.25,
+        "broad_test_set_file": "tests/test_set_broad_tiny.json", "broad_test_terrains": 1}
 
 
 @pytest.fixture
@@ -77,12 +78,29 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     from poet.analysis import read_run, test_curve
 
     run_data = read_run(out)
-    assert float(last["test_distance_m"]) == pytest.approx(test_curve(run_data).iloc[-1]["value"], abs=1e-4)
-    answering_episodes = TINY["test_terrain_seeds"] * TINY["test_episodes"] * len({row["terrain"] for row in test})
-    assert int(last["test_falls"]) == round(test_curve(run_data, metric="falls").iloc[-1]["value"] * answering_episodes)
-    from terrains import default_test_set
+    final = test_curve(run_data, within_budget=False).iloc[-1]["value"]
+    assert float(last["test_distance_m"]) == pytest.approx(final, abs=1e-4)
+    handmade = [row for row in test if row["test_set"] == "handmade"]
+    answering_episodes = TINY["test_terrain_seeds"] * TINY["test_episodes"] * len({row["terrain"] for row in handmade})
+    falls = test_curve(run_data, metric="falls", within_budget=False).iloc[-1]["value"]
+    assert int(last["test_falls"]) == round(falls * answering_episodes)
+    from terrains import default_test_set, load_encodings
 
-    assert {row["terrain"] for row in test} == {t["name"] for t in default_test_set()}
+    broad = [t["name"] for t in load_encodings(ROOT / TINY["broad_test_set_file"])]
+    assert {row["terrain"] for row in handmade} == {t["name"] for t in default_test_set()}
+    # The periodic tests take the broad set's first terrain; the budget test, at the last iteration that ended
+    # within the budget, takes both sets whole (marked at_budget where it adds to a periodic test).
+    steps = {int(row["iteration"]) + 1: int(row["env_steps"]) for row in metrics}
+    within = max([0] + [i for i, n in steps.items() if n <= TINY["budget_env_steps"]])
+    at_budget = [row for row in test if int(row["iteration"]) == within]
+    assert {row["at_budget"] for row in test if int(row["iteration"]) != within} == {"0"}
+    assert {row["at_budget"] for row in at_budget} >= {"1"} and all(int(r["env_steps"]) <= TINY["budget_env_steps"]
+                                                                    for r in at_budget)
+    assert {row["terrain"] for row in at_budget if row["test_set"] == "broad"} == set(broad)
+    assert {row["terrain"] for row in at_budget if row["test_set"] == "handmade"} == {t["name"] for t in default_test_set()}
+    periodic = [row for row in test if row["test_set"] == "broad" and int(row["iteration"]) != within]
+    assert {row["terrain"] for row in periodic} == set(broad[:1])
+    assert test_curve(run_data, within_budget=True)["env_steps"].max() <= TINY["budget_env_steps"]
     archive = rows(out / "archive.csv")
     assert archive and all(row["status"] in ("active", "retired") for row in archive)
     if algorithm in ("open-poet", "open-generalist"):
@@ -319,3 +337,26 @@ def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
     assert len(copies) == 3
     # Shared episode seeds run each stairs episode twice; per-terrain-seed ones run distinct episodes.
     assert all(copies) if episode_seeds == "shared" else not any(copies)
+
+
+def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
+    from types import SimpleNamespace
+
+    from poet.curricula.engine import METRICS_COLUMNS, TEST_COLUMNS, CurriculumRun
+
+    # The checkpoint is at iteration 3; iteration 4 crossed the budget and had written the budget test of
+    # iteration 3 (at_budget 1) and its own rows when it was killed: both go, iteration 3's own test stays.
+    def row(iteration, at_budget):
+        return [iteration, 100 * iteration, "g", "t", 1, 0, 1.0, 0.1, 0, 0.0, "handmade", at_budget]
+    with open(tmp_path / "test.csv", "w", newline="") as stream:
+        csv.writer(stream).writerows([TEST_COLUMNS, row(0, 0), row(3, 0), row(3, 1), row(4, 0)])
+    with open(tmp_path / "metrics.csv", "w", newline="") as stream:
+        csv.writer(stream).writerows([METRICS_COLUMNS] + [[i] + [0] * (len(METRICS_COLUMNS) - 1) for i in range(4)])
+    CurriculumRun._truncate(SimpleNamespace(out=tmp_path), 3)
+    assert [(r["iteration"], r["at_budget"]) for r in rows(tmp_path / "test.csv")] == [("0", "0"), ("3", "0")]
+    assert [r["iteration"] for r in rows(tmp_path / "metrics.csv")] == ["0", "1", "2"]
+    # A finished run's checkpoint (iteration 4) keeps the budget test of iteration 3.
+    with open(tmp_path / "test.csv", "w", newline="") as stream:
+        csv.writer(stream).writerows([TEST_COLUMNS, row(3, 0), row(3, 1), row(4, 0)])
+    CurriculumRun._truncate(SimpleNamespace(out=tmp_path), 4)
+    assert [(r["iteration"], r["at_budget"]) for r in rows(tmp_path / "test.csv")] == [("3", "0"), ("3", "1"), ("4", "0")]
