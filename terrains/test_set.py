@@ -7,7 +7,12 @@ from pathlib import Path
 
 from terrains.generate import validate_encoding
 
-RUNS_DIR = Path(__file__).resolve().parent.parent / "runs"
+try:  # installed: runs/ is the package poet_runs (setup.cfg)
+    import poet_runs
+
+    RUNS_DIR = Path(poet_runs.__file__).resolve().parent
+except ImportError:  # a source tree that was never installed
+    RUNS_DIR = Path(__file__).resolve().parent.parent / "runs"
 DEFAULT_TEST_SET = RUNS_DIR / "test_set.json"
 BROAD_TEST_SET = RUNS_DIR / "test_set_broad.json"
 # The shipped test sets by the name comparisons use: the hand-made hard frontier and the broad draw.

@@ -199,3 +199,42 @@ def test_encodings_file_errors(tmp_path):
     bad.write_text(json.dumps({"terrains": [{"encoding": [0.0] * 8, "colour": 1}]}))
     with pytest.raises(ValueError, match="unknown keys"):
         load_encodings(bad)
+
+
+def test_the_broad_test_set_is_its_seeded_draw_and_held_out():
+    from terrains import broad_test_set, draw_broad_test_set, named_test_set
+
+    shipped = broad_test_set()
+    document = json.loads((Path(__file__).resolve().parent.parent / "runs" / "test_set_broad.json").read_text())
+    # The shipped file is exactly what its recorded draw gives, so it can be remade and extended.
+    assert shipped == draw_broad_test_set(len(shipped), seed=document["seed"])
+    assert len(shipped) >= 50 and named_test_set("broad") == shipped
+    assert draw_broad_test_set(5, seed=1) == draw_broad_test_set(5, seed=1) != draw_broad_test_set(5, seed=2)
+    counts = {k: 0 for k in range(1, 5)}
+    for terrain in shipped:
+        pairs = np.array(terrain["encoding"]).reshape(4, 2)
+        present = int((pairs.max(axis=1) > 0).sum())
+        counts[present] += 1
+        assert terrain["kind"] == ("single" if present == 1 else "mixed")
+        assert len(terrain["name"].split("_", 2)[2].split("+")) == present
+    assert all(count >= 8 for count in counts.values())  # every number of types, mixes of all four included
+    grid = json.loads((Path(__file__).resolve().parent.parent / "runs" / "grid.json").read_text())["cells"]
+    hand_made = named_test_set("handmade")
+    encodings = {tuple(t["encoding"]) for t in shipped}
+    assert not encodings & {tuple(map(float, c["encoding"])) for c in grid}
+    assert not encodings & {tuple(t["encoding"]) for t in hand_made}
+    with pytest.raises(ValueError, match="unknown test set 'hard'"):
+        named_test_set("hard")
+
+
+def test_poet_terrain_sample_writes_a_loadable_set_and_never_overwrites(tmp_path):
+    from terrains import draw_broad_test_set, load_encodings
+    from tests.conftest import run_poet
+
+    out = tmp_path / "set.json"
+    result = run_poet("terrain", "sample", "--count", "4", "--seed", "7", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    assert load_encodings(out) == draw_broad_test_set(4, seed=7)
+    again = run_poet("terrain", "sample", "--count", "4", "--seed", "8", "--out", str(out))
+    assert again.returncode == 2 and "exists" in again.stderr
+    assert load_encodings(out) == draw_broad_test_set(4, seed=7)
