@@ -235,6 +235,7 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
     ``figures``: (test set, the table of ``poet.compare.compare``, its performance profiles, taus) per test set.
     """
     import numpy as np
+    from matplotlib.lines import Line2D
     from rliable import plot_utils
 
     from poet.compare import COMPARE_METRICS
@@ -243,7 +244,9 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
     label = COMPARE_METRICS[metric][2]
     out_png = Path(out_png)
     count = len(figures)
-    figure, axes = plt.subplots(2, count, figsize=(5.2 * count, 2.2 + 0.45 * len(figures[0][1])), squeeze=False)
+    rows = len(figures[0][1])
+    figure, axes = plt.subplots(2, count, figsize=(6.5 * count, 3.0 + 0.9 * rows), squeeze=False,
+                                gridspec_kw={"height_ratios": [1, 1.3]})
     for column, (test_set, table, _, _) in enumerate(figures):
         algorithms = list(table["algorithm"])
         colours = {a: f"C{i}" for i, a in enumerate(algorithms)}
@@ -278,7 +281,8 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
             ax=axis, colors={a: f"C{i}" for i, a in enumerate(algorithms)}, xlabel=f"{label} (tau)",
             ylabel="share of run x terrain scores > tau", labelsize="small", ticklabelsize="small")
         axis.set_title(f"{test_set} test set", fontsize=9)
-        axis.legend(algorithms, fontsize=7)
+        handles = [Line2D([], [], color=f"C{i}") for i in range(len(algorithms))]  # not the bands' patches
+        axis.legend(handles, algorithms, fontsize=7)
     figure.tight_layout()
     paths.append(_save(figure, out_png.with_name(out_png.stem + "_profile.png")))
     return paths
