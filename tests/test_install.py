@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -12,8 +13,12 @@ from tests.test_curricula_runs import TINY
 def test_a_wheel_install_finds_its_grid_test_sets_and_policies_from_any_folder(tmp_path):
     wheels, site, elsewhere = tmp_path / "wheels", tmp_path / "site", tmp_path / "elsewhere"
     elsewhere.mkdir()
+    # Built from a copy: setuptools builds in the tree (build/, *.egg-info), which must not touch the checkout.
+    source = tmp_path / "source"
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "outputs", "results", "docs", "tests", "build", "resume", "*.egg-info", "__pycache__"))
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
-    built = subprocess.run([*pip, "wheel", str(ROOT), "--no-deps", "-w", str(wheels)], capture_output=True, text=True,
+    built = subprocess.run([*pip, "wheel", str(source), "--no-deps", "-w", str(wheels)], capture_output=True, text=True,
                            timeout=600)
     assert built.returncode == 0, built.stderr
     (wheel,) = wheels.glob("poet_locomotion-*.whl")

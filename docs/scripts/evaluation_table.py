@@ -5,8 +5,8 @@
 For example the flagship's table on fresh terrain seeds (docs/curricula.md):
 
     python docs/scripts/evaluation_table.py \
-        pre-trained=docs/flagship_open_generalist/fresh_seeds_pretrained.json \
-        flagship=docs/flagship_open_generalist/fresh_seeds_flagship.json
+        pre-trained=results/flagship_long/fresh_seeds_pretrained.json \
+        flagship=results/flagship_long/fresh_seeds_flagship.json
 """
 import json
 import sys

@@ -5,7 +5,7 @@
 Picking each terrain's best agent on the last test and reporting that same
 test would report luck (the best of many noisy means). Here the choice is
 made on the last test's episodes and the score comes from height maps the
-run never saw (for example docs/flagship_open_generalist/test_set_fresh_seeds.json).
+run never saw (for example results/flagship_long/test_set_fresh_seeds.json).
 The report has the layout of ``poet evaluate --json`` (``summary`` with
 ``per_terrain``, and the episodes), plus ``chosen``: the agent per terrain,
 so ``docs/scripts/evaluation_table.py`` tables it beside single policies.
