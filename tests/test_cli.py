@@ -206,7 +206,7 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
 
     runs = ROOT / "runs"
     pretraining = sorted(runs.glob("pretrain_*.json")) + sorted((runs / "turning").glob("pretrain_*.json"))
-    terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json"}
+    terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json"}
     curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files)
     assert pretraining and curricula
     for path in pretraining:  # as `poet pretrain --config` reads it
@@ -215,5 +215,5 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
         for budget in ("quick", "long"):
             budget_config(budget, json.loads(path.read_text()))
     assert len(load_grid(runs / "grid.json")) == 32
-    for path in (runs / "test_set.json", runs / "test_set_v1.json"):
+    for path in (runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json"):
         assert load_encodings(path)

@@ -278,10 +278,12 @@ def test_criterion_with_one_distinct_agent_needs_no_second_set():
 def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_seeds():
     from poet.curricula.engine import test_summary
 
-    # (iteration, env_steps, agent, terrain, terrain_seed, episode, reward, distance_m, fell, final_heading_deg)
-    # a: lucky on seed 1 and fell on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
-    rows = [[4, 100, "a", "t1", 1, 0, 0.0, 2.2, 0, 0.0], [4, 100, "a", "t1", 2, 0, 0.0, 0.0, 1, 0.0],
-            [4, 100, "b", "t1", 1, 0, 0.0, 1.0, 0, 0.0], [4, 100, "b", "t1", 2, 0, 0.0, 1.0, 0, 0.0]]
+    # (iteration, env_steps, agent, terrain, terrain_seed, episode, reward, distance_m, fell, final_heading_deg,
+    # test_set, at_budget); a: lucky on seed 1 and fell on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
+    rows = [[4, 100, "a", "t1", 1, 0, 0.0, 2.2, 0, 0.0, "handmade", 0],
+            [4, 100, "a", "t1", 2, 0, 0.0, 0.0, 1, 0.0, "handmade", 0],
+            [4, 100, "b", "t1", 1, 0, 0.0, 1.0, 0, 0.0, "handmade", 0],
+            [4, 100, "b", "t1", 2, 0, 0.0, 1.0, 0, 0.0, "handmade", 0]]
     summary = test_summary(rows, iteration=4, episodes_per_terrain=2)
     # Not a's own 1.1 m: held out seed 1, b answers (1.0 m); held out seed 2, a answers (0.0 m and a fall).
     assert summary == {"iteration": 4, "distance": pytest.approx(0.5), "falls": 1}
@@ -295,7 +297,7 @@ def test_a_copy_of_an_episode_on_the_next_terrain_seed_is_not_held_out():
 
     # Plain stairs: the map is the same on every terrain seed and the test reuses episode seeds, so each
     # episode comes twice. a: 3.0 m on episode 0, a fall at 0.0 m on episode 1 (mean 1.5); b: 1.0 m always.
-    rows = [[2, 50, agent, "stairs", seed, episode, 0.0, distance, fell, 0.0]
+    rows = [[2, 50, agent, "stairs", seed, episode, 0.0, distance, fell, 0.0, "handmade", 0]
             for seed in (7, 8) for agent, outcomes in (("a", [(3.0, 0), (0.0, 1)]), ("b", [(1.0, 0), (1.0, 0)]))
             for episode, (distance, fell) in enumerate(outcomes)]
     # Choosing on the other seed alone would pick a on its copies and score it 1.5 m. Chosen on the episode
