@@ -4,7 +4,8 @@ Each figure is one `poet` command on a results/ folder (the commands the docs gi
 that were in outputs/ now in results/), or, for the robustness suites, `poet.robustness.plot_test` on the
 suite's `summary.csv`.  The comparison curves are this version's: the IQM over seeds x terrains with its
 95% stratified bootstrap band, each run up to its budget.  Run from the repository's root:
-    python docs/scripts/make_figures.py [NAME_FILTER]
+    python docs/scripts/make_figures.py [NAME_FILTER] [--into DIR]
+With --into DIR, every figure and CSV goes under DIR (the same relative paths), to compare before replacing.
 """
 import subprocess
 import sys
@@ -54,11 +55,14 @@ ROBUSTNESS = {"results/robustness_quick": "docs/robustness_quick", "results/robu
               "results/robustness_flagship": "docs/robustness_flagship"}
 
 
-def command(out: str, args: list) -> list:
-    """The poet command that writes ``out``: --out FILE, or after --render."""
+def command(out: str, args: list, into: str = "") -> list:
+    """The poet command that writes ``out``: --out FILE, or after --render; its files under ``into``."""
+    def moved(path):
+        return str(Path(into) / path) if into else path
+    args = [moved(a) if i and args[i - 1] == "--csv" else a for i, a in enumerate(args)]
     if args[-1] == "--render":
-        return ["poet", *args, out]
-    return ["poet", *args, "--out", out]
+        return ["poet", *args, moved(out)]
+    return ["poet", *args, "--out", moved(out)]
 
 
 if __name__ == "__main__":
@@ -66,10 +70,16 @@ if __name__ == "__main__":
 
     from poet.robustness import plot_test
 
-    wanted = sys.argv[1] if len(sys.argv) > 1 else ""
+    argv = sys.argv[1:]
+    into = ""
+    if "--into" in argv:
+        into = argv[argv.index("--into") + 1]
+        del argv[argv.index("--into"): argv.index("--into") + 2]
+    wanted = argv[0] if argv else ""
     for out, args in FIGURES.items():
         if wanted in out:
-            line = command(out, args)
+            line = command(out, args, into)
+            (ROOT / line[-1]).parent.mkdir(parents=True, exist_ok=True)
             print(" ".join(line), flush=True)
             subprocess.run(line, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
     for source, figures in ROBUSTNESS.items():
@@ -77,4 +87,6 @@ if __name__ == "__main__":
             summary = pd.read_csv(ROOT / source / "summary.csv", keep_default_na=False)  # variant "" stays ""
             for test in dict.fromkeys(summary["test"]):
                 print(f"plot_test({source}/summary.csv, {test!r}) -> {figures}/robustness_{test}.png", flush=True)
-                plot_test(summary, test, ROOT / figures / f"robustness_{test}.png")
+                target = ROOT / into / figures / f"robustness_{test}.png" if into else ROOT / figures / f"robustness_{test}.png"
+                target.parent.mkdir(parents=True, exist_ok=True)
+                plot_test(summary, test, target)
