@@ -236,14 +236,15 @@ def cmd_compare(args) -> int:
         raise UserError(f"unknown metric {args.metric!r}; choose from {', '.join(COMPARE_METRICS)}")
     if args.reps < 1:
         raise UserError("--reps must be at least 1")
-    runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps)
+    runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps, across_inits=args.across_inits)
     test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
     if not test_sets:
         raise UserError("the runs share no test set")
     tables, figures = [], []
     for test_set in test_sets:
         table, matrices, terrains = compare(runs, metric=args.metric, test_set=test_set, at_steps=at_steps,
-                                            reference=args.reference, seed=args.seed, reps=args.reps)
+                                            reference=args.reference, seed=args.seed, reps=args.reps,
+                                            across_inits=args.across_inits)
         tables.append(table)
         top = max(float(np.max(m)) for m in matrices.values())
         taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
@@ -709,6 +710,9 @@ def build_parser() -> argparse.ArgumentParser:
     stats.add_argument("--at-steps", type=int, help="charged env steps to compare at: each run's last test at or "
                        "before them (default: the smallest budget among the runs)")
     stats.add_argument("--reference", help="the algorithm the others are compared with (default random)")
+    stats.add_argument("--across-inits", action="store_true", help="compare runs from different init policies, "
+                       "each algorithm labelled with its init policy's file name (the question of one init "
+                       "against another)")
     stats.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")
     stats.add_argument("--reps", type=int, default=10_000, help="bootstrap replicates of the IQM (default 10000; "
                        "the probability of improvement and the profiles take 2000)")

@@ -106,9 +106,9 @@ def scores_at(run: dict, *, test_set: str, at_steps: int):
     return table[["terrain", "distance_m", "fell", "success"]], int(chosen["env_steps"].iloc[0])
 
 
-def check_comparable(runs: list[dict], *, test_set: str, at_steps: int) -> None:
+def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
     """CompareError unless every run was tested on the same ``test_set``, started from the same init policy
-    and has a budget that reaches ``at_steps`` (and, if unfinished, has got there)."""
+    (unless ``across_inits``) and has a budget that reaches ``at_steps`` (and, if unfinished, has got there)."""
     key = {"handmade": "test_set", "broad": "broad_test_set"}[test_set]
     first = None
     for run in runs:
@@ -125,7 +125,7 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int) -> None:
             first = (run, mark)
         elif mark["test"] != first[1]["test"]:
             raise CompareError(f"{run['path']} and {first[0]['path']} were tested on different {test_set} test sets")
-        elif mark["init"] != first[1]["init"]:
+        elif mark["init"] != first[1]["init"] and not across_inits:
             raise CompareError(f"{run['path']} and {first[0]['path']} started from different init policies "
                                f"({mark['init_path']} and {first[1]['init_path']})")
         budget = int(run["config"].get("budget_env_steps", 0))
@@ -191,14 +191,16 @@ def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, 
     return {k: (points[k], intervals[k][0], intervals[k][1]) for k in matrices}
 
 
-def load_comparison(paths, *, at_steps: int | None = None):
+def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False):
     """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
-    (``at_steps``, by default the smallest budget among them)."""
+    (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
+    run's init policy file, so that one algorithm from two inits compares as two."""
     from poet.analysis import find_runs
 
     runs = [read_run(path) for path in find_runs(paths)]
     for run, label in zip(runs, label_runs(runs)):
-        run["label"] = label
+        init = Path(str(_run_info(run).get("init_policy", {}).get("path", "?"))).name
+        run["label"] = f"{label} from {init}" if across_inits else label
     budgets = [int(run["config"].get("budget_env_steps", 0)) for run in runs]
     if at_steps is None:
         at_steps = min(budgets)
@@ -213,7 +215,7 @@ def available_test_sets(runs: list[dict]) -> list[str]:
 
 
 def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, reference: str | None = None,
-            seed: int = 0, reps: int = IQM_REPS, improvement_reps: int = IMPROVEMENT_REPS):
+            seed: int = 0, reps: int = IQM_REPS, improvement_reps: int = IMPROVEMENT_REPS, across_inits: bool = False):
     """The comparison of labelled runs on one test set: a DataFrame, one row per algorithm, and the matrices.
 
     Columns: algorithm, runs, terrains, env_steps_min, env_steps_max, iqm, iqm_low, iqm_high, mean,
@@ -223,7 +225,7 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
 
     if metric not in COMPARE_METRICS:
         raise CompareError(f"unknown metric {metric!r}; choose from {', '.join(COMPARE_METRICS)}")
-    check_comparable(runs, test_set=test_set, at_steps=at_steps)
+    check_comparable(runs, test_set=test_set, at_steps=at_steps, across_inits=across_inits)
     matrices, terrains, steps = score_matrices(runs, metric=metric, test_set=test_set, at_steps=at_steps)
     labels = list(matrices)
     if reference is None:

@@ -155,6 +155,11 @@ def test_runs_that_cannot_be_compared_are_refused_in_one_line(sweep, tmp_path):
         lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
         assert result.returncode == 2 and len(lines) == 1 and message in lines[0], (args, result.stderr)
     assert not (tmp_path / "x.csv").exists()
+    # Asked for: one init against another, each labelled by its init file.
+    across = run_poet("compare", good, str(tmp_path / "odd_init"), "--across-inits", "--reps", "100",
+                      "--reference", "odd from x.npz")
+    assert across.returncode == 0, across.stderr
+    assert "good from a1_flat.npz" in across.stdout and "(reference)" in across.stdout
     with pytest.raises(CompareError, match="no test on the broad test set"):
         runs, _ = load_comparison([sweep / "good"])
         compare(runs, metric="distance", test_set="broad", at_steps=100)
