@@ -281,12 +281,14 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
 
 
 def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
-                  exclude_terrains=(), test_set: str = "handmade", reps: int = BAND_REPS):
+                  exclude_terrains=(), test_set: str = "handmade", reps: int = BAND_REPS, past_budget: bool = False):
     """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, iqm, low, high, mean, n;
     run summaries).
 
     ``algorithm`` is the curve's label: the algorithm's name, with the config
     keys its runs differ in when one algorithm comes in several variants.
+    ``past_budget``: keep each run's tests after its budget (for runs made
+    before issue 20, which have no test at it).
     """
     import pandas as pd
 
@@ -297,7 +299,7 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
     for algorithm in dict.fromkeys(run["label"] for run in runs):
         own = [run for run in runs if run["label"] == algorithm]
         curves = [test_curve(run, metric=metric, per_terrain=True, exclude_terrains=exclude_terrains,
-                             test_set=test_set) for run in own]
+                             test_set=test_set, within_budget=not past_budget) for run in own]
         if per_terrain:
             for terrain in dict.fromkeys(curves[0]["terrain"]):
                 table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x, reps=reps)

@@ -209,13 +209,14 @@ def cmd_plot_compare(args) -> int:
     if args.reps < 1:
         raise UserError("--reps must be at least 1")
     table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain,
-                                     exclude_terrains=args.exclude_terrain, test_set=args.test_set, reps=args.reps)
+                                     exclude_terrains=args.exclude_terrain, test_set=args.test_set, reps=args.reps,
+                                     past_budget=args.past_budget)
     if args.per_terrain:
         plot_compare_per_terrain(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x,
-                                 test_set=args.test_set)
+                                 test_set=args.test_set, past_budget=args.past_budget)
     else:
         plot_compare(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x,
-                     excluded=args.exclude_terrain, test_set=args.test_set)
+                     excluded=args.exclude_terrain, test_set=args.test_set, past_budget=args.past_budget)
     if args.csv:
         Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
         table.to_csv(args.csv, index=False)
@@ -694,6 +695,8 @@ def build_parser() -> argparse.ArgumentParser:
                          help="the test set the curves are on (default handmade)")
     compare.add_argument("--reps", type=int, default=500, help="bootstrap replicates of the bands (default 500)")
     compare.add_argument("--per-terrain", action="store_true", help="one panel per test terrain")
+    compare.add_argument("--past-budget", action="store_true", help="also the tests after each run's budget (runs "
+                         "made before issue 20 have no test at it; named in the title)")
     compare.add_argument("--log-x", action="store_true",
                          help="symmetric-log x axis (a long run beside short ones); x = 0 stays in view")
     compare.add_argument("--csv", help="also write the aggregated table here")

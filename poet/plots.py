@@ -164,7 +164,7 @@ def _log_x(axes, table, x: str) -> None:
 
 
 def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
-                 excluded=(), test_set: str = "handmade") -> Path:
+                 excluded=(), test_set: str = "handmade", past_budget: bool = False) -> Path:
     """Each algorithm's test curve: the IQM over seeds and terrains, shaded its 95% stratified bootstrap interval.
 
     ``excluded``: the test terrains left out of the mean, named in the title.
@@ -180,6 +180,8 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
     axis.set_xlabel(X_AXES[x] + (" (symmetric log scale)" if log_x else ""))
     axis.set_ylabel(METRICS[metric])
     title = f"{test_set} test set: IQM over seeds x terrains, 95% stratified bootstrap interval"
+    if past_budget:
+        title += ", tests past the budget included"
     if excluded:
         title += f", without {', '.join(excluded)}"
     notes = _notes(tails, summaries)
@@ -193,7 +195,7 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
 
 
 def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
-                             test_set: str = "handmade") -> Path:
+                             test_set: str = "handmade", past_budget: bool = False) -> Path:
     """One panel per test terrain, each algorithm's IQM curve over seeds (and its 95% interval) in it."""
     from poet.analysis import METRICS, X_AXES
 
@@ -222,7 +224,8 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, 
     axes.ravel()[0].legend(fontsize=7)
     notes = _notes(tails, summaries)
     note = f" ({'; '.join(notes)})" if notes else ""
-    figure.suptitle(f"per {test_set} test terrain: IQM over seeds, 95% stratified bootstrap interval{note}",
+    past = ", tests past the budget included" if past_budget else ""
+    figure.suptitle(f"per {test_set} test terrain: IQM over seeds, 95% stratified bootstrap interval{past}{note}",
                     fontsize=10)
     figure.tight_layout()
     return _save(figure, out_png)

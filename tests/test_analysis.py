@@ -331,3 +331,14 @@ def test_excluded_test_terrains_leave_the_mean_and_an_unknown_one_is_refused(two
     bad = run_poet("plot", "compare", str(two_algorithms / "gen0"), "--exclude-terrain", "t9", "--out",
                    str(tmp_path / "bad.png"))
     assert bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and not (tmp_path / "bad.png").exists()
+
+
+def test_curves_stop_at_the_budget_unless_asked_for_the_tests_past_it(tmp_path):
+    write_run(tmp_path / "g0", algorithm="gen", seed=0, config={"budget_env_steps": 80}, tests={
+        (0, 0): {("g", "t1"): [(1.0, 0)]}, (2, 60): {("g", "t1"): [(1.2, 0)]}, (3, 100): {("g", "t1"): [(1.5, 0)]}})
+    within, _ = compare_table([tmp_path / "g0"], x="iteration")
+    assert list(within["iteration"]) == [0, 2]  # the test at 100 steps came after the budget of 80
+    past, _ = compare_table([tmp_path / "g0"], x="iteration", past_budget=True)
+    assert list(past["iteration"]) == [0, 2, 3] and past["iqm"].iloc[-1] == pytest.approx(1.5)
+    result = run_poet("plot", "compare", str(tmp_path / "g0"), "--past-budget", "--out", str(tmp_path / "p.png"))
+    assert result.returncode == 0, result.stderr

@@ -78,7 +78,8 @@ if __name__ == "__main__":
     wanted = argv[0] if argv else ""
     for out, args in FIGURES.items():
         if wanted in out:
-            line = command(out, args, into)
+            # Every run here was made before issue 20, with no test at its budget: draw its tests past it too.
+            line = command(out, args + ["--past-budget"] if args[:2] == ["plot", "compare"] else args, into)
             (ROOT / line[-1]).parent.mkdir(parents=True, exist_ok=True)
             print(" ".join(line), flush=True)
             subprocess.run(line, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
