@@ -180,11 +180,9 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
     axis.set_xlabel(X_AXES[x] + (" (symmetric log scale)" if log_x else ""))
     axis.set_ylabel(METRICS[metric])
     title = f"{test_set} test set: IQM over seeds x terrains, 95% stratified bootstrap interval"
-    if past_budget:
-        title += ", tests past the budget included"
     if excluded:
-        title += f", without {', '.join(excluded)}"
-    notes = _notes(tails, summaries)
+        title += f",\nwithout {', '.join(excluded)}"
+    notes = _notes(tails, summaries) + (["tests past the budget included"] if past_budget else [])
     if notes:
         title += "\n(" + "; ".join(notes) + ")"
     axis.set_title(title, fontsize=10)
@@ -224,8 +222,8 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, 
     axes.ravel()[0].legend(fontsize=7)
     notes = _notes(tails, summaries)
     note = f" ({'; '.join(notes)})" if notes else ""
-    past = ", tests past the budget included" if past_budget else ""
-    figure.suptitle(f"per {test_set} test terrain: IQM over seeds, 95% stratified bootstrap interval{past}{note}",
+    past = "\n(tests past the budget included)" if past_budget else ""
+    figure.suptitle(f"per {test_set} test terrain: IQM over seeds, 95% stratified bootstrap interval{note}{past}",
                     fontsize=10)
     figure.tight_layout()
     return _save(figure, out_png)
