@@ -212,7 +212,7 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):
 def test_list_names_every_algorithm_and_budget():
     result = run_poet("run", "--list")
     assert result.returncode == 0, result.stderr
-    for name in (*ALGORITHMS, "smoke", "quick", "long", "thesis"):
+    for name in (*ALGORITHMS, "smoke", "quick", "medium", "long", "thesis"):
         assert name in result.stdout
 
 
