@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from poet.ars import center_per_env
-from poet.config import ConfigError
+from poet.config import ConfigError, to_dict
 from poet.curricula.archive import Archive
 from poet.curricula.budget import Budget
 from poet.curricula.criterion import MinimalCriterion
@@ -317,3 +317,9 @@ def test_curricula_train_and_test_with_the_heading_loop_on_by_default():
     assert off.training_settings()["heading_gain"] == off.evaluation_settings()["heading_gain"] == 0.0
     with pytest.raises(ValueError, match="heading_gain"):
         budget_config("quick", {"heading_gain": -1.0})
+
+
+def test_the_medium_budget_is_the_long_settings_at_4_million_steps():
+    medium, long = to_dict(budget_config("medium", {})), to_dict(budget_config("long", {}))
+    assert medium.pop("budget_env_steps") == 4_000_000 and long.pop("budget_env_steps") == 20_000_000
+    assert medium == long
