@@ -70,10 +70,14 @@ def probability_of_improvement(scores_x, scores_y) -> float:
 
 
 def iqm_per_point(scores):
-    """The IQM of (runs, terrains, points) scores at each point: an array (points,)."""
-    from rliable import metrics
+    """The IQM of (runs, terrains, points) scores at each point: an array (points,).
 
-    return np.array([metrics.aggregate_iqm(scores[..., point]) for point in range(scores.shape[-1])])
+    rliable's ``metrics.aggregate_iqm`` of ``scores[..., point]`` for every
+    point, in one call (the bootstrap calls it once per replicate)."""
+    from scipy.stats import trim_mean
+
+    scores = np.asarray(scores)
+    return trim_mean(scores.reshape(-1, scores.shape[-1]), proportiontocut=0.25, axis=0)
 
 
 class CompareError(AnalysisError):

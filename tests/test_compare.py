@@ -97,6 +97,15 @@ def test_the_vectorised_probability_of_improvement_is_rlaibles():
         assert probability_of_improvement(x, y) == pytest.approx(metrics.probability_of_improvement(x, y))
 
 
+def test_the_iqm_per_point_is_rliables_at_each_point():
+    from rliable import metrics
+
+    from poet.compare import iqm_per_point
+
+    scores = np.random.default_rng(5).random((3, 7, 11))
+    np.testing.assert_allclose(iqm_per_point(scores), [metrics.aggregate_iqm(scores[..., p]) for p in range(11)])
+
+
 def test_intervals_are_seeded():
     scores = {"a": np.random.default_rng(0).random((3, 6))}
     assert interval_estimates(scores, reps=300, seed=4) == interval_estimates(scores, reps=300, seed=4)
