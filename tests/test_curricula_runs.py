@@ -98,6 +98,11 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
                                                                     for r in at_budget)
     assert {row["terrain"] for row in at_budget if row["test_set"] == "broad"} == set(broad)
     assert {row["terrain"] for row in at_budget if row["test_set"] == "handmade"} == {t["name"] for t in default_test_set()}
+    from policies import load_policy as load
+
+    budget_agents = sorted((out / "agents_at_budget").glob("*.npz"))
+    assert {p.stem for p in budget_agents} == {row["agent"] for row in at_budget}
+    assert all(load(p)[2]["iteration"] == within for p in budget_agents)
     periodic = [row for row in test if row["test_set"] == "broad" and int(row["iteration"]) != within]
     assert {row["terrain"] for row in periodic} == set(broad[:1])
     assert test_curve(run_data, within_budget=True)["env_steps"].max() <= TINY["budget_env_steps"]

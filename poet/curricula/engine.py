@@ -559,13 +559,22 @@ class CurriculumRun:
             state.last_test = test_summary(handmade, iteration=state.iteration, episodes_per_terrain=(
                 self.config.test_terrain_seeds * self.config.test_episodes))
 
+    def _save_agent(self, folder: Path, agent: Agent, iteration: int, env_steps: int) -> None:
+        save_policy(folder / f"{agent.name}.npz", agent.params, agent.stats, {
+            "kind": "curriculum agent", "trained_by": f"poet run {self.algorithm.name}", "seed": self.seed,
+            "budget": self.budget_name, "iteration": iteration, "env_steps": env_steps,
+            "origin": agent.origin, "init_policy": self.init_metadata})
+
     def _budget_test(self, pool, state: RunState, iteration: int, env_steps: int, agents: list[Agent]) -> None:
         """Both test sets whole for the agents of the last iteration that ended within the budget.
 
         Comparisons at the budget use the test at or before it, so every run
         has one there, whatever ``test_every`` is; a periodic test already
-        taken at that iteration is completed, not repeated.
+        taken at that iteration is completed, not repeated.  Those agents are
+        also saved, in ``agents_at_budget/``, to be scored at equal cost.
         """
+        for agent in agents:
+            self._save_agent(self.out / "agents_at_budget", agent, iteration, env_steps)
         tested = iteration % self.config.test_every == 0
         already = {(name, terrain["name"]) for name, terrain, _ in self.test_terrains()} if tested else set()
         missing = [item for item in self.test_terrains(whole=True) if (item[0], item[1]["name"]) not in already]
@@ -606,10 +615,7 @@ class CurriculumRun:
         state.archive.write_csv(self.out / "archive.csv")
         agents = state.agents()
         for agent in agents:
-            save_policy(self.out / "agents" / f"{agent.name}.npz", agent.params, agent.stats, {
-                "kind": "curriculum agent", "trained_by": f"poet run {self.algorithm.name}", "seed": self.seed,
-                "budget": self.budget_name, "iteration": state.iteration, "env_steps": state.budget.charged,
-                "origin": agent.origin, "init_policy": self.init_metadata})
+            self._save_agent(self.out / "agents", agent, state.iteration, state.budget.charged)
         names = {a.name for a in agents}
         for stale in (self.out / "agents").glob("*.npz"):
             if stale.stem not in names:
