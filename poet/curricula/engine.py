@@ -10,13 +10,16 @@ A run directory holds:
 * ``metrics.csv``: a row per outer iteration (env steps by purpose, wall
   time, scores, falls, active envs, admissions, transfers, last test score);
 * ``test.csv``: every test-set episode (iteration, env steps, agent,
-  terrain, terrain seed, episode, reward, distance, fell, final heading);
+  terrain, terrain seed, episode, reward, distance, fell, final heading,
+  test set, whether the budget test added it);
 * ``archive.csv``: every env admitted, active or retired;
 * ``transfers.csv`` (open- and close-POET): at every transfer step, each
   active env's incumbent agent and best challenger with their scores, and
   whether the env changed agent;
 * ``progress.csv`` (levels, ramp): where each ladder or line stands;
 * ``agents/*.npz``: the current agents, policy files with provenance;
+* ``agents_at_budget/*.npz``: the agents of the last iteration that ended
+  within the budget (the budget test's);
 * ``checkpoint.npz``: everything needed to resume (agents' arrays plus one
   JSON document: population, archive, counters), replaced atomically after
   every iteration.
