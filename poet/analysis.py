@@ -68,7 +68,8 @@ def find_runs(paths) -> list[Path]:
 
 
 def read_run(run_dir) -> dict:
-    """``{"path", "algorithm", "seed", "budget", "finished", "test", "metrics"}`` (DataFrames) of one run."""
+    """``{"path", "algorithm", "seed", "budget", "config", "info", "finished", "test", "metrics"}`` of one run
+    (``info``: its run.json; ``test`` and ``metrics``: DataFrames)."""
     import pandas as pd
 
     from poet.sweep import run_status
@@ -92,7 +93,7 @@ def read_run(run_dir) -> dict:
     else:
         finished = run_status(run_dir)["status"] == "finished"
     return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
-            "budget": info.get("budget"), "config": _flat(info.get("config", {})),
+            "budget": info.get("budget"), "config": _flat(info.get("config", {})), "info": info,
             "finished": finished, "test": test, "metrics": metrics}
 
 
@@ -252,8 +253,7 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
             keep = ~np.isnan(xs)
             series.append((xs[keep], ys[keep]))
         runs.append(series)
-    ends = [max((xs.max() for xs, _ in series if len(xs)), default=np.nan) for series in runs]
-    end = np.nanmax(ends)
+    end = max(xs.max() for series in runs for xs, _ in series if len(xs))
     # Iterations are where the tests were; env steps and time differ between seeds, so add an even grid.
     extra = [] if x == "iteration" else [np.linspace(0.0, end, points)]
     tested = [xs for series in runs for xs, _ in series[:1]]

@@ -230,11 +230,9 @@ def cmd_compare(args) -> int:
     import numpy as np
     import pandas as pd
 
-    from poet.compare import COMPARE_METRICS, available_test_sets, compare, load_comparison, performance_profiles
+    from poet.compare import available_test_sets, compare, load_comparison, performance_profiles
     from poet.plots import plot_comparison
 
-    if args.metric not in COMPARE_METRICS:
-        raise UserError(f"unknown metric {args.metric!r}; choose from {', '.join(COMPARE_METRICS)}")
     if args.reps < 1:
         raise UserError("--reps must be at least 1")
     runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps, across_inits=args.across_inits)
@@ -273,14 +271,10 @@ def _print_comparison(table, terrains: int) -> None:
     for row in table.itertuples():
         steps = (f"{row.env_steps_min / 1e6:.2f}M" if row.env_steps_min == row.env_steps_max
                  else f"{row.env_steps_min / 1e6:.2f}-{row.env_steps_max / 1e6:.2f}M")
-        better = ("  (reference)" if _missing(getattr(row, "improvement", float("nan")))
+        better = ("  (reference)" if math.isnan(getattr(row, "improvement", math.nan))
                   else f"  P(better) {row.improvement:.2f} [{row.improvement_low:.2f}, {row.improvement_high:.2f}]")
         print(f"  {row.algorithm:<{width}}{row.runs} runs at {steps:<12} IQM {row.iqm:.3f} "
               f"[{row.iqm_low:.3f}, {row.iqm_high:.3f}]  mean {row.mean:.3f}{better}")
-
-
-def _missing(value) -> bool:
-    return value is None or (isinstance(value, float) and math.isnan(value))
 
 
 def _archive_run(run_dir):

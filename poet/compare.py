@@ -88,13 +88,6 @@ def _fingerprint(document) -> str:
     return hashlib.sha256(json.dumps(document, sort_keys=True).encode()).hexdigest()[:12]
 
 
-def _run_info(run: dict) -> dict:
-    try:
-        return json.loads((Path(run["path"]) / "run.json").read_text())
-    except (OSError, json.JSONDecodeError) as error:
-        raise CompareError(f"{run['path']}/run.json is unreadable ({error})") from None
-
-
 def scores_at(run: dict, *, test_set: str, at_steps: int):
     """One run's per-terrain answer at the last test at or before ``at_steps`` on ``test_set``.
 
@@ -116,7 +109,7 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_i
     key = {"handmade": "test_set", "broad": "broad_test_set"}[test_set]
     first = None
     for run in runs:
-        info = _run_info(run)
+        info = run["info"]
         terrains = info.get(key)
         if terrains is None:
             names = sorted(set(run["test"].loc[run["test"]["test_set"] == test_set, "terrain"]))
@@ -203,7 +196,7 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
 
     runs = [read_run(path) for path in find_runs(paths)]
     for run, label in zip(runs, label_runs(runs)):
-        init = Path(str(_run_info(run).get("init_policy", {}).get("path", "?"))).name
+        init = Path(str(run["info"].get("init_policy", {}).get("path", "?"))).name
         run["label"] = f"{label} from {init}" if across_inits else label
     budgets = [int(run["config"].get("budget_env_steps", 0)) for run in runs]
     if at_steps is None:

@@ -45,6 +45,7 @@ ENCODING_NAMES = (
     "stairs_width",
 )
 ENCODING_SIZE = len(ENCODING_NAMES)
+TERRAIN_TYPES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
 ROWS = COLS = 256
 CELL_SIZE = 0.025  # metres
 MOUNTAIN_OCTAVES = 6

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from terrains.generate import validate_encoding
+from terrains.generate import TERRAIN_TYPES, validate_encoding
 
 try:  # installed: runs/ is the package poet_runs (setup.cfg)
     import poet_runs
@@ -17,7 +17,6 @@ DEFAULT_TEST_SET = RUNS_DIR / "test_set.json"
 BROAD_TEST_SET = RUNS_DIR / "test_set_broad.json"
 # The shipped test sets by the name comparisons use: the hand-made hard frontier and the broad draw.
 TEST_SETS = {"handmade": DEFAULT_TEST_SET, "broad": BROAD_TEST_SET}
-TYPE_NAMES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
 
 
 def read_json(path, what: str):
@@ -106,10 +105,10 @@ def draw_broad_test_set(count: int, *, seed: int, first_terrain_seed: int = 200)
     rng = np.random.default_rng(seed)
     terrains = []
     for index in range(count):
-        present = rng.choice(len(TYPE_NAMES), size=int(rng.integers(1, len(TYPE_NAMES) + 1)), replace=False)
-        values = rng.random(2 * len(TYPE_NAMES))
-        encoding = [round(float(values[i]), 3) if i // 2 in present else 0.0 for i in range(2 * len(TYPE_NAMES))]
-        kinds = sorted(TYPE_NAMES[t] for t in present)
+        present = rng.choice(len(TERRAIN_TYPES), size=int(rng.integers(1, len(TERRAIN_TYPES) + 1)), replace=False)
+        values = rng.random(2 * len(TERRAIN_TYPES))
+        encoding = [round(float(values[i]), 3) if i // 2 in present else 0.0 for i in range(2 * len(TERRAIN_TYPES))]
+        kinds = sorted(TERRAIN_TYPES[t] for t in present)
         terrains.append({"name": f"broad_{index:02d}_{'+'.join(kinds)}", "kind": "single" if len(kinds) == 1 else "mixed",
                          "encoding": encoding, "seed": first_terrain_seed + index})
     return terrains

@@ -558,7 +558,7 @@ class CurriculumRun:
         with open(self.out / "test.csv", "a", newline="") as stream:
             csv.writer(stream).writerows(rows)
         if not at_budget:
-            handmade = [row for row in rows if row[10] == "handmade"]
+            handmade = [row for row, job in zip(rows, jobs) if job.label[4] == "handmade"]
             state.last_test = test_summary(handmade, iteration=state.iteration, episodes_per_terrain=(
                 self.config.test_terrain_seeds * self.config.test_episodes))
 

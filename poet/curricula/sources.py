@@ -6,11 +6,10 @@ import dataclasses
 
 import numpy as np
 
-from terrains import ENCODING_SIZE
+from terrains import ENCODING_SIZE, TERRAIN_TYPES
 from terrains.test_set import RUNS_DIR, read_encoded_items
 
 DEFAULT_GRID = RUNS_DIR / "grid.json"
-TERRAIN_TYPES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
 
 
 def load_grid(path=DEFAULT_GRID) -> list[dict]:
