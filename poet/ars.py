@@ -123,6 +123,19 @@ class Pair:
         return chosen
 
 
+@dataclasses.dataclass(frozen=True)
+class DirectionResult:
+    """Both rollouts of one direction: the env (index in ``Pair.envs``) and terrain seed they ran on, and per
+    sign (+, -) the optimised objective, the env reward, the distance walked and whether the robot fell."""
+
+    env: int
+    terrain_seed: int
+    objective: tuple  # (plus, minus)
+    reward: tuple
+    distance: tuple
+    fell: tuple
+
+
 @dataclasses.dataclass
 class PairUpdate:
     params: np.ndarray
@@ -133,6 +146,8 @@ class PairUpdate:
     env_steps: int
     falls: int
     reward_std: float  # sigma_R
+    directions: tuple = ()  # DirectionResult per direction, in direction order
+    update_norm: float = 0.0  # |new params - params|: the size of the step the directions made
 
 
 def episode_seed(run_seed: int, iteration: int, pair: int, direction: int) -> int:
@@ -182,14 +197,16 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         noise=noise,
         trainable=config.trainable,
     )
-    specs, assignments = [], []
+    specs, assignments, terrain_seeds = [], [], []
     for index, pair in enumerate(pairs):
         settings = _settings_tuple(pair.settings)
         terrains = pair.direction_terrains(run_seed, iteration, index, config.directions_at(iteration))
         assignments.append([env for env, _, _ in terrains])
+        terrain_seeds.append([])
         for direction, (_, encoding, terrain_seed) in enumerate(terrains):
             seed = episode_seed(run_seed, iteration, index, direction)
             terrain_seed = terrain_seed if terrain_seed is not None else seed
+            terrain_seeds[-1].append(int(terrain_seed))
             for sign in (1, -1):
                 specs.append(
                     EpisodeSpec(
@@ -218,6 +235,11 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         for outcome in mine:  # merged in spec order: the same result for any number of workers
             stats.merge(outcome.stats)
         rewards = np.array([o.reward for o in mine])
+        results = tuple(
+            DirectionResult(env=int(env), terrain_seed=seed, objective=(plus.objective, minus.objective),
+                            reward=(plus.reward, minus.reward), distance=(plus.distance, minus.distance),
+                            fell=(bool(plus.fell), bool(minus.fell)))
+            for env, seed, plus, minus in zip(assignments[index], terrain_seeds[index], mine[0::2], mine[1::2]))
         updates.append(
             PairUpdate(
                 params=new_params,
@@ -228,6 +250,8 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
                 env_steps=int(sum(o.steps for o in mine)),
                 falls=int(sum(o.fell for o in mine)),
                 reward_std=sigma,
+                directions=results,
+                update_norm=float(np.linalg.norm(new_params - np.asarray(pair.params, dtype=np.float64))),
             )
         )
     return updates

@@ -1,20 +1,37 @@
-"""The curricula by name, as ``poet run`` knows them."""
+"""The teachers by name, as ``poet run`` knows them; ``register`` adds one (``docs/adding-a-curriculum.md``)."""
 
 from __future__ import annotations
 
-from poet.curricula import (close_poet, generalist, levels, open_generalist, open_poet, ramp, random_terrains,
-                            specialists)
+from poet.curricula.teacher import check_teacher
 
-ALGORITHMS = {module.name: module for module in (specialists, generalist, open_poet, close_poet, open_generalist,
-                                                    random_terrains, levels, ramp)}
+TEACHERS: dict[str, type] = {}
 
-DESCRIPTIONS = {
-    "specialists": "Alg. 1: one agent per grid cell, MAP-Elites style",
-    "generalist": "Alg. 2: one agent trained on sampled grid cells",
-    "open-poet": "Alg. 3: POET, envs and agents coevolve (mutation, minimal criterion, novelty, transfers)",
-    "close-poet": "Alg. 4: POET's pairs and transfers on the fixed grid",
-    "open-generalist": "Alg. 5: one agent, POET-style terrain generation",
-    "random": "baseline: one agent on terrains drawn at random each iteration (domain randomisation)",
-    "levels": "baseline: one agent, four ladders of terrain levels, promoted and demoted",
-    "ramp": "baseline: one agent, from flat ground towards target terrains, a step on each success",
-}
+
+def register(cls):
+    """Add the teacher class ``cls`` under ``cls.name``; ValueError (one line) if it is not a whole teacher or
+    its name is taken.  Usable as a class decorator."""
+    check_teacher(cls)
+    if cls.name in TEACHERS and TEACHERS[cls.name] is not cls:
+        raise ValueError(f"a teacher named {cls.name!r} is already registered ({TEACHERS[cls.name].__name__})")
+    TEACHERS[cls.name] = cls
+    return cls
+
+
+def _register_builtin() -> None:
+    from poet.curricula.close_poet import ClosePoet
+    from poet.curricula.generalist import Generalist
+    from poet.curricula.levels import TerrainLevels
+    from poet.curricula.open_generalist import OpenGeneralist
+    from poet.curricula.open_poet import OpenPoet
+    from poet.curricula.ramp import Ramp
+    from poet.curricula.random_terrains import DomainRandomisation
+    from poet.curricula.specialists import Specialists
+
+    for cls in (Specialists, Generalist, OpenPoet, ClosePoet, OpenGeneralist, DomainRandomisation, TerrainLevels,
+                Ramp):
+        register(cls)
+
+
+_register_builtin()
+ALGORITHMS = TEACHERS  # the name the CLI and sweeps use
+DESCRIPTIONS = {name: cls.description for name, cls in TEACHERS.items()}

@@ -8,31 +8,59 @@ and every ``transfer_every`` iterations the transfers.  No envs are added.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from poet.curricula.open_poet import pair_lesson
 from poet.curricula.population import Member, Population
-from poet.curricula.transfers import attempt_transfers
-
-name = "close-poet"
-uses_grid = True
+from poet.curricula.teacher import Report, Teacher
+from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, attempt_transfers
 
 
-def initialise(run, pool):
-    cells = run.grid
-    if run.config.population < len(cells):
-        cells = [cells[int(i)] for i in np.linspace(0, len(cells) - 1, run.config.population).round()]
-    state = run.new_state(Population(len(cells)))
-    for cell in cells:
-        env = run.make_env(state, cell["encoding"], name=cell["name"])
-        state.archive.add(env)
-        state.population.add(Member(env.id, run.init_agent(f"agent_{cell['name']}")))
-    return state
+@dataclasses.dataclass
+class Settings(TransferSettings):
+    population: int = 8  # grid cells, spread evenly, when fewer than the grid's
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.population < 1:
+            raise ValueError("population must be at least 1")
 
 
-def iteration(run, pool, state, rng) -> dict:
-    members = state.population.members
-    row = run.ars_steps(pool, state, [m.agent for m in members], [[state.archive.env(m.env_id)] for m in members])
-    transfers = []
-    if (state.iteration + 1) % run.config.transfer_every == 0:
-        transfers = attempt_transfers(run, pool, state)
-    return {**row, "transfers": sum(t["taken"] for t in transfers), "transfer_log": transfers}
+@dataclasses.dataclass
+class State:
+    pairs: Population
+
+
+class ClosePoet(Teacher):
+    name = "close-poet"
+    description = "Alg. 4: POET's pairs and transfers on the fixed grid"
+    Settings = Settings
+    State = State
+    uses_grid = True
+    scores_agents = True
+    logs = {"transfers": TRANSFER_COLUMNS}
+
+    def start(self) -> None:
+        school = self.school
+        cells = school.grid
+        if self.settings.population < len(cells):
+            cells = [cells[int(i)] for i in np.linspace(0, len(cells) - 1, self.settings.population).round()]
+        self.state = State(Population(len(cells)))
+        for cell in cells:
+            env = school.make_env(cell["encoding"], name=cell["name"])
+            school.archive.add(env)
+            self.state.pairs.add(Member(env.id, school.init_agent(f"agent_{cell['name']}")))
+
+    def ask(self, rng):
+        return pair_lesson(self.school, self.state.pairs)
+
+    def tell(self, lesson, results) -> Report:
+        transfers = []
+        if (self.school.iteration + 1) % self.settings.transfer_every == 0:
+            transfers = attempt_transfers(self.school, self.state.pairs, self.settings)
+        return Report(agents_replaced=sum(t["taken"] for t in transfers), logs={"transfers": transfers})
+
+    def agents(self):
+        return self.state.pairs.agents()

@@ -10,29 +10,63 @@ back to what it was before the iteration, as in MAP-Elites.
 
 from __future__ import annotations
 
-import numpy as np
+import dataclasses
 
-from poet.curricula.grid_sampling import explore, sample_start_and_destination
-
-name = "generalist"
-uses_grid = True
-
-
-def initialise(run, pool):
-    from poet.curricula.grid_sampling import grid_initialise
-
-    return grid_initialise(run, pool, with_agents=False)
+from poet.curricula.grid_sampling import (SAMPLING_MODES, GridScores, best_of_exploration, exploration_lesson,
+                                          grid_start, sample_start_and_destination)
+from poet.curricula.population import Agent
+from poet.curricula.specialists import cell_progress
+from poet.curricula.teacher import Report, Teacher
 
 
-def iteration(run, pool, state, rng) -> dict:
-    scores = state.extras["cell_scores"]
-    _, destination = sample_start_and_destination(rng, scores, mode=run.config.sampling, ceiling=state.extras["ceiling"])
-    trainee = state.generalist.copy()
-    best, row = explore(run, pool, state, [trainee], [destination])
-    (score, agent), = best
-    improved = score > scores[destination]
-    if improved:
-        scores[destination] = score
-        state.generalist = agent.copy(name="generalist", origin=f"trained on cell {destination} at iteration {state.iteration}")
-        state.archive.record_best(state.population.members[destination].env_id, "generalist", score)
-    return {**row, "mean_score": float(np.mean(scores)), "max_score": float(np.max(scores)), "transfers": int(improved)}
+@dataclasses.dataclass
+class Settings:
+    sampling: str = "uniform"  # the destination cell: "uniform" or "weighted" (grid_sampling)
+
+    def __post_init__(self):
+        if self.sampling not in SAMPLING_MODES:
+            raise ValueError(f"sampling must be one of {SAMPLING_MODES}")
+
+
+@dataclasses.dataclass
+class State:
+    generalist: Agent
+    cells: list[int]  # env id by grid cell
+    scores: GridScores
+    destination: int = 0  # this iteration's cell
+
+
+class Generalist(Teacher):
+    name = "generalist"
+    description = "Alg. 2: one agent trained on sampled grid cells"
+    Settings = Settings
+    State = State
+    uses_grid = True
+    scores_agents = True
+
+    def start(self) -> None:
+        cells, _, scores = grid_start(self.school, with_agents=False)
+        self.state = State(self.school.init_agent("generalist"), cells, scores)
+
+    def _env(self):
+        return self.school.archive.env(self.state.cells[self.state.destination])
+
+    def ask(self, rng):
+        scores = self.state.scores
+        _, self.state.destination = sample_start_and_destination(rng, scores.cells, mode=self.settings.sampling,
+                                                                 ceiling=scores.ceiling)
+        return exploration_lesson(self.school, [self.state.generalist.copy()], [self._env()])
+
+    def tell(self, lesson, results) -> Report:
+        state = self.state
+        (score, agent), = best_of_exploration(self.school, [self._env()], results)
+        improved = score > state.scores.cells[state.destination]
+        if improved:
+            state.scores.cells[state.destination] = score
+            state.generalist = agent.copy(name="generalist", origin=f"trained on cell {state.destination} at "
+                                                                    f"iteration {self.school.iteration}")
+            self.school.archive.record_best(self._env().id, "generalist", score)
+        return Report(agents_replaced=int(improved), progress=cell_progress(state.scores))
+
+    def agents(self):
+        return [self.state.generalist]

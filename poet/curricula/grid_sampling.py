@@ -8,9 +8,22 @@ drawn; ``ceiling`` is the score on flat ground (what walking well earns).
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from poet.curricula.population import Agent
+from poet.curricula.teacher import Lesson, Trainee
+
 SAMPLING_MODES = ("uniform", "weighted")
+
+
+@dataclasses.dataclass
+class GridScores:
+    """The best score reached on each grid cell (n,), and ``ceiling``, the init agent's score on flat ground."""
+
+    cells: list[float]
+    ceiling: float
 
 
 def cell_probabilities(scores, *, mode: str, ceiling: float, floor: float = 0.05) -> np.ndarray:
@@ -33,41 +46,37 @@ def sample_start_and_destination(rng: np.random.Generator, scores, *, mode: str,
     return start, destination
 
 
-def explore(run, pool, state, agents: list, destinations: list[int]) -> tuple[list, dict]:
-    """``ars_steps`` ARS steps of each agent on its destination cell, all in one batch per step.
+def exploration_lesson(school, agents: list[Agent], envs: list) -> Lesson:
+    """``ars_steps`` ARS steps of each agent on its destination env, all agents in one batch per step."""
+    return Lesson.repeated([Trainee(agent, [env]) for agent, env in zip(agents, envs)], school.config.ars_steps)
 
-    After every step each agent is scored on its destination; returns per
-    agent the best (score, copy of the agent at that step) seen, and the
-    last step's optimisation numbers.
-    """
-    envs = [state.archive.env(state.population.members[d].env_id) for d in destinations]
-    best = [(float("-inf"), None)] * len(agents)
-    row = {}
-    for _ in range(run.config.ars_steps):
-        row = run.ars_steps(pool, state, agents, [[env] for env in envs], steps=1)
-        scores = run.score_pairs(pool, state, agents, envs, purpose="evaluation")
-        for index, (agent, score) in enumerate(zip(agents, scores)):
+
+def best_of_exploration(school, envs: list, results) -> list[tuple[float, Agent]]:
+    """Per explored agent, the best (score, agent) over the lesson's steps: after every step each agent is
+    scored on its destination (``evaluation`` episodes), as MAP-Elites keeps the best it has seen."""
+    best = [(float("-inf"), None)] * len(envs)
+    for step in results:
+        scores = school.score_pairs([r.agent for r in step], envs, purpose="evaluation")
+        for index, (result, score) in enumerate(zip(step, scores)):
             if score > best[index][0]:
-                best[index] = (float(score), agent.copy())
-    return best, row
+                best[index] = (float(score), result.agent.copy())
+    return best
 
 
-def grid_initialise(run, pool, *, with_agents: bool):
-    """Envs from the grid, one member per cell (with a copy of the pre-trained agent each, or none), cell scores."""
-    from poet.curricula.population import Member, Population
-
-    generalist = None if with_agents else run.init_agent("generalist")
-    state = run.new_state(Population(len(run.grid)), generalist=generalist)
-    for cell in run.grid:
-        env = run.make_env(state, cell["encoding"], name=cell["name"])
-        state.archive.add(env)
-        state.population.add(Member(env.id, run.init_agent(f"cell_{cell['name']}") if with_agents else None))
-    envs = [state.archive.env(i) for i in state.population.env_ids()]
+def grid_start(school, *, with_agents: bool) -> tuple[list[int], list, GridScores]:
+    """Envs from the grid in the archive (one per cell, with a copy of the init agent each, or none), and the
+    init agent's score on every cell and on flat ground; returns (env ids by cell, agents by cell or Nones,
+    the scores)."""
+    envs, agents = [], []
+    for cell in school.grid:
+        env = school.make_env(cell["encoding"], name=cell["name"])
+        school.archive.add(env)
+        envs.append(env)
+        agents.append(school.init_agent(f"cell_{cell['name']}") if with_agents else None)
     # The cells and, for weighted sampling, flat ground (what walking well earns), in one batch.
-    flat = run.make_env(state, (0.0,) * 8)
-    table = run.score(pool, state, [run.init_agent("init")], envs + [flat], purpose="evaluation")
-    state.extras["cell_scores"] = [float(s) for s in table.score[0, :-1]]
-    state.extras["ceiling"] = float(table.score[0, -1])
+    flat = school.make_env((0.0,) * 8)
+    table = school.score([school.init_agent("init")], envs + [flat], purpose="evaluation")
+    scores = GridScores([float(s) for s in table.score[0, :-1]], float(table.score[0, -1]))
     for index, env in enumerate(envs):
-        state.archive.record_best(env.id, "init", state.extras["cell_scores"][index])
-    return state
+        school.archive.record_best(env.id, "init", scores.cells[index])
+    return [env.id for env in envs], agents, scores

@@ -13,55 +13,91 @@ at least ``levels_promote_m`` with no fall goes up, below
 
 from __future__ import annotations
 
-name = "levels"
-uses_grid = True
+import dataclasses
+
+from poet.curricula.population import Agent
+from poet.curricula.progression import next_level
+from poet.curricula.stepping import check_generalist_step, generalist_lesson
+from poet.curricula.teacher import Report, Teacher
 
 
-def ladders(run) -> dict[str, list[int]]:
+@dataclasses.dataclass
+class Settings:
+    population: int = 8  # slots of the env list
+    generalist_step: str = "sequential"
+    levels_promote_m: float = 1.3  # about 70% of what the pre-trained policy walks on flat ground (1.8 m)
+    levels_demote_m: float = 0.6  # a third of it
+
+    def __post_init__(self):
+        if self.population < 1:
+            raise ValueError("population must be at least 1")
+        check_generalist_step(self.generalist_step)
+        if self.levels_demote_m > self.levels_promote_m:
+            raise ValueError("levels_demote_m must not exceed levels_promote_m")
+
+
+@dataclasses.dataclass
+class State:
+    generalist: Agent
+    cells: list[int]  # env id by grid cell
+    levels: dict[str, int]  # each ladder's current level
+    turn: int = 0
+
+
+def ladders(grid) -> dict[str, list[int]]:
     """Per terrain type, the grid cell indices by level (levels 1..n, in order)."""
     out: dict[str, list[int]] = {}
-    for index, cell in sorted(enumerate(run.grid), key=lambda item: (item[1]["type"], item[1]["level"])):
+    for index, cell in sorted(enumerate(grid), key=lambda item: (item[1]["type"], item[1]["level"])):
         out.setdefault(cell["type"], []).append(index)
     return out
 
 
-def initialise(run, pool):
-    from poet.curricula.population import Member, Population
+class TerrainLevels(Teacher):
+    name = "levels"
+    description = "baseline: one agent, four ladders of terrain levels, promoted and demoted"
+    Settings = Settings
+    State = State
+    uses_grid = True
+    scores_agents = True
 
-    state = run.new_state(Population(len(run.grid)), generalist=run.init_agent("generalist"))
-    for cell in run.grid:
-        env = run.make_env(state, cell["encoding"], name=cell["name"])
-        state.archive.add(env)
-        state.population.add(Member(env.id, None))
-    state.extras["levels"] = {kind: 1 for kind in ladders(run)}
-    return state
+    def start(self) -> None:
+        cells = []
+        for cell in self.school.grid:
+            env = self.school.make_env(cell["encoding"], name=cell["name"])
+            self.school.archive.add(env)
+            cells.append(env.id)
+        self.state = State(self.school.init_agent("generalist"), cells, {kind: 1 for kind in ladders(self.school.grid)})
 
+    def _env(self, cell: int):
+        return self.school.archive.env(self.state.cells[cell])
 
-def iteration(run, pool, state, rng) -> dict:
-    from poet.curricula.progression import next_level
+    def ask(self, rng):
+        ladder, levels = ladders(self.school.grid), self.state.levels
+        kinds = list(ladder)
+        cells = []
+        for slot in range(self.settings.population):
+            kind = kinds[slot % len(kinds)]
+            level = levels[kind] if slot < len(kinds) else int(rng.integers(1, levels[kind] + 1))
+            cells.append(ladder[kind][level - 1])
+        lesson, self.state.turn = generalist_lesson(self.state.generalist, [self._env(c) for c in cells],
+                                                    steps=self.school.config.ars_steps,
+                                                    mode=self.settings.generalist_step, turn=self.state.turn)
+        return lesson
 
-    ladder = ladders(run)
-    kinds = list(ladder)
-    levels = state.extras["levels"]
-    cells = []
-    for slot in range(run.config.population):
-        kind = kinds[slot % len(kinds)]
-        level = levels[kind] if slot < len(kinds) else int(rng.integers(1, levels[kind] + 1))
-        cells.append(ladder[kind][level - 1])
+    def tell(self, lesson, results) -> Report:
+        ladder, levels = ladders(self.school.grid), self.state.levels
+        kinds = list(ladder)
+        current = [self._env(ladder[kind][levels[kind] - 1]) for kind in kinds]
+        table = self.school.score([self.state.generalist], current, purpose="evaluation")
+        for index, kind in enumerate(kinds):
+            self.school.archive.record_best(current[index].id, "generalist", float(table.score[0, index]))
+            levels[kind] = next_level(levels[kind], distance=float(table.distance[0, index]),
+                                      fell=float(table.fell[0, index]), top=len(ladder[kind]),
+                                      promote_m=self.settings.levels_promote_m, demote_m=self.settings.levels_demote_m)
+        return Report(progress={f"level_{kind}": levels[kind] for kind in kinds})
 
-    def env_of(cell: int):
-        return state.archive.env(state.population.members[cell].env_id)
+    def agents(self):
+        return [self.state.generalist]
 
-    row = run.generalist_steps(pool, state, [env_of(cell) for cell in cells])
-    current = [env_of(ladder[kind][levels[kind] - 1]) for kind in kinds]
-    table = run.score(pool, state, [state.generalist], current, purpose="evaluation")
-    moves = 0
-    for index, kind in enumerate(kinds):
-        state.archive.record_best(current[index].id, "generalist", float(table.score[0, index]))
-        new = next_level(levels[kind], distance=float(table.distance[0, index]), fell=float(table.fell[0, index]),
-                         top=len(ladder[kind]), promote_m=run.config.levels_promote_m,
-                         demote_m=run.config.levels_demote_m)
-        moves += new != levels[kind]
-        levels[kind] = new
-    return {**row, "mean_score": float(table.score.mean()), "max_score": float(table.score.max()),
-            "admitted": moves, "progress": {f"level_{kind}": levels[kind] for kind in kinds}}
+    def active_env_ids(self):
+        return list(self.state.cells)

@@ -8,42 +8,82 @@ evaluation episodes and its criterion score measured on another.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from poet.curricula.criterion import MinimalCriterion
 from poet.curricula.environment import Environment
 from poet.curricula.novelty import novelties
+from poet.curricula.sources import Mutation
 
 
-def admit_child(run, pool, state, rng: np.random.Generator, agents: list) -> tuple[Environment | None, int]:
-    """Admit at most one child env to the archive; returns (it or None, index of its best agent in ``agents``)."""
-    config = run.config
-    parents = sorted(set(state.population.env_ids()))
-    encodings = [state.archive.env(i).encoding for i in parents]
-    first_id = state.archive.next_id()
-    children = [Environment.make(first_id + k, encoding, run_seed=run.seed, parent=parents[p], created=state.iteration,
-                                 seeds_per_env=config.terrain_seeds_per_env)
-                for k, (p, encoding) in enumerate(config.mutation().children(encodings, config.children, rng))]
-    table = run.score(pool, state, agents, children, purpose="criterion")
+@dataclasses.dataclass
+class OpenEndedSettings:
+    """``population`` envs (or pairs) at once; ``children`` mutated per iteration (``Mutation``); the minimal
+    criterion's bounds (``MinimalCriterion``); novelty against the ``novelty_k`` nearest archived envs."""
+
+    population: int = 8
+    children: int = 8
+    mutation_probability: float = 0.5
+    mutation_scale: float = 0.15
+    mc_lower: float = 15.0
+    mc_upper: float = 35.0
+    novelty_k: int = 5
+
+    def __post_init__(self):
+        if self.population < 1 or self.children < 1 or self.novelty_k < 1:
+            raise ValueError("population, children and novelty_k must be at least 1")
+        self.criterion()
+        self.mutation()
+
+    def criterion(self) -> MinimalCriterion:
+        return MinimalCriterion(self.mc_lower, self.mc_upper)
+
+    def mutation(self) -> Mutation:
+        return Mutation(self.mutation_probability, self.mutation_scale)
+
+
+@dataclasses.dataclass
+class Admission:
+    """What the last admission attempt saw: how many children passed, and every child's criterion score."""
+
+    passed: int = 0
+    scores: list[float] = dataclasses.field(default_factory=list)
+
+
+def admit_child(school, rng: np.random.Generator, agents: list, parents: list[int],
+                settings: OpenEndedSettings) -> tuple[Environment | None, int, Admission]:
+    """Admit at most one child of the envs ``parents`` (ids) to the archive.
+
+    Returns (the child or None, index of its best agent in ``agents`` or -1, what the attempt saw).
+    """
+    archive = school.archive
+    parents = sorted(set(parents))
+    encodings = [archive.env(i).encoding for i in parents]
+    first_id = archive.next_id()
+    children = [school.make_env(encoding, parent=parents[p], id=first_id + k)
+                for k, (p, encoding) in enumerate(settings.mutation().children(encodings, settings.children, rng))]
+    table = school.score(agents, children, purpose="criterion")
     best_scores, best_agents = table.score.max(axis=0), table.score.argmax(axis=0)
     if len({agent.fingerprint() for agent in agents}) > 1:
         # The largest of many agents' noisy scores overrates the best one (the winner's curse), and by more
         # the more agents there are: choose the best agent on these episodes, score it on fresh ones.
-        best_scores = run.score_pairs(pool, state, [agents[int(i)] for i in best_agents], children,
-                                      purpose="criterion", fresh=True)
-    passing = np.flatnonzero(run.config.criterion().filter(best_scores))
-    state.extras["criterion_passed"] = int(len(passing))
-    state.extras["criterion_scores"] = [round(float(s), 3) for s in best_scores]
+        best_scores = school.score_pairs([agents[int(i)] for i in best_agents], children, purpose="criterion",
+                                         fresh=True)
+    passing = np.flatnonzero(settings.criterion().filter(best_scores))
+    seen = Admission(int(len(passing)), [round(float(s), 3) for s in best_scores])
     if len(passing) == 0:
-        return None, -1
-    novelty = novelties([children[i].encoding for i in passing], state.archive.encodings(), k=config.novelty_k)
+        return None, -1, seen
+    novelty = novelties([children[i].encoding for i in passing], archive.encodings(), k=settings.novelty_k)
     chosen = int(passing[int(np.argmax(novelty))])  # argmax: the first of equals, so ties are deterministic
     child = children[chosen]
-    state.archive.add(child, novelty=float(novelty.max()), criterion_score=float(best_scores[chosen]))
-    state.archive.record_best(child.id, agents[int(best_agents[chosen])].name, float(best_scores[chosen]))
-    return child, int(best_agents[chosen])
+    archive.add(child, novelty=float(novelty.max()), criterion_score=float(best_scores[chosen]))
+    archive.record_best(child.id, agents[int(best_agents[chosen])].name, float(best_scores[chosen]))
+    return child, int(best_agents[chosen]), seen
 
 
-def retire_if_unused(state, member) -> None:
+def retire_if_unused(archive, population, member) -> None:
     """A member left the population: retire its env unless another member still trains on it."""
-    if member is not None and member.env_id not in state.population.env_ids():
-        state.archive.retire(member.env_id)
+    if member is not None and member.env_id not in population.env_ids():
+        archive.retire(member.env_id)

@@ -4,38 +4,71 @@ Start: the pre-trained agent and an env list of ``population`` copies of
 flat ground.  Each iteration: mutate the list's envs into children, admit
 the most novel child the agent passes the minimal criterion on, drop the
 oldest env when the list is over capacity, then train the agent on the
-list: with ``generalist_step = "sequential"`` (the default; the thesis
-trains on each env in turn) ``ars_steps`` ARS steps each on one env of the
-list, taking the envs in turn across iterations, or with ``"batched"``
-``ars_steps`` batched steps (each direction on one env of the list, rewards
-centred per env).  Both spend
-the same steps per iteration, so they admit children at the same pace and
-differ only in what one ARS step sees.
+list (``generalist_step``, ``poet.curricula.stepping``: sequential by
+default, as the thesis trains on each env in turn).
 """
 
 from __future__ import annotations
 
-from poet.curricula.open_ended import admit_child, retire_if_unused
-from poet.curricula.population import Member, Population
+import dataclasses
+
+from poet.curricula.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
+from poet.curricula.population import Agent, Member, Population
+from poet.curricula.stepping import check_generalist_step, generalist_lesson
+from poet.curricula.teacher import Report, Teacher
 from terrains import FLAT
 
-name = "open-generalist"
-uses_grid = False
+
+@dataclasses.dataclass
+class Settings(OpenEndedSettings):
+    # Sequential learned faster than batched at equal env steps (quick budget, 2 seeds each: test score 1.30
+    # against 1.16 m at the end; docs/curricula.md).
+    generalist_step: str = "sequential"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_generalist_step(self.generalist_step)
 
 
-def initialise(run, pool):
-    state = run.new_state(Population(run.config.population), generalist=run.init_agent("generalist"))
-    flat = run.make_env(state, FLAT, name="flat")
-    state.archive.add(flat)
-    for _ in range(run.config.population):
-        state.population.add(Member(flat.id, None))
-    return state
+@dataclasses.dataclass
+class State:
+    generalist: Agent
+    envs: Population  # the env list, no agents
+    turn: int = 0  # sequential steps taken so far
+    admission: Admission = dataclasses.field(default_factory=Admission)
 
 
-def iteration(run, pool, state, rng) -> dict:
-    agent = state.generalist
-    child, _ = admit_child(run, pool, state, rng, [agent])
-    if child is not None:
-        retire_if_unused(state, state.population.add(Member(child.id, None)))
-    row = run.generalist_steps(pool, state, [state.archive.env(i) for i in state.population.env_ids()])
-    return {**row, "admitted": int(child is not None)}
+class OpenGeneralist(Teacher):
+    name = "open-generalist"
+    description = "Alg. 5: one agent, POET-style terrain generation"
+    Settings = Settings
+    State = State
+    scores_agents = True
+
+    def start(self) -> None:
+        school = self.school
+        flat = school.make_env(FLAT, name="flat")
+        school.archive.add(flat)
+        envs = Population(self.settings.population)
+        for _ in range(self.settings.population):
+            envs.add(Member(flat.id, None))
+        self.state = State(school.init_agent("generalist"), envs)
+
+    def ask(self, rng):
+        state, school = self.state, self.school
+        child, _, state.admission = admit_child(school, rng, [state.generalist], state.envs.env_ids(), self.settings)
+        if child is not None:
+            retire_if_unused(school.archive, state.envs, state.envs.add(Member(child.id, None)))
+        envs = [school.archive.env(i) for i in state.envs.env_ids()]
+        lesson, state.turn = generalist_lesson(state.generalist, envs, steps=school.config.ars_steps,
+                                               mode=self.settings.generalist_step, turn=state.turn)
+        return lesson
+
+    def tell(self, lesson, results) -> Report:
+        return Report(progress={"criterion_passed": self.state.admission.passed})
+
+    def agents(self):
+        return [self.state.generalist]
+
+    def active_env_ids(self):
+        return sorted(set(self.state.envs.env_ids()))

@@ -10,40 +10,74 @@ and every ``transfer_every`` iterations the transfers.
 
 from __future__ import annotations
 
-from poet.curricula.open_ended import admit_child, retire_if_unused
+import dataclasses
+
+from poet.curricula.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
 from poet.curricula.population import Member, Population
-from poet.curricula.transfers import attempt_transfers
+from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, attempt_transfers
 from terrains import FLAT
 
-name = "open-poet"
-uses_grid = False
+
+@dataclasses.dataclass
+class Settings(OpenEndedSettings, TransferSettings):
+    def __post_init__(self):
+        OpenEndedSettings.__post_init__(self)
+        TransferSettings.__post_init__(self)
 
 
-def new_agent_name(state) -> str:
-    number = state.extras.get("next_agent", 0)
-    state.extras["next_agent"] = number + 1
-    return f"agent_{number:03d}"
+@dataclasses.dataclass
+class State:
+    pairs: Population  # (env, agent) members
+    next_agent: int = 0  # the number in the next agent's name
+    admission: Admission = dataclasses.field(default_factory=Admission)
 
 
-def initialise(run, pool):
-    state = run.new_state(Population(run.config.population))
-    flat = run.make_env(state, FLAT, name="flat")
-    state.archive.add(flat)
-    for _ in range(run.config.population):
-        state.population.add(Member(flat.id, run.init_agent(new_agent_name(state))))
-    return state
+def pair_lesson(school, pairs: Population) -> Lesson:
+    """``ars_steps`` ARS steps of every pair's agent on its env, all pairs in one batch per step."""
+    trainees = [Trainee(m.agent, [school.archive.env(m.env_id)]) for m in pairs.members]
+    return Lesson.repeated(trainees, school.config.ars_steps)
 
 
-def iteration(run, pool, state, rng) -> dict:
-    agents = state.population.agents()
-    child, best = admit_child(run, pool, state, rng, agents)
-    if child is not None:
-        agent = agents[best].copy(name=new_agent_name(state), origin=f"{agents[best].name} at iteration {state.iteration}")
-        retire_if_unused(state, state.population.add(Member(child.id, agent)))
-    members = state.population.members
-    row = run.ars_steps(pool, state, [m.agent for m in members], [[state.archive.env(m.env_id)] for m in members])
-    transfers = []
-    if (state.iteration + 1) % run.config.transfer_every == 0:
-        transfers = attempt_transfers(run, pool, state)
-    return {**row, "admitted": int(child is not None), "transfers": sum(t["taken"] for t in transfers),
-            "transfer_log": transfers}
+class OpenPoet(Teacher):
+    name = "open-poet"
+    description = "Alg. 3: POET, envs and agents coevolve (mutation, minimal criterion, novelty, transfers)"
+    Settings = Settings
+    State = State
+    scores_agents = True
+    logs = {"transfers": TRANSFER_COLUMNS}
+
+    def _agent_name(self) -> str:
+        number = self.state.next_agent
+        self.state.next_agent += 1
+        return f"agent_{number:03d}"
+
+    def start(self) -> None:
+        school = self.school
+        flat = school.make_env(FLAT, name="flat")
+        school.archive.add(flat)
+        self.state = State(Population(self.settings.population))
+        for _ in range(self.settings.population):
+            self.state.pairs.add(Member(flat.id, school.init_agent(self._agent_name())))
+
+    def ask(self, rng):
+        state, school = self.state, self.school
+        agents = state.pairs.agents()
+        child, best, state.admission = admit_child(school, rng, agents, state.pairs.env_ids(), self.settings)
+        if child is not None:
+            agent = agents[best].copy(name=self._agent_name(), origin=f"{agents[best].name} at iteration {school.iteration}")
+            retire_if_unused(school.archive, state.pairs, state.pairs.add(Member(child.id, agent)))
+        return pair_lesson(school, state.pairs)
+
+    def tell(self, lesson, results) -> Report:
+        transfers = []
+        if (self.school.iteration + 1) % self.settings.transfer_every == 0:
+            transfers = attempt_transfers(self.school, self.state.pairs, self.settings)
+        return Report(agents_replaced=sum(t["taken"] for t in transfers), logs={"transfers": transfers},
+                      progress={"criterion_passed": self.state.admission.passed})
+
+    def agents(self):
+        return self.state.pairs.agents()
+
+    def active_env_ids(self):
+        return sorted(set(self.state.pairs.env_ids()))

@@ -34,14 +34,17 @@ class Member:
     agent: Agent | None  # None for a generalist's env list
 
 
+@dataclasses.dataclass
 class Population:
     """Members in admission order; ``add`` retires and returns the oldest member when over ``capacity``."""
 
-    def __init__(self, capacity: int, members=()):
-        if capacity < 1:
+    capacity: int
+    members: list[Member] = dataclasses.field(default_factory=list)
+
+    def __post_init__(self):
+        if self.capacity < 1:
             raise ValueError("population capacity must be at least 1")
-        self.capacity = capacity
-        self.members: list[Member] = list(members)
+        self.members = list(self.members)
 
     def __len__(self) -> int:
         return len(self.members)

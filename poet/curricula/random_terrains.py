@@ -12,28 +12,51 @@ env steps.
 
 from __future__ import annotations
 
+import dataclasses
+
+from poet.curricula.population import Agent
 from poet.curricula.sources import RandomBox
-
-name = "random"
-uses_grid = False
+from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
 
 
-def initialise(run, pool):
-    from poet.curricula.population import Population
+@dataclasses.dataclass
+class Settings:
+    population: int = 8  # terrains per iteration
+    random_type_probability: float = 0.5
 
-    return run.new_state(Population(run.config.population), generalist=run.init_agent("generalist"))
+    def __post_init__(self):
+        if self.population < 1:
+            raise ValueError("population must be at least 1")
+        RandomBox(self.random_type_probability)
 
 
-def iteration(run, pool, state, rng) -> dict:
-    from poet.curricula.population import Member
+@dataclasses.dataclass
+class State:
+    generalist: Agent
 
-    box = RandomBox(run.config.random_type_probability)
-    for env_id in state.archive.active_ids():
-        state.archive.retire(env_id)
-    envs = []
-    for _ in range(run.config.population):
-        env = run.make_env(state, box.draw(rng))
-        state.archive.add(env)
-        envs.append(env)
-    state.population.members = [Member(env.id, None) for env in envs]
-    return run.ars_steps(pool, state, [state.generalist], [envs])
+
+class DomainRandomisation(Teacher):
+    name = "random"
+    description = "baseline: one agent on terrains drawn at random each iteration (domain randomisation)"
+    Settings = Settings
+    State = State
+
+    def start(self) -> None:
+        self.state = State(self.school.init_agent("generalist"))
+
+    def ask(self, rng):
+        archive, box = self.school.archive, RandomBox(self.settings.random_type_probability)
+        for env_id in archive.active_ids():
+            archive.retire(env_id)
+        envs = []
+        for _ in range(self.settings.population):
+            env = self.school.make_env(box.draw(rng))
+            archive.add(env)
+            envs.append(env)
+        return Lesson.repeated([Trainee(self.state.generalist, envs)], self.school.config.ars_steps)
+
+    def tell(self, lesson, results) -> Report:
+        return Report()
+
+    def agents(self):
+        return [self.state.generalist]

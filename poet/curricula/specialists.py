@@ -11,32 +11,77 @@ agent.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from poet.curricula.grid_sampling import explore, grid_initialise, sample_start_and_destination
-
-name = "specialists"
-uses_grid = True
-
-
-def initialise(run, pool):
-    return grid_initialise(run, pool, with_agents=True)
+from poet.curricula.grid_sampling import (SAMPLING_MODES, GridScores, best_of_exploration, exploration_lesson,
+                                          grid_start, sample_start_and_destination)
+from poet.curricula.population import Agent
+from poet.curricula.teacher import Report, Teacher
 
 
-def iteration(run, pool, state, rng) -> dict:
-    scores = state.extras["cell_scores"]
-    members = state.population.members
-    samples = [sample_start_and_destination(rng, scores, mode=run.config.sampling, ceiling=state.extras["ceiling"])
-               for _ in range(run.config.samples_per_iteration)]
-    trainees = [members[start].agent.copy() for start, _ in samples]
-    best, row = explore(run, pool, state, trainees, [destination for _, destination in samples])
-    improved = 0
-    for (start, destination), (score, agent) in zip(samples, best):
-        if score > scores[destination]:  # a later sample to the same cell must beat this one
-            scores[destination] = score
-            members[destination].agent = agent.copy(
-                name=members[destination].agent.name,
-                origin=f"{members[start].agent.name} trained on cell {destination} at iteration {state.iteration}")
-            state.archive.record_best(members[destination].env_id, members[destination].agent.name, score)
-            improved += 1
-    return {**row, "mean_score": float(np.mean(scores)), "max_score": float(np.max(scores)), "transfers": improved}
+@dataclasses.dataclass
+class Settings:
+    sampling: str = "uniform"  # the destination cell: "uniform" or "weighted" (grid_sampling)
+    samples_per_iteration: int = 1
+
+    def __post_init__(self):
+        if self.sampling not in SAMPLING_MODES:
+            raise ValueError(f"sampling must be one of {SAMPLING_MODES}")
+        if self.samples_per_iteration < 1:
+            raise ValueError("samples_per_iteration must be at least 1")
+
+
+@dataclasses.dataclass
+class State:
+    cells: list[int]  # env id by grid cell
+    cell_agents: list[Agent]  # by grid cell
+    scores: GridScores
+    samples: list[list[int]] = dataclasses.field(default_factory=list)  # this iteration's (start, destination)
+
+
+class Specialists(Teacher):
+    name = "specialists"
+    description = "Alg. 1: one agent per grid cell, MAP-Elites style"
+    Settings = Settings
+    State = State
+    uses_grid = True
+    scores_agents = True
+
+    def start(self) -> None:
+        cells, agents, scores = grid_start(self.school, with_agents=True)
+        self.state = State(cells, agents, scores)
+
+    def _env(self, cell: int):
+        return self.school.archive.env(self.state.cells[cell])
+
+    def ask(self, rng):
+        scores = self.state.scores
+        self.state.samples = [list(sample_start_and_destination(rng, scores.cells, mode=self.settings.sampling,
+                                                                ceiling=scores.ceiling))
+                              for _ in range(self.settings.samples_per_iteration)]
+        trainees = [self.state.cell_agents[start].copy() for start, _ in self.state.samples]
+        return exploration_lesson(self.school, trainees, [self._env(d) for _, d in self.state.samples])
+
+    def tell(self, lesson, results) -> Report:
+        state, archive = self.state, self.school.archive
+        best = best_of_exploration(self.school, [self._env(d) for _, d in state.samples], results)
+        improved = 0
+        for (start, destination), (score, agent) in zip(state.samples, best):
+            if score > state.scores.cells[destination]:  # a later sample to the same cell must beat this one
+                state.scores.cells[destination] = score
+                old = state.cell_agents[destination]
+                state.cell_agents[destination] = agent.copy(
+                    name=old.name, origin=f"{state.cell_agents[start].name} trained on cell {destination} at "
+                                          f"iteration {self.school.iteration}")
+                archive.record_best(self._env(destination).id, old.name, score)
+                improved += 1
+        return Report(agents_replaced=improved, progress=cell_progress(state.scores))
+
+    def agents(self):
+        return list(self.state.cell_agents)
+
+
+def cell_progress(scores: GridScores) -> dict:
+    return {"cell_score_mean": float(np.mean(scores.cells)), "cell_score_max": float(np.max(scores.cells))}

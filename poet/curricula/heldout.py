@@ -1,0 +1,84 @@
+"""The held-out test sets of a curriculum run: the periodic test and the budget test, into ``test.csv``.
+
+Not charged to the budget, so a run's budget buys the same learning
+whatever its test schedule.  Every ``test_every`` iterations: the
+hand-made set on ``test_terrain_seeds`` terrain seeds and the broad set's
+first ``broad_test_terrains`` terrains; at the budget (the agents of the
+last iteration that ended within it) both sets whole.
+"""
+
+from __future__ import annotations
+
+import csv
+
+from poet.curricula.environment import derived_seed
+from poet.curricula.scoring import EpisodeJob, run_jobs
+
+TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
+                "fell", "final_heading_deg", "test_set", "at_budget")
+
+
+def test_summary(rows, *, iteration: int, episodes_per_terrain: int) -> dict:
+    """The run's test score from one test's ``test.csv`` rows (``TEST_COLUMNS`` order).
+
+    The same answer as ``poet plot compare`` (``poet.analysis.answers``): one
+    agent answers for itself; a population answers each test episode with the
+    agent best on the episodes sharing neither its terrain seed nor its
+    episode index, so that the number a run prints is not the best of many
+    noisy means.  Returns the mean distance over terrains and the falls
+    among the answering episodes (``episodes_per_terrain`` per terrain).
+    """
+    import pandas as pd
+
+    from poet.analysis import answers
+
+    answer = answers(pd.DataFrame(rows, columns=list(TEST_COLUMNS)))
+    return {"iteration": iteration, "distance": float(answer["distance_m"].mean()),
+            "falls": int(round(float(answer["fell"].sum()) * episodes_per_terrain))}
+
+
+class HeldOutTests:
+    """The run's two test sets (lists of terrains with ``name``, ``encoding``, ``seed``) and how to run them."""
+
+    def __init__(self, *, config, seed: int, handmade: list[dict], broad: list[dict], path):
+        self.config, self.seed, self.handmade, self.broad, self.path = config, int(seed), handmade, broad, path
+
+    def terrains(self, *, whole: bool = False) -> list[tuple[str, dict, int]]:
+        """(test set name, terrain, terrain seeds) of a periodic test, or of the budget test (``whole``)."""
+        broad = self.broad if whole else self.broad[: self.config.broad_test_terrains]
+        return ([("handmade", terrain, self.config.test_terrain_seeds) for terrain in self.handmade]
+                + [("broad", terrain, 1) for terrain in broad])
+
+    def run(self, pool, agents, *, iteration: int, env_steps: int, at_budget: bool = False, terrains=None):
+        """Every distinct agent on every test terrain and terrain seed; rows appended to ``test.csv``.
+
+        Returns (env steps taken, the hand-made set's summary or None for the budget test).
+        """
+        config = self.config
+        shared = config.test_episode_seeds == "shared"
+        jobs = []
+        for a, agent in enumerate(agents):
+            for test_set, terrain, seeds in (self.terrains() if terrains is None else terrains):
+                for k in range(seeds):
+                    for episode in range(config.test_episodes):
+                        index = episode if shared else k * config.test_episodes + episode
+                        jobs.append(EpisodeJob(a, tuple(terrain["encoding"]), terrain["seed"] + k,
+                                               derived_seed(self.seed, 0x7E57, index),
+                                               (agent.name, terrain["name"], terrain["seed"] + k, episode, test_set)))
+        outcomes, steps = run_jobs(pool, agents, jobs, settings=config.evaluation_settings(), shaping=config.shaping())
+        rows = [[iteration, env_steps, *job.label[:4], round(outcome.reward, 4), round(outcome.distance, 4),
+                 int(outcome.fell), round(outcome.final_heading_deg, 2), job.label[4], int(at_budget)]
+                for job, outcome in zip(jobs, outcomes)]
+        with open(self.path, "a", newline="") as stream:
+            csv.writer(stream).writerows(rows)
+        if at_budget:
+            return steps, None
+        handmade = [row for row, job in zip(rows, jobs) if job.label[4] == "handmade"]
+        return steps, test_summary(handmade, iteration=iteration,
+                                   episodes_per_terrain=config.test_terrain_seeds * config.test_episodes)
+
+    def missing_at_budget(self, iteration: int) -> list:
+        """The terrains the budget test of ``iteration`` still lacks: all, less a periodic test taken there."""
+        tested = iteration % self.config.test_every == 0
+        already = {(name, terrain["name"]) for name, terrain, _ in self.terrains()} if tested else set()
+        return [item for item in self.terrains(whole=True) if (item[0], item[1]["name"]) not in already]

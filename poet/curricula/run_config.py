@@ -1,0 +1,207 @@
+"""A curriculum run's settings: the engine's own (``CurriculumConfig``) and the teacher's (its section).
+
+A config (a budget's preset, a ``--config`` file, a stored ``run.json``)
+is a JSON object whose keys are
+
+* the engine's settings (``CurriculumConfig``: budget, ARS, test sets,
+  env settings and shaping), shared by every algorithm;
+* a teacher's setting (e.g. ``children``): it applies to every algorithm
+  that has a setting of that name (so a sweep's ``{"population": 4}`` sizes
+  them all);
+* an algorithm's name (e.g. ``"levels": {"levels_promote_m": 1.0}``): that
+  algorithm's own section, applied after the keys above; its keys are
+  checked against that teacher's ``Settings``.
+
+Anything else is an unknown key.  ``resolve`` builds every teacher's
+settings, so a bad value for any algorithm fails before anything is
+written.  A run stores the engine's settings and its own section.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from envs.commands import HEADING_GAIN
+from poet.ars import ARSConfig
+from poet.config import ConfigError, from_dict, to_dict
+
+
+@dataclasses.dataclass
+class CurriculumConfig:
+    """The engine's settings, the same for every algorithm; ``docs/curricula.md`` lists each teacher's own."""
+
+    budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
+    ars: ARSConfig = dataclasses.field(
+        # 32 directions, top 16 (the thesis's): with 8 (top 4) the quick open generalist's test score fell
+        # from 1.26 to 0.51 m in 0.44 M env steps; with 32 it rose (docs/curricula.md, first trials).
+        default_factory=lambda: ARSConfig(directions=32, top_directions=16, step_size=0.003, noise=0.01))
+    ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
+    grid_file: str = ""  # "" = runs/grid.json
+    test_set_file: str = ""  # "" = runs/test_set.json, the hand-made hard frontier
+    broad_test_set_file: str = ""  # "" = runs/test_set_broad.json, 60 terrains drawn over the whole encoding space
+    terrain_seeds_per_env: int = 4
+    eval_episodes: int = 2  # per (agent, env): criterion, transfers, grid scores, level checks
+    # The test sets, not charged to the budget: every ``test_every`` iterations the hand-made set on
+    # ``test_terrain_seeds`` terrain seeds and the broad set's first ``broad_test_terrains`` terrains on their
+    # own seed; at the budget (the last iteration that ends within it) both sets whole (``CurriculumRun.run``).
+    test_every: int = 5
+    test_episodes: int = 1
+    test_terrain_seeds: int = 2
+    broad_test_terrains: int = 12
+    # "per_terrain_seed": each terrain seed has its own episode seeds.  "shared": episode i has one seed on every
+    # terrain seed, so on plain stairs (one map whatever the seed) the second seed's episodes are copies; the
+    # runs committed before issue 20 were tested so.
+    test_episode_seeds: str = "per_terrain_seed"
+    # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, kicks, friction,
+    # fall penalty, progress, tilt).
+    reward: str = "thesis"
+    random_pushes: bool = True
+    push_std: float = 30.0
+    randomize_friction: bool = True
+    strong_push_probability: float = 0.5
+    strong_push_force: float = 4000.0
+    start_yaw_range: float = 0.0
+    # The heading loop (envs.commands) in training and in every evaluation, holding the heading along +x;
+    # 0 turns it off (the yaw-rate command is then 0 throughout).
+    heading_gain: float = HEADING_GAIN
+    fall_penalty: float = 10.0
+    progress_weight: float = 10.0
+    progress_cap: float = 2.5
+    tilt_weight: float = 0.2
+    # 0: the heading loop holds the heading; with 0.8 the scores of the policy before steering were mostly
+    # this term (docs/curricula.md, grid calibration).
+    heading_weight: float = 0.0
+    tracking_weight: float = 0.0  # per step, times max(0, 1 - |heading error| / pi) (poet.rollout.Shaping)
+    episode_steps: int = 420  # shorter only for tests
+
+    def __post_init__(self):
+        if self.budget_env_steps < 1 or self.ars_steps < 1 or self.eval_episodes < 1:
+            raise ValueError("budget_env_steps, ars_steps and eval_episodes must be at least 1")
+        if self.test_every < 1 or self.test_episodes < 1 or self.test_terrain_seeds < 1:
+            raise ValueError("test_every, test_episodes and test_terrain_seeds must be at least 1")
+        from envs.rewards import REWARDS
+
+        if self.reward not in REWARDS:
+            raise ValueError(f"unknown reward {self.reward!r}; choose from {sorted(REWARDS)}")
+        if self.push_std < 0 or self.strong_push_force < 0 or not 0 <= self.strong_push_probability <= 1:
+            raise ValueError("push_std and strong_push_force must be at least 0, strong_push_probability in [0, 1]")
+        if self.heading_gain < 0 or self.tracking_weight < 0:
+            raise ValueError("heading_gain and tracking_weight must be at least 0")
+        if self.broad_test_terrains < 0:
+            raise ValueError("broad_test_terrains must be at least 0")
+        if self.test_episode_seeds not in ("shared", "per_terrain_seed"):
+            raise ValueError("test_episode_seeds must be 'shared' or 'per_terrain_seed'")
+        if self.episode_steps < 1 or self.terrain_seeds_per_env < 1:
+            raise ValueError("episode_steps and terrain_seeds_per_env must be at least 1")
+
+    def shaping(self):
+        from poet.rollout import Shaping
+
+        return Shaping(fall_penalty=self.fall_penalty, progress_weight=self.progress_weight,
+                       progress_cap=self.progress_cap, tilt_weight=self.tilt_weight,
+                       heading_weight=self.heading_weight, tracking_weight=self.tracking_weight)
+
+    def training_settings(self) -> dict:
+        return {"reward": self.reward, "random_pushes": self.random_pushes, "push_std": self.push_std,
+                "randomize_friction": self.randomize_friction, "strong_push_probability": self.strong_push_probability,
+                "strong_push_force": self.strong_push_force, "start_yaw_range": self.start_yaw_range,
+                "heading_gain": self.heading_gain, "max_steps": self.episode_steps}
+
+    def evaluation_settings(self) -> dict:
+        """Evaluation, criterion, transfers and the test set: no pushes, facing the target, random friction."""
+        return {"reward": self.reward, "random_pushes": False, "randomize_friction": True,
+                "strong_push_probability": 0.0, "start_yaw_range": 0.0, "heading_gain": self.heading_gain,
+                "max_steps": self.episode_steps}
+
+
+# Budgets: what a run may spend, and the scale of the algorithms that fits it (keys as in a config).
+BUDGETS = {
+    "smoke": {"budget_env_steps": 60_000, "population": 2, "children": 4, "ars_steps": 1, "eval_episodes": 1,
+              "ars": {"directions": 4, "top_directions": 2}, "test_every": 2, "test_episodes": 1,
+              "test_terrain_seeds": 1, "transfer_every": 2},
+    "quick": {"budget_env_steps": 1_300_000},
+    # The long settings with a budget where the long runs' open generalist led domain randomisation by more than
+    # one test moves from the next (0.5 m over the last 1 M steps): docs/scripts/medium_budget.py.
+    "medium": {"budget_env_steps": 4_000_000, "population": 16, "children": 16, "ars_steps": 3,
+               "test_every": 5, "test_episodes": 2},
+    "long": {"budget_env_steps": 20_000_000, "population": 16, "children": 16, "ars_steps": 3,
+             "test_every": 5, "test_episodes": 2},
+    "thesis": {"budget_env_steps": 900_000_000, "population": 32, "children": 32, "ars_steps": 10,
+               "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
+               "transfer_every": 1},
+}
+# Both workers here, in the loop: the mean over the quick runs of seed 1 (alone on the machine), 370-470 s.
+SECONDS_PER_MILLION_STEPS = 410.0
+STARTUP_MINUTES = 0.5  # Ray's start, the first and the last test: the smoke run's whole command took 0.85 min
+# Minutes measured on this machine (2 workers), by (algorithm, budget): smoke is the whole command, quick the
+# loop (metrics.csv's last wall_time_s; Ray's start and the last test add under a minute). docs/curricula.md.
+MEASURED_MINUTES: dict[tuple[str, str], float] = {
+    ("open-generalist", "smoke"): 0.85,
+    ("specialists", "quick"): 10.5,
+    ("generalist", "quick"): 8.8,
+    ("close-poet", "quick"): 8.6,
+    ("open-poet", "quick"): 10.5,
+    ("open-generalist", "quick"): 8.5,
+    ("random", "quick"): 9.7,
+    ("levels", "quick"): 8.9,
+    ("ramp", "quick"): 8.8,
+    ("open-generalist", "long"): 161.3,  # the flagship, seed 0, over three sessions (part shared the machine)
+    ("close-poet", "long"): 154.2,  # seed 0, over two sessions (part shared the machine)
+}
+
+
+def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfig, dict]:
+    """(the engine's config, every teacher's settings by algorithm name) of budget ``budget`` with
+    ``overrides`` on top; ConfigError (one line) for an unknown budget, key or section, or a bad value."""
+    from poet.curricula.algorithms import TEACHERS
+
+    if budget not in BUDGETS:
+        raise ConfigError(f"unknown budget {budget!r}; choose from {sorted(BUDGETS)}")
+    if not isinstance(overrides or {}, dict):
+        raise ConfigError("a config must be a JSON object")
+    common = to_dict(CurriculumConfig())
+    sections = {name: to_dict(cls.Settings()) for name, cls in TEACHERS.items()}
+    for layer, check in ((BUDGETS[budget], False), (overrides or {}, True)):
+        for key, value in layer.items():
+            if key in TEACHERS:
+                continue
+            if key in common:
+                if isinstance(common[key], dict):
+                    if not isinstance(value, dict):
+                        raise ConfigError(f"config key {key!r} must be an object")
+                    unknown = sorted(set(value) - set(common[key]))
+                    if unknown:
+                        raise ConfigError(f"unknown config key(s) {key}.{unknown}; known: {sorted(common[key])}")
+                    common[key] = {**common[key], **value}
+                else:
+                    common[key] = value
+                continue
+            owners = [section for section in sections.values() if key in section]
+            if not owners and check:
+                known = sorted(set(common) | {k for s in sections.values() for k in s} | set(TEACHERS))
+                raise ConfigError(f"unknown config key {key!r}; known: {known}")
+            for section in owners:
+                section[key] = value
+        for name, section in layer.items():
+            if name not in TEACHERS:
+                continue
+            if not isinstance(section, dict):
+                raise ConfigError(f"config section {name!r} must be an object")
+            unknown = sorted(set(section) - set(sections[name]))
+            if unknown:
+                raise ConfigError(f"unknown key(s) {unknown} in config section {name!r}; known: {sorted(sections[name])}")
+            sections[name].update(section)
+    config = from_dict(CurriculumConfig, common, where="config")
+    settings = {name: from_dict(TEACHERS[name].Settings, section, where=f"config section {name!r}")
+                for name, section in sections.items()}
+    return config, settings
+
+
+def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:
+    """The engine's config of budget ``name`` with ``overrides`` on top (every teacher's settings checked)."""
+    return resolve(name, overrides)[0]
+
+
+def stored_config(config: CurriculumConfig, algorithm: str, settings) -> dict:
+    """What ``run.json`` keeps: the engine's settings and the run's own section."""
+    return {**to_dict(config), algorithm: to_dict(settings)}

@@ -1,0 +1,119 @@
+"""Run directories, for pre-training and the curricula alike: run.json, CSV logs and the checkpoint.
+
+A new run refuses a directory that holds anything; a resumed one needs its
+``run.json``, written with the observation layout this code has.  Every
+file a resume trusts is replaced atomically (a temporary file, then
+``os.replace``), so a killed run loses at most the iteration in flight;
+on resume the logs drop the rows written after the checkpoint.  Nothing
+here loads a pickle: checkpoints are ``.npz`` read with
+``allow_pickle=False``, with their structure in one JSON string.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
+from policies.files import atomic_save_npz
+
+RUN_FILE = "run.json"
+CHECKPOINT_FILE = "checkpoint.npz"
+
+
+class RunDirectoryError(ValueError):
+    """A run directory that cannot be used as asked; the message is one line."""
+
+
+def require_new(out: Path) -> None:
+    """A new run goes only into an absent or empty directory."""
+    out = Path(out)
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise RunDirectoryError(f"{out} is not empty (it holds another run); use --resume or another --out")
+
+
+def read_run_json(out: Path, *, required=("seed", "config"), advice: str = "") -> dict:
+    """The stored run description; RunDirectoryError if absent, unreadable, lacking ``required`` keys, or of
+    another observation layout (``advice`` says what to do instead)."""
+    path = Path(out) / RUN_FILE
+    if not path.is_file():
+        raise RunDirectoryError(f"{out} holds no run to resume (no {RUN_FILE})")
+    try:
+        stored = json.loads(path.read_text())
+        # Runs from before the layout was recorded are of the first one.
+        layout = stored.get("observation_version", PREVIOUS_OBSERVATION_VERSIONS[0])
+        missing = [key for key in required if key not in stored]
+    except (json.JSONDecodeError, UnicodeDecodeError, AttributeError, OSError) as error:
+        raise RunDirectoryError(f"{path} is unreadable ({error})") from None
+    if missing:
+        raise RunDirectoryError(f"{path} is unreadable (it lacks {', '.join(missing)})")
+    if layout != OBSERVATION_VERSION:
+        raise RunDirectoryError(f"{out} was trained on observation layout {layout!r}; this code has "
+                                f"{OBSERVATION_VERSION!r}: it cannot be resumed{advice}")
+    return stored
+
+
+def write_run_json(out: Path, document: dict) -> None:
+    """``run.json`` (the directory made if needed), with the project and observation versions added."""
+    from poet import __version__
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    document = {**document, "project_version": __version__, "observation_version": OBSERVATION_VERSION}
+    temporary = out / f".{RUN_FILE}.tmp"
+    temporary.write_text(json.dumps(document, indent=2))
+    os.replace(temporary, out / RUN_FILE)
+
+
+def write_checkpoint(out: Path, document: dict, arrays: dict) -> None:
+    """The checkpoint: ``arrays`` plus ``document`` as one JSON string, replaced atomically."""
+    atomic_save_npz(Path(out) / CHECKPOINT_FILE, state=np.array(json.dumps(document)), **arrays)
+
+
+def read_checkpoint(out: Path) -> tuple[dict, dict]:
+    """(document, arrays) of the checkpoint; RunDirectoryError (one line) if missing or unreadable."""
+    path = Path(out) / CHECKPOINT_FILE
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {key: data[key] for key in data.files}
+        document = json.loads(str(arrays.pop("state"))) if "state" in arrays else {}
+    except (OSError, ValueError, KeyError, EOFError) as error:
+        raise RunDirectoryError(f"checkpoint {path} is missing or unreadable ({error})") from None
+    return document, arrays
+
+
+def start_csv(path: Path, columns) -> None:
+    with open(path, "w", newline="") as stream:
+        csv.writer(stream).writerow(columns)
+
+
+def append_csv(path: Path, rows, *, columns=None) -> None:
+    """Append ``rows``; a log that does not exist yet starts with ``columns`` (logs only some runs write)."""
+    path = Path(path)
+    new = not path.is_file()
+    with open(path, "a", newline="") as stream:
+        writer = csv.writer(stream)
+        if new and columns is not None:
+            writer.writerow(columns)
+        writer.writerows(rows)
+
+
+def csv_header(path: Path) -> list[str]:
+    with open(path, newline="") as stream:
+        return next(csv.reader(stream), [])
+
+
+def truncate_csv(path: Path, keep) -> None:
+    """Keep the header and the rows (lists of strings) for which ``keep(row)`` holds; replaced atomically."""
+    path = Path(path)
+    with open(path, newline="") as stream:
+        rows = list(csv.reader(stream))
+    kept = rows[:1] + [row for row in rows[1:] if row and keep(row)]
+    temporary = path.with_name(f".{path.name}.tmp")
+    with open(temporary, "w", newline="") as stream:
+        csv.writer(stream).writerows(kept)
+    os.replace(temporary, path)
