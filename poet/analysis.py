@@ -72,7 +72,7 @@ def read_run(run_dir) -> dict:
     (``info``: its run.json; ``test`` and ``metrics``: DataFrames)."""
     import pandas as pd
 
-    from poet.sweep import run_status
+    from poet.rundir import run_status
 
     run_dir = Path(run_dir)
     try:
@@ -93,8 +93,18 @@ def read_run(run_dir) -> dict:
     else:
         finished = run_status(run_dir)["status"] == "finished"
     return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
-            "budget": info.get("budget"), "config": _flat(info.get("config", {})), "info": info,
+            "budget": info.get("budget"), "config": _settings(info.get("config", {}), info.get("algorithm")), "info": info,
             "finished": finished, "test": test, "metrics": metrics}
+
+
+def _settings(config: dict, algorithm) -> dict:
+    """A stored config as one flat dict: the engine's keys and the run's own section's keys side by side (as
+    runs from before the sections stored them), other algorithms' sections left out."""
+    from poet.curricula.algorithms import TEACHERS
+
+    config = config or {}
+    own = config.get(algorithm, {}) if isinstance(config.get(algorithm), dict) else {}
+    return {**_flat({k: v for k, v in config.items() if k not in TEACHERS}), **own}
 
 
 def _flat(config, prefix: str = "") -> dict:
@@ -112,8 +122,8 @@ def label_runs(runs: list[dict]) -> list[str]:
     """A curve label per run: its algorithm, plus the config keys (and the budget) in which runs of that
     algorithm differ, so variants of one algorithm are drawn apart and seeds of one variant together."""
     # A key at its budget's value is no variant of its own: runs of two budgets differ in it through the budget.
-    presets = {name: _budget_preset(name) for name in {run["budget"] for run in runs}}
-    settings = [{k: (None if k in presets[run["budget"]] and presets[run["budget"]][k] == v else v)
+    presets = {(run["budget"], run["algorithm"]): _budget_preset(run["budget"], run["algorithm"]) for run in runs}
+    settings = [{k: (None if k in (preset := presets[run["budget"], run["algorithm"]]) and preset[k] == v else v)
                  for k, v in run["config"].items()} for run in runs]
     labels = []
     for run in runs:
@@ -128,51 +138,17 @@ def label_runs(runs: list[dict]) -> list[str]:
     return labels
 
 
-def _budget_preset(name) -> dict:
-    """The flat config of budget ``name``, or {} for a name this version does not know."""
+def _budget_preset(name, algorithm) -> dict:
+    """The flat config of budget ``name`` for ``algorithm``, or {} for a name this version does not know."""
     from poet.config import to_dict
-    from poet.curricula.engine import BUDGETS, budget_config
+    from poet.curricula.run_config import BUDGETS, resolve, stored_config
 
-    return _flat(to_dict(budget_config(name))) if name in BUDGETS else {}
-
-
-def answers(test):
-    """Per (iteration, env_steps, terrain): the reward, distance and fall share of the run's answer there.
-
-    A single agent answers for itself.  In a population, picking the agent
-    with the best test score and reporting that same score would reward
-    luck (the best of 32 noisy means is high even if all are equal), so each
-    test episode (a terrain seed and an episode index) is answered by the
-    agent that did best on the episodes that share neither its terrain seed
-    nor its episode index, and the answers are averaged (cross-fitting).
-    Both are excluded because the test reuses an episode seed on every
-    terrain seed, and a terrain without randomness (plain stairs) gives the
-    same height map on every seed: there the episode on the next seed is a
-    copy, not a held-out one.  With too few episodes to exclude both, only
-    the terrain seed (then only the episode index) is excluded; with one
-    episode the best agent's own score is used (optimistic for
-    populations).  A run's ``metrics.csv`` columns ``test_distance_m`` and
-    ``test_falls`` are this answer too (``poet.curricula.engine.test_summary``).
-    """
-    import pandas as pd
-
-    columns = [c for c in ("reward", "distance_m", "fell", "success") if c in test]
-    out = []
-    for (iteration, steps, terrain), group in test.groupby(["iteration", "env_steps", "terrain"], sort=False):
-        if group["agent"].nunique() == 1:
-            values = group[columns].mean()
-        else:
-            parts = []
-            for (seed, episode), held in group.groupby(["terrain_seed", "episode"], sort=True):
-                other_seed, other_episode = group["terrain_seed"] != seed, group["episode"] != episode
-                for mask in (other_seed & other_episode, other_seed, other_episode, group["agent"].notna()):
-                    if mask.any():
-                        break
-                chosen = group[mask].groupby("agent")["distance_m"].mean().idxmax()
-                parts.append(held[held["agent"] == chosen][columns].mean())
-            values = pd.concat(parts, axis=1).mean(axis=1)
-        out.append({"iteration": iteration, "env_steps": steps, "terrain": terrain, **values.to_dict()})
-    return pd.DataFrame(out)
+    if name not in BUDGETS:
+        return {}
+    config, settings = resolve(name)
+    if algorithm not in settings:  # an algorithm this version does not know: the engine's settings only
+        return _flat(to_dict(config))
+    return _settings(stored_config(config, algorithm, settings[algorithm]), algorithm)
 
 
 def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False, exclude_terrains=(),

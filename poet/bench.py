@@ -357,33 +357,39 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
     """
     import tempfile
 
-    from poet.curricula import open_poet
+    from poet.curricula.archive import Archive
+    from poet.curricula.budget import Budget
     from poet.curricula.engine import CurriculumRun
+    from poet.curricula.open_poet import OpenPoet, State
     from poet.curricula.population import Member, Population
     from poet.curricula.sources import load_grid
     from poet.workers import make_pool
 
     cells = [c for c in load_grid() if c["level"] in (3, 4)][:pairs]
     with tempfile.TemporaryDirectory() as folder:
-        run = CurriculumRun(open_poet, folder, budget="quick", seed=seed,
+        run = CurriculumRun(OpenPoet, folder, budget="quick", seed=seed,
                             config_overrides={"population": len(cells), "transfer_every": 1})
         pool = make_pool(workers=workers)
         try:
-            state = run.new_state(Population(len(cells)))
+            budget = Budget(run.config.budget_env_steps)
+            school = run.school(pool, budget, Archive())
+            teacher = OpenPoet(school, run.settings)
+            teacher.state = State(Population(len(cells)), next_agent=len(cells))
             for index, cell in enumerate(cells):
-                env = run.make_env(state, cell["encoding"], name=cell["name"])
-                state.archive.add(env)
-                state.population.add(Member(env.id, run.init_agent(f"agent_{index:03d}")))
-            state.extras["next_agent"] = len(cells)
+                env = school.make_env(cell["encoding"], name=cell["name"])
+                school.archive.add(env)
+                teacher.state.pairs.add(Member(env.id, school.init_agent(f"agent_{index:03d}")))
             measured = []
-            for _ in range(2):  # the first with cold terrain caches, the second as a run goes on
+            for iteration in range(2):  # the first with cold terrain caches, the second as a run goes on
                 pool.reset_timings()
-                before = state.budget.charged
+                before, archived = budget.charged, len(school.archive)
                 start = time.perf_counter()
-                row = open_poet.iteration(run, pool, state, run.rng(state))
+                school.iteration = iteration
+                lesson = teacher.ask(run.rng(iteration))
+                report = teacher.tell(lesson, school.train(lesson))
                 elapsed = time.perf_counter() - start
-                state.iteration += 1
-                measured.append((elapsed, pool.timings(), state.budget.charged - before, row))
+                row = {"envs_admitted": len(school.archive) - archived, "agents_replaced": report.agents_replaced}
+                measured.append((elapsed, pool.timings(), budget.charged - before, row))
         finally:
             pool.close()
 
@@ -399,7 +405,7 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
         "pairs": len(cells), "workers": len(timings), "iteration_s": round(elapsed, 2), "env_steps": steps,
         "episode_share": episode_share, "terrain_switch_share": switch_share,
         "first_iteration_s": round(cold_s, 2), "first_episode_share": cold_episode_share,
-        "first_terrain_switch_share": cold_switch_share, "admitted": row["admitted"], "transfers": row["transfers"],
+        "first_terrain_switch_share": cold_switch_share, "envs_admitted": row["envs_admitted"], "agents_replaced": row["agents_replaced"],
     }
 
 
@@ -415,22 +421,23 @@ def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = Non
     """
     import tempfile
 
-    from poet.curricula import specialists
     from poet.curricula.engine import CurriculumRun
+    from poet.curricula.specialists import Specialists
     from poet.curricula.environment import Environment
     from poet.curricula.scoring import score_agents
     from poet.workers import make_pool
 
     with tempfile.TemporaryDirectory() as folder:
         overrides = {**(config_overrides or {}), **({"grid_file": str(grid_file)} if grid_file else {})}
-        run = CurriculumRun(specialists, folder, budget="quick", seed=seed, init_policy=policy_path,
+        run = CurriculumRun(Specialists, folder, budget="quick", seed=seed, init_policy=policy_path,
                             config_overrides=overrides)
     cells = [{"name": "flat", "type": "flat", "level": 0, "encoding": (0.0,) * 8}] + run.grid
     envs = [Environment.make(index, cell["encoding"], run_seed=seed) for index, cell in enumerate(cells)]
     pool = make_pool(workers=workers)
     try:
-        table = score_agents(pool, [run.init_agent("policy")], envs, episodes=episodes, run_seed=seed, purpose=1,
-                             settings=run.evaluation_settings, shaping=run.shaping)
+        policy = run.school(pool, None, None).init_agent("policy")
+        table = score_agents(pool, [policy], envs, episodes=episodes, run_seed=seed, purpose=1,
+                             settings=run.config.evaluation_settings(), shaping=run.config.shaping())
     finally:
         pool.close()
     rows = [{"name": cell["name"], "type": cell["type"], "level": cell["level"],

@@ -124,8 +124,9 @@ def cmd_pretrain(args) -> int:
 
 def cmd_run(args) -> int:
     from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
-    from poet.curricula.engine import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, STARTUP_MINUTES,
-                                       CurriculumRun, budget_config)
+    from poet.curricula.engine import CurriculumRun
+    from poet.curricula.run_config import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, STARTUP_MINUTES,
+                                           budget_config)
 
     if args.list:
         print("algorithms:")

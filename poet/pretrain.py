@@ -20,19 +20,19 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import json
 import time
 from pathlib import Path
 
 import numpy as np
 
 from envs.commands import HEADING_GAIN, check_command_settings
-from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
 from poet.rollout import Shaping
 from poet.workers import EpisodeSpec, PolicyBatch
-from policies.files import atomic_save_npz, load_policy, save_policy
+from poet.rundir import (RunDirectoryError, read_checkpoint, read_run_json, require_new, start_csv, truncate_csv,
+                         write_checkpoint, write_run_json)
+from policies.files import load_policy, save_policy
 from policies.network import NUM_PARAMETERS
 from policies.normalizer import RunningStats
 from terrains import FLAT
@@ -109,10 +109,6 @@ class PretrainConfig:
         if self.eval_turn_rate < 0:
             raise ValueError("eval_turn_rate must be at least 0")
 
-class RunDirectoryError(ValueError):
-    pass
-
-
 def _seed(*words) -> int:
     return int(np.random.SeedSequence(list(words)).generate_state(1)[0])
 
@@ -125,22 +121,14 @@ class Pretraining:
         """``config`` and ``seed`` None mean: the defaults (new run) or the stored ones (``resume``)."""
         self.out = Path(out_dir)
         self.resume = resume
-        run_file = self.out / "run.json"
         if resume:
-            if not run_file.is_file():
-                raise RunDirectoryError(f"{self.out} holds no run to resume (no run.json)")
+            stored = read_run_json(self.out, advice="; start a new run with --init from a migrated policy "
+                                                     "(poet policy migrate)")
             try:
-                stored = json.loads(run_file.read_text())
-                # Runs from before the layout was recorded are of the first one.
-                layout = stored.get("observation_version", PREVIOUS_OBSERVATION_VERSIONS[0])
                 stored_config = from_dict(PretrainConfig, stored["config"], where="stored config")
                 stored_seed = int(stored["seed"])
-            except (json.JSONDecodeError, KeyError, TypeError, AttributeError, ConfigError) as error:
-                raise RunDirectoryError(f"{run_file} is unreadable ({error})") from None
-            if layout != OBSERVATION_VERSION:
-                raise RunDirectoryError(
-                    f"{self.out} was trained on observation layout {layout!r}, this code has {OBSERVATION_VERSION!r}: "
-                    "it cannot be resumed; start a new run with --init from a migrated policy (poet policy migrate)")
+            except (KeyError, TypeError, ValueError, ConfigError) as error:
+                raise RunDirectoryError(f"{self.out / 'run.json'} is unreadable ({error})") from None
             # Only the iteration budget may change on resume.
             if config is not None and dataclasses.replace(config, iterations=stored_config.iterations) != stored_config:
                 raise RunDirectoryError(f"{self.out} was started with another config; resume without --config")
@@ -148,8 +136,7 @@ class Pretraining:
                 raise RunDirectoryError(f"{self.out} was started with seed {stored_seed}, not {seed}")
             self.config, self.seed = stored_config, stored_seed
         else:
-            if self.out.exists() and (not self.out.is_dir() or any(self.out.iterdir())):
-                raise RunDirectoryError(f"{self.out} is not empty (it holds another run); use --resume or another --out")
+            require_new(self.out)
             self.config, self.seed = config or PretrainConfig(), 0 if seed is None else seed
         if iterations is not None:
             self.config = dataclasses.replace(self.config, iterations=iterations)
@@ -182,13 +169,8 @@ class Pretraining:
                 "loop_probability": self.config.loop_probability, "max_turn_rate": self.config.max_turn_rate}
 
     def _start_fresh(self, pool) -> dict:
-        from poet import __version__
-
-        self.out.mkdir(parents=True, exist_ok=True)
-        (self.out / "run.json").write_text(
-            json.dumps({"config": to_dict(self.config), "seed": self.seed, "project_version": __version__,
-                        "observation_version": OBSERVATION_VERSION, "init_policy": self.init_policy_metadata}, indent=2)
-        )
+        write_run_json(self.out, {"config": to_dict(self.config), "seed": self.seed,
+                                  "init_policy": self.init_policy_metadata})
         params = np.zeros(NUM_PARAMETERS)
         stats = RunningStats()
         steps = 0
@@ -204,28 +186,20 @@ class Pretraining:
             for outcome in pool.run(PolicyBatch(params=(params,), stats=(stats,)), specs):
                 stats.merge(outcome.stats)
                 steps += outcome.steps
-        with open(self.out / "metrics.csv", "w", newline="") as stream:
-            csv.writer(stream).writerow(METRICS_COLUMNS)
+        start_csv(self.out / "metrics.csv", METRICS_COLUMNS)
         state = {"params": params, "stats": stats, "iteration": 0, "env_steps": steps, "wall_time": 0.0,
                  "best_eval_reward": -np.inf}
         self._checkpoint(state)
         return state
 
     def _checkpoint(self, state: dict) -> None:
-        atomic_save_npz(
-            self.out / "checkpoint.npz",
+        write_checkpoint(self.out, {}, dict(
             params=state["params"], obs_count=np.float64(state["stats"].count), obs_mean=state["stats"].mean,
             obs_m2=state["stats"].m2, iteration=np.int64(state["iteration"]), env_steps=np.int64(state["env_steps"]),
-            wall_time=np.float64(state["wall_time"]), best_eval_reward=np.float64(state["best_eval_reward"]),
-        )
+            wall_time=np.float64(state["wall_time"]), best_eval_reward=np.float64(state["best_eval_reward"])))
 
     def _load_checkpoint(self) -> dict:
-        path = self.out / "checkpoint.npz"
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                state = {key: data[key] for key in data.files}
-        except (OSError, ValueError, EOFError) as error:
-            raise RunDirectoryError(f"checkpoint {path} is missing or unreadable ({error})") from None
+        _, state = read_checkpoint(self.out)
         stats = RunningStats(count=float(state["obs_count"]), mean=state["obs_mean"], m2=state["obs_m2"])
         iteration = int(state["iteration"])
         self._truncate_metrics(iteration)
@@ -235,14 +209,7 @@ class Pretraining:
 
     def _truncate_metrics(self, iteration: int) -> None:
         """Drop rows of iterations after the checkpoint: they will be run again."""
-        path = self.out / "metrics.csv"
-        with open(path, newline="") as stream:
-            rows = list(csv.reader(stream))
-        kept = [rows[0]] + [row for row in rows[1:] if row and int(row[0]) < iteration]
-        temporary = path.with_suffix(".csv.tmp")
-        with open(temporary, "w", newline="") as stream:
-            csv.writer(stream).writerows(kept)
-        temporary.replace(path)
+        truncate_csv(self.out / "metrics.csv", lambda row: int(row[0]) < iteration)
 
     def _policy_metadata(self, state: dict, kind: str) -> dict:
         metadata = {"kind": kind, "config": to_dict(self.config), "seed": self.seed, "iteration": state["iteration"],

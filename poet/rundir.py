@@ -117,3 +117,19 @@ def truncate_csv(path: Path, keep) -> None:
     with open(temporary, "w", newline="") as stream:
         csv.writer(stream).writerows(kept)
     os.replace(temporary, path)
+
+
+def run_status(run_dir: Path) -> dict:
+    """``{"status": "pending" | "in progress" | "finished", "charged": env steps, "budget": env steps}``."""
+    from poet.curricula.budget import Budget
+
+    run_dir = Path(run_dir)
+    if not (run_dir / "run.json").is_file():
+        return {"status": "pending", "charged": 0, "budget": None}
+    try:
+        with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as data:
+            budget = Budget.from_json(json.loads(str(data["state"]))["budget"])
+    except (OSError, ValueError, KeyError):  # killed before its first checkpoint: it will start again
+        return {"status": "in progress", "charged": 0, "budget": None}
+    return {"status": "finished" if budget.exhausted else "in progress", "charged": budget.charged,
+            "budget": budget.limit}

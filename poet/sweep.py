@@ -22,6 +22,8 @@ import sys
 import time
 from pathlib import Path
 
+from poet.rundir import run_status
+
 SWEEP_FILE = "sweep.json"
 SWEEP_KIND = "poet-sweep"
 
@@ -74,24 +76,6 @@ def split_config(config: dict, algorithms: list[str]) -> dict[str, dict]:
     return merged
 
 
-def run_status(run_dir: Path) -> dict:
-    """``{"status": "pending" | "in progress" | "finished", "charged": env steps, "budget": env steps}``."""
-    import numpy as np
-
-    from poet.curricula.budget import Budget
-
-    run_dir = Path(run_dir)
-    if not (run_dir / "run.json").is_file():
-        return {"status": "pending", "charged": 0, "budget": None}
-    try:
-        with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as data:
-            budget = Budget.from_json(json.loads(str(data["state"]))["budget"])
-    except (OSError, ValueError, KeyError):  # killed before its first checkpoint: it will start again
-        return {"status": "in progress", "charged": 0, "budget": None}
-    return {"status": "finished" if budget.exhausted else "in progress", "charged": budget.charged,
-            "budget": budget.limit}
-
-
 @dataclasses.dataclass(frozen=True)
 class SweepRun:
     algorithm: str
@@ -111,7 +95,7 @@ class Sweep:
     def __init__(self, out, *, algorithms: list[str], seeds: list[int], budget: str = "quick",
                  config: dict | None = None, resume: bool = False):
         from poet.curricula.algorithms import ALGORITHMS
-        from poet.curricula.engine import budget_config
+        from poet.curricula.run_config import budget_config
 
         self.out = Path(out)
         unknown = [name for name in algorithms if name not in ALGORITHMS]

@@ -199,7 +199,7 @@ def test_evaluate_gives_every_terrain_seed_its_own_episodes():
 
 def test_every_shipped_config_in_runs_loads_as_what_it_is():
     from poet.config import load_config
-    from poet.curricula.engine import budget_config
+    from poet.curricula.run_config import budget_config
     from poet.curricula.sources import load_grid
     from poet.pretrain import PretrainConfig
     from terrains import load_encodings

@@ -10,11 +10,11 @@ from poet.config import ConfigError, to_dict
 from poet.curricula.archive import Archive
 from poet.curricula.budget import Budget
 from poet.curricula.criterion import MinimalCriterion
-from poet.curricula.engine import BUDGETS, RunState, budget_config
+from poet.curricula.run_config import BUDGETS, budget_config, resolve
 from poet.curricula.environment import Environment
 from poet.curricula.grid_sampling import cell_probabilities, sample_start_and_destination
 from poet.curricula.novelty import novelties, novelty
-from poet.curricula.open_ended import admit_child
+from poet.curricula.open_ended import OpenEndedSettings, admit_child
 from poet.curricula.population import Agent, Member, Population
 from poet.curricula.scoring import ScoreTable
 from poet.curricula.sources import Mutation, dominant_type, load_grid
@@ -225,29 +225,28 @@ def test_random_box_is_seeded_and_draws_each_type_half_the_time():
         RandomBox(1.5)
 
 
-class _CriterionRun:
-    """A run stub for ``admit_child``: ``score`` returns ``table`` (n_agents, n_children); ``score_pairs`` ``fresh``."""
+class _CriterionSchool:
+    """A school stub for ``admit_child``: ``score`` returns ``table`` (n_agents, n_children); ``score_pairs``
+    ``fresh``; an archive holding flat ground."""
 
     def __init__(self, table, fresh):
-        self.config, self.seed = budget_config("smoke", {"children": 3, "mc_lower": 10.0, "mc_upper": 30.0}), 0
+        self.seed, self.iteration, self.archive = 0, 0, Archive()
+        self.archive.add(Environment.make(0, np.zeros(8), run_seed=0, name="flat"))
         self.table, self.fresh, self.pair_calls = np.asarray(table, dtype=np.float64), np.asarray(fresh), []
 
-    def score(self, pool, state, agents, envs, *, purpose):
+    def make_env(self, encoding, *, parent=None, name="", id=None):
+        return Environment.make(id, encoding, run_seed=self.seed, parent=parent, name=name)
+
+    def score(self, agents, envs, *, purpose):
         assert purpose == "criterion" and self.table.shape == (len(agents), len(envs))
         return ScoreTable(self.table, self.table, self.table, np.zeros_like(self.table), steps=0)
 
-    def score_pairs(self, pool, state, agents, envs, *, purpose, fresh=False):
+    def score_pairs(self, agents, envs, *, purpose, fresh=False):
         self.pair_calls.append(([a.name for a in agents], purpose, fresh))
         return self.fresh
 
 
-def _criterion_state(agents):
-    flat = Environment.make(0, np.zeros(8), run_seed=0, name="flat")
-    state = RunState(0, 0, Budget(10**6), Archive(), Population(4))
-    state.archive.add(flat)
-    for agent in agents:
-        state.population.add(Member(flat.id, agent))
-    return state
+CRITERION = OpenEndedSettings(children=3, mc_lower=10.0, mc_upper=30.0)
 
 
 def _agent(name, value):
@@ -257,26 +256,26 @@ def _agent(name, value):
 def test_criterion_scores_the_best_of_several_agents_on_fresh_episodes():
     # Agent b looks best on every child, child 1 passes on those episodes but not on fresh ones: no child.
     agents = [_agent("a", 0.0), _agent("b", 1.0)]
-    run = _CriterionRun([[40, 20, 50], [45, 28, 55]], fresh=[44, 33, 52])
-    state = _criterion_state(agents)
-    assert admit_child(run, None, state, np.random.default_rng(0), agents) == (None, -1)
-    assert run.pair_calls == [(["b", "b", "b"], "criterion", True)]
-    assert len(state.archive) == 1
+    school = _CriterionSchool([[40, 20, 50], [45, 28, 55]], fresh=[44, 33, 52])
+    child, best, seen = admit_child(school, np.random.default_rng(0), agents, [0], CRITERION)
+    assert (child, best, seen.passed, seen.scores) == (None, -1, 0, [44, 33, 52])
+    assert school.pair_calls == [(["b", "b", "b"], "criterion", True)]
+    assert len(school.archive) == 1
     # Passing on the fresh episodes too: admitted with the fresh score, paired with agent b.
-    run = _CriterionRun([[40, 20, 50], [45, 28, 55]], fresh=[44, 26, 52])
-    child, best = admit_child(run, None, state, np.random.default_rng(0), agents)
-    assert best == 1 and state.archive.entries[child.id].criterion_score == 26
+    school = _CriterionSchool([[40, 20, 50], [45, 28, 55]], fresh=[44, 26, 52])
+    child, best, seen = admit_child(school, np.random.default_rng(0), agents, [0], CRITERION)
+    assert best == 1 and seen.passed == 1 and school.archive.entries[child.id].criterion_score == 26
 
 
 def test_criterion_with_one_distinct_agent_needs_no_second_set():
     agents = [_agent("a", 0.0), _agent("a_copy", 0.0)]  # copies act identically: no one is chosen among them
-    run = _CriterionRun([[40, 20, 50], [40, 20, 50]], fresh=[0, 0, 0])
-    child, best = admit_child(run, None, _criterion_state(agents), np.random.default_rng(0), agents)
-    assert child is not None and best == 0 and run.pair_calls == []
+    school = _CriterionSchool([[40, 20, 50], [40, 20, 50]], fresh=[0, 0, 0])
+    child, best, _ = admit_child(school, np.random.default_rng(0), agents, [0], CRITERION)
+    assert child is not None and best == 0 and school.pair_calls == []
 
 
 def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_seeds():
-    from poet.curricula.engine import test_summary
+    from poet.curricula.heldout import test_summary
 
     # (iteration, env_steps, agent, terrain, terrain_seed, episode, reward, distance_m, fell, final_heading_deg,
     # test_set, at_budget); a: lucky on seed 1 and fell on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
@@ -293,7 +292,7 @@ def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_see
 
 
 def test_a_copy_of_an_episode_on_the_next_terrain_seed_is_not_held_out():
-    from poet.curricula.engine import test_summary
+    from poet.curricula.heldout import test_summary
 
     # Plain stairs: the map is the same on every terrain seed and the test reuses episode seeds, so each
     # episode comes twice. a: 3.0 m on episode 0, a fall at 0.0 m on episode 1 (mean 1.5); b: 1.0 m always.
@@ -320,6 +319,7 @@ def test_curricula_train_and_test_with_the_heading_loop_on_by_default():
 
 
 def test_the_medium_budget_is_the_long_settings_at_4_million_steps():
-    medium, long = to_dict(budget_config("medium", {})), to_dict(budget_config("long", {}))
+    (medium, medium_settings), (long, long_settings) = resolve("medium"), resolve("long")
+    medium, long = to_dict(medium), to_dict(long)
     assert medium.pop("budget_env_steps") == 4_000_000 and long.pop("budget_env_steps") == 20_000_000
-    assert medium == long
+    assert medium == long and medium_settings == long_settings

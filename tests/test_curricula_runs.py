@@ -128,7 +128,7 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
             by_iteration.setdefault(int(row["iteration"]), []).append(row)
         assert sorted(by_iteration) == list(range(TINY["transfer_every"] - 1, len(metrics), TINY["transfer_every"]))
         assert all(len(group) == int(metrics[i]["active_envs"]) for i, group in by_iteration.items())
-        assert all(sum(int(r["taken"]) for r in by_iteration.get(i, [])) == int(metrics[i]["transfers"])
+        assert all(sum(int(r["taken"]) for r in by_iteration.get(i, [])) == int(metrics[i]["agents_replaced"])
                    for i in range(len(metrics)))
         assert all(float(r["challenger_score"]) >= float(r["incumbent_score"]) for r in transfers)
     else:
@@ -347,7 +347,8 @@ def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
 def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
     from types import SimpleNamespace
 
-    from poet.curricula.engine import METRICS_COLUMNS, TEST_COLUMNS, CurriculumRun
+    from poet.curricula.engine import METRICS_COLUMNS, CurriculumRun
+    from poet.curricula.heldout import TEST_COLUMNS
 
     # The checkpoint is at iteration 3; iteration 4 crossed the budget and had written the budget test of
     # iteration 3 (at_budget 1) and its own rows when it was killed: both go, iteration 3's own test stays.
@@ -357,11 +358,11 @@ def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
         csv.writer(stream).writerows([TEST_COLUMNS, row(0, 0), row(3, 0), row(3, 1), row(4, 0)])
     with open(tmp_path / "metrics.csv", "w", newline="") as stream:
         csv.writer(stream).writerows([METRICS_COLUMNS] + [[i] + [0] * (len(METRICS_COLUMNS) - 1) for i in range(4)])
-    CurriculumRun._truncate(SimpleNamespace(out=tmp_path), 3)
+    CurriculumRun._truncate(SimpleNamespace(out=tmp_path, log_names=[]), 3)
     assert [(r["iteration"], r["at_budget"]) for r in rows(tmp_path / "test.csv")] == [("0", "0"), ("3", "0")]
     assert [r["iteration"] for r in rows(tmp_path / "metrics.csv")] == ["0", "1", "2"]
     # A finished run's checkpoint (iteration 4) keeps the budget test of iteration 3.
     with open(tmp_path / "test.csv", "w", newline="") as stream:
         csv.writer(stream).writerows([TEST_COLUMNS, row(3, 0), row(3, 1), row(4, 0)])
-    CurriculumRun._truncate(SimpleNamespace(out=tmp_path), 4)
+    CurriculumRun._truncate(SimpleNamespace(out=tmp_path, log_names=[]), 4)
     assert [(r["iteration"], r["at_budget"]) for r in rows(tmp_path / "test.csv")] == [("3", "0"), ("3", "1"), ("4", "0")]

@@ -13,9 +13,9 @@ import tempfile
 
 import numpy as np
 
-from poet.curricula import open_generalist
 from poet.curricula.budget import PURPOSES
 from poet.curricula.engine import CurriculumRun
+from poet.curricula.open_generalist import OpenGeneralist
 from poet.curricula.environment import Environment
 from poet.curricula.scoring import score_agents
 from poet.curricula.sources import Mutation
@@ -26,16 +26,16 @@ CHILDREN = 24
 
 def main(scales):
     with tempfile.TemporaryDirectory() as folder:
-        run = CurriculumRun(open_generalist, folder, budget="quick", seed=0)
-    config, criterion, pool = run.config, run.config.criterion(), LocalPool()
-    agent = run.init_agent("pretrained")
+        run = CurriculumRun(OpenGeneralist, folder, budget="quick", seed=0)
+    config, criterion, pool = run.config, run.settings.criterion(), LocalPool()
+    agent = run.school(pool, None, None).init_agent("pretrained")
     for scale in scales:
-        mutation = Mutation(config.mutation_probability, scale)
+        mutation = Mutation(run.settings.mutation_probability, scale)
         children = [encoding for _, encoding in mutation.children([(0.0,) * 8], CHILDREN, np.random.default_rng(0))]
         envs = [Environment.make(1 + k, e, run_seed=0) for k, e in enumerate(children)]
         table = score_agents(pool, [agent], envs, episodes=config.eval_episodes, run_seed=0,
-                             purpose=PURPOSES.index("criterion"), settings=run.evaluation_settings,
-                             shaping=run.shaping)
+                             purpose=PURPOSES.index("criterion"), settings=config.evaluation_settings(),
+                             shaping=config.shaping())
         scores = table.score[0]
         print(json.dumps({"scale": scale, "children": CHILDREN, "pass_share": round(float(criterion.filter(scores).mean()), 3),
                           "below_lower": int((scores < criterion.lower).sum()),

@@ -24,9 +24,9 @@ import numpy as np  # noqa: E402
 
 from policies import load_policy  # noqa: E402
 from poet.curricula.budget import PURPOSES  # noqa: E402
-from poet.curricula.engine import CurriculumConfig  # noqa: E402
 from poet.curricula.environment import Environment  # noqa: E402
 from poet.curricula.population import Agent  # noqa: E402
+from poet.curricula.run_config import CurriculumConfig  # noqa: E402
 from poet.curricula.scoring import score_agents  # noqa: E402
 from poet.curricula.sources import load_grid  # noqa: E402
 from poet.workers import LocalPool  # noqa: E402

@@ -37,13 +37,12 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.config import ConfigError, from_dict, to_dict
+from poet.config import ConfigError
 from poet.curricula.archive import Archive
 from poet.curricula.budget import PURPOSES, Budget
-from poet.curricula.heldout import TEST_COLUMNS, HeldOutTests, test_summary
+from poet.curricula.heldout import TEST_COLUMNS, HeldOutTests
 from poet.curricula.population import Agent
-from poet.curricula.run_config import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, STARTUP_MINUTES,
-                                       CurriculumConfig, budget_config, resolve, stored_config)
+from poet.curricula.run_config import resolve, stored_config
 from poet.curricula.school import School, lesson_numbers
 from poet.curricula.sources import DEFAULT_GRID, load_grid
 from poet.curricula.state import StateError, decode, encode
@@ -296,6 +295,4 @@ def _round(value):
     return round(float(value), 4)
 
 
-__all__ = ["BUDGETS", "MEASURED_MINUTES", "SECONDS_PER_MILLION_STEPS", "STARTUP_MINUTES", "CurriculumConfig",
-           "CurriculumRun", "LoopState", "PolicyFileError", "RunDirectoryError", "budget_config", "from_dict",
-           "test_summary", "to_dict"]
+__all__ = ["CurriculumRun", "LoopState", "PolicyFileError", "RunDirectoryError"]

@@ -30,11 +30,48 @@ def test_summary(rows, *, iteration: int, episodes_per_terrain: int) -> dict:
     """
     import pandas as pd
 
-    from poet.analysis import answers
-
     answer = answers(pd.DataFrame(rows, columns=list(TEST_COLUMNS)))
     return {"iteration": iteration, "distance": float(answer["distance_m"].mean()),
             "falls": int(round(float(answer["fell"].sum()) * episodes_per_terrain))}
+
+
+def answers(test):
+    """Per (iteration, env_steps, terrain): the reward, distance and fall share of the run's answer there.
+
+    A single agent answers for itself.  In a population, picking the agent
+    with the best test score and reporting that same score would reward
+    luck (the best of 32 noisy means is high even if all are equal), so each
+    test episode (a terrain seed and an episode index) is answered by the
+    agent that did best on the episodes that share neither its terrain seed
+    nor its episode index, and the answers are averaged (cross-fitting).
+    Both are excluded because the test reuses an episode seed on every
+    terrain seed, and a terrain without randomness (plain stairs) gives the
+    same height map on every seed: there the episode on the next seed is a
+    copy, not a held-out one.  With too few episodes to exclude both, only
+    the terrain seed (then only the episode index) is excluded; with one
+    episode the best agent's own score is used (optimistic for
+    populations).  A run's ``metrics.csv`` columns ``test_distance_m`` and
+    ``test_falls`` are this answer too (``test_summary``).
+    """
+    import pandas as pd
+
+    columns = [c for c in ("reward", "distance_m", "fell", "success") if c in test]
+    out = []
+    for (iteration, steps, terrain), group in test.groupby(["iteration", "env_steps", "terrain"], sort=False):
+        if group["agent"].nunique() == 1:
+            values = group[columns].mean()
+        else:
+            parts = []
+            for (seed, episode), held in group.groupby(["terrain_seed", "episode"], sort=True):
+                other_seed, other_episode = group["terrain_seed"] != seed, group["episode"] != episode
+                for mask in (other_seed & other_episode, other_seed, other_episode, group["agent"].notna()):
+                    if mask.any():
+                        break
+                chosen = group[mask].groupby("agent")["distance_m"].mean().idxmax()
+                parts.append(held[held["agent"] == chosen][columns].mean())
+            values = pd.concat(parts, axis=1).mean(axis=1)
+        out.append({"iteration": iteration, "env_steps": steps, "terrain": terrain, **values.to_dict()})
+    return pd.DataFrame(out)
 
 
 class HeldOutTests:
