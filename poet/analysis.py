@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from poet.curricula.heldout import answers
+
 X_AXES = {"env_steps": "env steps (charged)", "iteration": "iteration", "wall_time": "wall time (s)"}
 METRICS = {"reward": "test reward per episode", "distance": "test distance (m in 7 s)",
            "falls": "test falls (fraction of episodes)", "success": "test success (fraction of episodes)"}

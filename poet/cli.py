@@ -132,6 +132,9 @@ def cmd_run(args) -> int:
         print("algorithms:")
         for name in ALGORITHMS:
             print(f"  {name:<17}{DESCRIPTIONS[name]}")
+            own = dataclasses.asdict(ALGORITHMS[name].Settings())
+            if own:  # its config section's keys and defaults (docs/adding-a-curriculum.md)
+                print(f"  {'':<17}settings: " + ", ".join(f"{key}={value!r}" for key, value in own.items()))
         print("budgets (charged env steps; time on this machine's 2 workers, docs/curricula.md):")
         for name in BUDGETS:
             steps = budget_config(name).budget_env_steps

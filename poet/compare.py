@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.analysis import AnalysisError, answers, label_runs, read_run
+from poet.analysis import AnalysisError, label_runs, read_run
+from poet.curricula.heldout import answers
 
 # (column of ``answers``, True when higher is better, label)
 COMPARE_METRICS = {

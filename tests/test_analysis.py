@@ -288,7 +288,8 @@ def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_
 
 
 def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
-    from poet.analysis import answers, read_run
+    from poet.analysis import read_run
+    from poet.curricula.heldout import answers
 
     # a: lucky on terrain seed 1, nothing on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
     write_run(tmp_path / "run", algorithm="pop", seed=0, tests={

@@ -15,7 +15,8 @@ import json
 import sys
 from pathlib import Path
 
-from poet.analysis import answers, read_run
+from poet.analysis import read_run
+from poet.curricula.heldout import answers
 from poet.evaluate import evaluate_policy_file
 from terrains import default_test_set
 
