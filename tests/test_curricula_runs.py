@@ -143,6 +143,19 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     assert metadata["trained_by"] == f"poet run {algorithm}" and metadata["init_policy"]["metadata"]["kind"]
 
 
+def kill_after_two_iterations(command, out) -> None:
+    """Start ``command`` (a run into ``out``) and SIGKILL it once ``metrics.csv`` has two rows."""
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and process.poll() is None:
+        if (out / "metrics.csv").exists() and len(rows(out / "metrics.csv")) >= 2:
+            break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert process.returncode == -signal.SIGKILL  # killed mid-run: a run that had ended would test no resume
+
+
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, algorithm):
     whole, killed = tmp_path / "whole", tmp_path / "killed"
@@ -150,15 +163,7 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, 
                     "--no-progress").returncode == 0
     command = [sys.executable, "-m", "poet", "run", algorithm, "--out", str(killed), "--config", str(tiny_config),
                "--local", "--no-progress"]
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline and process.poll() is None:
-        if (killed / "metrics.csv").exists() and len(rows(killed / "metrics.csv")) >= 2:
-            break
-        time.sleep(0.05)
-    process.send_signal(signal.SIGKILL)
-    process.wait()
-    assert process.returncode == -signal.SIGKILL  # killed mid-run: a run that had ended would test no resume
+    kill_after_two_iterations(command, killed)
     assert len(rows(killed / "metrics.csv")) < len(rows(whole / "metrics.csv"))
     resumed = run_poet("run", algorithm, "--out", str(killed), "--local", "--no-progress", "--resume")
     assert resumed.returncode == 0, resumed.stderr

@@ -2,10 +2,8 @@
 
 import dataclasses
 import json
-import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -15,7 +13,7 @@ from poet.curricula.state import StateError, decode, encode
 from poet.curricula.teacher import Lesson, Report, Teacher
 from policies.normalizer import RunningStats
 from tests.conftest import ROOT, run_poet
-from tests.test_curricula_runs import TINY, rows, run_outcome
+from tests.test_curricula_runs import TINY, kill_after_two_iterations, rows, run_outcome
 
 TOY = [sys.executable, "-c", "import sys, tests.toy_teacher; from poet.cli import main; sys.exit(main(sys.argv[1:]))"]
 
@@ -106,16 +104,8 @@ def test_a_toy_teacher_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path):
     directions = TINY["ars"]["directions"]
     assert [int(float(r["value"])) for r in progress] == [2 * directions * (i + 1) for i in range(len(metrics))]
     assert all(int(r["active_envs"]) == 1 and r["envs_admitted"] in ("0", "1") for r in metrics)
-    process = subprocess.Popen(TOY + ["run", "always-flat", "--out", str(killed), "--config", str(config), "--local",
-                                      "--no-progress"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline and process.poll() is None:
-        if (killed / "metrics.csv").exists() and len(rows(killed / "metrics.csv")) >= 2:
-            break
-        time.sleep(0.05)
-    process.send_signal(signal.SIGKILL)
-    process.wait()
-    assert process.returncode == -signal.SIGKILL
+    kill_after_two_iterations(TOY + ["run", "always-flat", "--out", str(killed), "--config", str(config), "--local",
+                                     "--no-progress"], killed)
     assert len(rows(killed / "metrics.csv")) < len(metrics)
     resumed = subprocess.run(TOY + ["run", "always-flat", "--out", str(killed), "--local", "--no-progress",
                                     "--resume"], cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -177,5 +167,9 @@ def test_the_gymnasium_wrapper_draws_terrains_from_a_teacher_and_tells_it_each_l
         env.close()
     from poet.curricula.open_generalist import OpenGeneralist
 
-    with pytest.raises(ValueError, match="scores agents itself"):
-        TeacherEnv(A1TerrainEnv(max_steps=5), OpenGeneralist)
+    inner = A1TerrainEnv(max_steps=5)
+    try:
+        with pytest.raises(ValueError, match="scores agents itself"):
+            TeacherEnv(inner, OpenGeneralist)
+    finally:
+        inner.close()
