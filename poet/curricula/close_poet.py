@@ -15,7 +15,7 @@ import numpy as np
 from poet.curricula.open_poet import pair_lesson
 from poet.curricula.population import Member, Population
 from poet.curricula.teacher import Report, Teacher
-from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, attempt_transfers
+from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, transfers_due
 
 
 @dataclasses.dataclass
@@ -57,9 +57,7 @@ class ClosePoet(Teacher):
         return pair_lesson(self.school, self.state.pairs)
 
     def tell(self, lesson, results) -> Report:
-        transfers = []
-        if (self.school.iteration + 1) % self.settings.transfer_every == 0:
-            transfers = attempt_transfers(self.school, self.state.pairs, self.settings)
+        transfers = transfers_due(self.school, self.state.pairs, self.settings)
         return Report(agents_replaced=sum(t["taken"] for t in transfers), logs={"transfers": transfers})
 
     def agents(self):

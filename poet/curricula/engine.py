@@ -43,7 +43,7 @@ from poet.curricula.budget import PURPOSES, Budget
 from poet.curricula.heldout import TEST_COLUMNS, HeldOutTests
 from poet.curricula.population import Agent
 from poet.curricula.run_config import resolve, stored_config
-from poet.curricula.school import School, lesson_numbers
+from poet.curricula.school import School, iteration_rng, lesson_numbers
 from poet.curricula.sources import DEFAULT_GRID, load_grid
 from poet.curricula.state import StateError, decode, encode
 from poet.rundir import (RunDirectoryError, append_csv, csv_header, read_checkpoint, read_run_json, require_new,
@@ -121,10 +121,10 @@ class CurriculumRun:
                 # Scores on another test set would not be comparable with the rows already in test.csv.
                 raise RunDirectoryError(f"{self.out} was scored on another test set than {path}: "
                                         "it cannot be resumed on this one")
-        if resume and (self.out / "test.csv").is_file() and tuple(csv_header(self.out / "test.csv")) != TEST_COLUMNS:
+        header = tuple(csv_header(self.out / "test.csv")) if resume and (self.out / "test.csv").is_file() else None
+        if header is not None and header != TEST_COLUMNS:
             raise RunDirectoryError(f"{self.out}/test.csv has the columns of an older version "
-                                    f"({','.join(csv_header(self.out / 'test.csv'))}): this run cannot be resumed "
-                                    "by this version")
+                                    f"({','.join(header)}): this run cannot be resumed by this version")
         self.tests = HeldOutTests(config=self.config, seed=self.seed, handmade=self.test_set,
                                   broad=self.broad_test_set, path=self.out / "test.csv")
 
@@ -144,8 +144,8 @@ class CurriculumRun:
                       init_agent=self._init_agent, grid=self.grid)
 
     def rng(self, iteration: int, purpose: int = 0) -> np.random.Generator:
-        """The generator of an iteration's random choices (a pure function of seed, iteration, purpose)."""
-        return np.random.default_rng([self.seed, iteration, purpose, 0xC0DE])
+        """The generator of an iteration's random choices (``school.iteration_rng``)."""
+        return iteration_rng(self.seed, iteration, purpose)
 
     # ------------------------------------------------------------ the loop
     def run(self, pool, *, progress: bool = True, bar_position: int | None = None) -> LoopState:
@@ -270,9 +270,9 @@ class CurriculumRun:
             school.ars_step = int(document["ars_step"])
             teacher = self.algorithm(school, self.settings)
             teacher.state = decode(self.algorithm.State, document["teacher"], arrays)
+        except StateError as error:
+            raise RunDirectoryError(f"{self.out}: {error}") from None
         except (KeyError, TypeError, ValueError) as error:
-            if isinstance(error, StateError):
-                raise RunDirectoryError(f"{self.out}: {error}") from None
             raise RunDirectoryError(f"checkpoint {self.out}/checkpoint.npz is unreadable ({error})") from None
         school.iteration = state.iteration
         self._truncate(state.iteration)

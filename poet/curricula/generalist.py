@@ -12,20 +12,14 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.grid_sampling import (SAMPLING_MODES, GridScores, best_of_exploration, exploration_lesson,
+from poet.curricula.grid_sampling import (GridScores, SamplingSettings, best_of_exploration, exploration_lesson,
                                           grid_start, sample_start_and_destination)
 from poet.curricula.population import Agent
 from poet.curricula.specialists import cell_progress
 from poet.curricula.teacher import Report, Teacher
 
 
-@dataclasses.dataclass
-class Settings:
-    sampling: str = "uniform"  # the destination cell: "uniform" or "weighted" (grid_sampling)
-
-    def __post_init__(self):
-        if self.sampling not in SAMPLING_MODES:
-            raise ValueError(f"sampling must be one of {SAMPLING_MODES}")
+Settings = SamplingSettings
 
 
 @dataclasses.dataclass

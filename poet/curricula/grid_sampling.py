@@ -19,6 +19,15 @@ SAMPLING_MODES = ("uniform", "weighted")
 
 
 @dataclasses.dataclass
+class SamplingSettings:
+    sampling: str = "uniform"  # the destination cell: "uniform" or "weighted"
+
+    def __post_init__(self):
+        if self.sampling not in SAMPLING_MODES:
+            raise ValueError(f"sampling must be one of {SAMPLING_MODES}")
+
+
+@dataclasses.dataclass
 class GridScores:
     """The best score reached on each grid cell (n,), and ``ceiling``, the init agent's score on flat ground."""
 

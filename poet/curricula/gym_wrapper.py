@@ -23,7 +23,7 @@ import numpy as np
 from poet.curricula.archive import Archive
 from poet.curricula.budget import Budget
 from poet.curricula.population import Agent
-from poet.curricula.school import School
+from poet.curricula.school import School, iteration_rng
 from poet.curricula.teacher import Rollout, StepResult
 
 
@@ -64,8 +64,7 @@ class TeacherEnv(gymnasium.Wrapper):
 
     def _next_lesson(self) -> None:
         self.school.iteration = self.iteration
-        rng = np.random.default_rng([self.school.seed, self.iteration, 0, 0xC0DE])
-        self._lesson = self.teacher.ask(rng)
+        self._lesson = self.teacher.ask(iteration_rng(self.school.seed, self.iteration))
         self._queue = [(k, i, env) for k, step in enumerate(self._lesson.steps)
                        for i, trainee in enumerate(step) for env in trainee.envs]
         if not self._queue:

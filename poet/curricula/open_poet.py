@@ -15,7 +15,7 @@ import dataclasses
 from poet.curricula.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
 from poet.curricula.population import Member, Population
 from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
-from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, attempt_transfers
+from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, transfers_due
 from terrains import FLAT
 
 
@@ -70,9 +70,7 @@ class OpenPoet(Teacher):
         return pair_lesson(school, state.pairs)
 
     def tell(self, lesson, results) -> Report:
-        transfers = []
-        if (self.school.iteration + 1) % self.settings.transfer_every == 0:
-            transfers = attempt_transfers(self.school, self.state.pairs, self.settings)
+        transfers = transfers_due(self.school, self.state.pairs, self.settings)
         return Report(agents_replaced=sum(t["taken"] for t in transfers), logs={"transfers": transfers},
                       progress={"criterion_passed": self.state.admission.passed})
 

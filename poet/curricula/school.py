@@ -25,6 +25,12 @@ from poet.curricula.scoring import EpisodeJob, ScoreTable, run_jobs, score_agent
 from poet.curricula.teacher import Lesson, Rollout, StepResult
 
 
+def iteration_rng(seed: int, iteration: int, purpose: int = 0) -> np.random.Generator:
+    """The generator of a teacher's random choices in ``iteration`` (a pure function of seed, iteration and
+    purpose), so a resumed run, or the gymnasium wrapper, draws what an uninterrupted run would."""
+    return np.random.default_rng([int(seed), int(iteration), int(purpose), 0xC0DE])
+
+
 class School:
     """One run's services to its teacher.  ``iteration`` is the engine's current iteration; ``ars_step`` the
     number of ARS steps taken (it seeds the next step's directions)."""

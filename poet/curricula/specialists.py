@@ -15,20 +15,18 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.grid_sampling import (SAMPLING_MODES, GridScores, best_of_exploration, exploration_lesson,
+from poet.curricula.grid_sampling import (GridScores, SamplingSettings, best_of_exploration, exploration_lesson,
                                           grid_start, sample_start_and_destination)
 from poet.curricula.population import Agent
 from poet.curricula.teacher import Report, Teacher
 
 
 @dataclasses.dataclass
-class Settings:
-    sampling: str = "uniform"  # the destination cell: "uniform" or "weighted" (grid_sampling)
+class Settings(SamplingSettings):
     samples_per_iteration: int = 1
 
     def __post_init__(self):
-        if self.sampling not in SAMPLING_MODES:
-            raise ValueError(f"sampling must be one of {SAMPLING_MODES}")
+        super().__post_init__()
         if self.samples_per_iteration < 1:
             raise ValueError("samples_per_iteration must be at least 1")
 

@@ -69,3 +69,10 @@ def attempt_transfers(school, population, settings: TransferSettings) -> list[di
             member.agent = winner.copy(name=member.agent.name,
                                        origin=f"transfer from {agents[c].name} at iteration {school.iteration}")
     return records
+
+
+def transfers_due(school, population, settings: TransferSettings) -> list[dict]:
+    """``attempt_transfers`` in the iterations it is due (every ``transfer_every``), else no records."""
+    if (school.iteration + 1) % settings.transfer_every != 0:
+        return []
+    return attempt_transfers(school, population, settings)
