@@ -74,13 +74,14 @@ def write_checkpoint(out: Path, document: dict, arrays: dict) -> None:
     atomic_save_npz(Path(out) / CHECKPOINT_FILE, state=np.array(json.dumps(document)), **arrays)
 
 
-def read_checkpoint(out: Path) -> tuple[dict, dict]:
-    """(document, arrays) of the checkpoint; RunDirectoryError (one line) if missing or unreadable."""
+def read_checkpoint(out: Path, *, with_arrays: bool = True) -> tuple[dict, dict]:
+    """(document, arrays) of the checkpoint (arrays {} without ``with_arrays``); RunDirectoryError (one line)
+    if missing or unreadable."""
     path = Path(out) / CHECKPOINT_FILE
     try:
         with np.load(path, allow_pickle=False) as data:
-            arrays = {key: data[key] for key in data.files}
-        document = json.loads(str(arrays.pop("state"))) if "state" in arrays else {}
+            document = json.loads(str(data["state"])) if "state" in data.files else {}
+            arrays = {key: data[key] for key in data.files if key != "state"} if with_arrays else {}
     except (OSError, ValueError, KeyError, EOFError) as error:
         raise RunDirectoryError(f"checkpoint {path} is missing or unreadable ({error})") from None
     return document, arrays
@@ -127,9 +128,8 @@ def run_status(run_dir: Path) -> dict:
     if not (run_dir / "run.json").is_file():
         return {"status": "pending", "charged": 0, "budget": None}
     try:
-        with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as data:
-            budget = Budget.from_json(json.loads(str(data["state"]))["budget"])
-    except (OSError, ValueError, KeyError):  # killed before its first checkpoint: it will start again
+        budget = Budget.from_json(read_checkpoint(run_dir, with_arrays=False)[0]["budget"])
+    except (RunDirectoryError, KeyError):  # killed before its first checkpoint: it will start again
         return {"status": "in progress", "charged": 0, "budget": None}
     return {"status": "finished" if budget.exhausted else "in progress", "charged": budget.charged,
             "budget": budget.limit}
