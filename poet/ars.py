@@ -29,6 +29,7 @@ import dataclasses
 
 import numpy as np
 
+from poet.curricula.level_scores import update_size
 from poet.rollout import NO_SHAPING, Shaping
 from poet.workers import EpisodeSpec, PolicyBatch, perturbation
 
@@ -148,6 +149,9 @@ class PairUpdate:
     reward_std: float  # sigma_R
     directions: tuple = ()  # DirectionResult per direction, in direction order
     update_norm: float = 0.0  # |new params - params|: the size of the step the directions made
+    # Per env (index in ``Pair.envs``): the size of the step its directions alone would make, all of them, kept
+    # or not, at the step's scale (``poet.curricula.level_scores.update_size``).
+    env_update_norms: tuple = ()
 
 
 def episode_seed(run_seed: int, iteration: int, pair: int, direction: int) -> int:
@@ -231,6 +235,11 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
             pair.params, deltas, objective_plus, objective_minus,
             top=config.top_at(iteration), step_size=config.step_at(iteration),
         )
+        scale = config.step_at(iteration) / (config.top_at(iteration) * sigma) if sigma >= 1e-8 else 0.0
+        chosen = np.asarray(assignments[index])
+        env_norms = tuple(update_size(deltas[chosen == env], objective_plus[chosen == env],
+                                      objective_minus[chosen == env], scale=scale) if np.any(chosen == env) else 0.0
+                          for env in range(len(pair.envs) or 1))
         stats = pair.stats.copy()
         for outcome in mine:  # merged in spec order: the same result for any number of workers
             stats.merge(outcome.stats)
@@ -252,6 +261,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
                 reward_std=sigma,
                 directions=results,
                 update_norm=float(np.linalg.norm(new_params - np.asarray(pair.params, dtype=np.float64))),
+                env_update_norms=env_norms,
             )
         )
     return updates

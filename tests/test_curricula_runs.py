@@ -10,16 +10,21 @@ import time
 import numpy as np
 import pytest
 
+from terrains import ENCODING_NAMES
 from tests.conftest import ROOT, run_poet
 
-ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist", "random", "levels", "ramp")
+ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist", "random", "levels", "ramp",
+              "alp-gmm", "adr", "plr", "accel")
 # Short episodes and tiny populations; the criterion's bounds fit 30-step episodes (scores ~1-3), and so do
 # the levels' and the ramp's distances (a few cm in 0.5 s), so that they move in a tiny run.
 TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "children": 3, "ars_steps": 1,
         "eval_episodes": 1, "ars": {"directions": 2, "top_directions": 1}, "test_every": 2, "test_episodes": 1,
         "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0,
         "levels_promote_m": 0.005, "levels_demote_m": -1.0, "ramp_success_m": 0.005, "ramp_step": 0.25,
-        "broad_test_set_file": "tests/test_set_broad_tiny.json", "broad_test_terrains": 1}
+        "broad_test_set_file": "tests/test_set_broad_tiny.json", "broad_test_terrains": 1,
+        # Buffers, fits and queues small enough to replay, fit and decide within a tiny run.
+        "plr": {"buffer_size": 3}, "accel": {"buffer_size": 3}, "alp-gmm": {"fit_every": 4, "max_components": 3},
+        "adr": {"queue_length": 2}}
 
 
 @pytest.fixture
@@ -119,6 +124,22 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
         progress = rows(out / "progress.csv")
         assert {row["name"] for row in progress} == {"ramp_mountains", "ramp_steps", "ramp_hills", "ramp_stairs"}
         assert max(float(row["value"]) for row in progress) > 0
+    elif algorithm in ("plr", "accel"):  # every level met stays archived; the buffer's are the active ones
+        progress = rows(out / "progress.csv")
+        last_row = {row["name"]: float(row["value"]) for row in progress if row["iteration"] == progress[-1]["iteration"]}
+        assert last_row["replay_steps"] > 0 and last_row["exploration_steps"] > 0
+        assert sum(row["status"] == "active" for row in archive) == last_row["buffer_levels"] == 3
+        assert int(last["steps_evaluation"]) > 0  # the scoring steps
+        if algorithm == "accel":  # edited children of replayed levels
+            assert any(row["parent"] != "" for row in archive)
+    elif algorithm == "alp-gmm":
+        progress = rows(out / "progress.csv")
+        assert max(float(row["value"]) for row in progress if row["name"] == "mixture_components") >= 2
+        assert len(archive) == TINY["population"] * len(metrics)
+    elif algorithm == "adr":
+        progress = rows(out / "progress.csv")
+        assert {f"high_{name}" for name in ENCODING_NAMES} <= {row["name"] for row in progress}
+        assert len(archive) == TINY["population"] * len(metrics)
     else:
         assert len(archive) == (2 if algorithm == "close-poet" else 32)
     if algorithm in ("open-poet", "close-poet"):  # a row per active env at every transfer step
@@ -187,8 +208,17 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):
     bad_test_set.write_text(json.dumps({"terrains": [{"encoding": [0.1] * 9}]}))
     test_config = tmp_path / "test_config.json"
     test_config.write_text(json.dumps({"test_set_file": str(bad_test_set)}))
+    teacher_configs = {}
+    for name, section in (("score", {"plr": {"level_score": "value_loss"}}), ("buffer", {"accel": {"buffer_size": 0}}),
+                          ("replay", {"plr": {"replay_probability": 1.5}}), ("option", {"alp-gmm": {"components": 3}})):
+        teacher_configs[name] = tmp_path / f"{name}.json"
+        teacher_configs[name].write_text(json.dumps(section))
     out = tmp_path / "out"
     cases = [
+        (["run", "plr", "--out", str(out), "--config", str(teacher_configs["score"])], "unknown level_score 'value_loss'"),
+        (["run", "accel", "--out", str(out), "--config", str(teacher_configs["buffer"])], "buffer_size must be"),
+        (["run", "plr", "--out", str(out), "--config", str(teacher_configs["replay"])], "replay_probability must be"),
+        (["run", "alp-gmm", "--out", str(out), "--config", str(teacher_configs["option"])], "unknown key(s) ['components']"),
         (["run", "open-poets", "--out", str(out)], "unknown algorithm"),
         (["run", "open-poet", "--out", str(out), "--budget", "huge"], "unknown budget"),
         (["run", "open-poet", "--out", str(out), "--config", str(unknown)], "populaton"),

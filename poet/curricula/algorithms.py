@@ -18,17 +18,21 @@ def register(cls):
 
 
 def _register_builtin() -> None:
+    from poet.curricula.accel import Accel
+    from poet.curricula.adr import AutomaticDomainRandomisation
+    from poet.curricula.alp_gmm import AlpGmm
     from poet.curricula.close_poet import ClosePoet
     from poet.curricula.generalist import Generalist
     from poet.curricula.levels import TerrainLevels
     from poet.curricula.open_generalist import OpenGeneralist
     from poet.curricula.open_poet import OpenPoet
+    from poet.curricula.plr import PrioritisedLevelReplay
     from poet.curricula.ramp import Ramp
     from poet.curricula.random_terrains import DomainRandomisation
     from poet.curricula.specialists import Specialists
 
     for cls in (Specialists, Generalist, OpenPoet, ClosePoet, OpenGeneralist, DomainRandomisation, TerrainLevels,
-                Ramp):
+                Ramp, AlpGmm, AutomaticDomainRandomisation, PrioritisedLevelReplay, Accel):
         register(cls)
 
 

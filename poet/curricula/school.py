@@ -51,11 +51,13 @@ class School:
         """A copy of the init policy named ``name``."""
         return self._init_agent.copy(name=name)
 
-    def make_env(self, encoding, *, parent: int | None = None, name: str = "", id: int | None = None) -> Environment:
-        """An env with the archive's next id (or ``id``) and terrain seeds drawn from (run seed, id); not added."""
+    def make_env(self, encoding, *, parent: int | None = None, name: str = "", id: int | None = None,
+                 terrain_seeds: int = 0) -> Environment:
+        """An env with the archive's next id (or ``id``) and ``terrain_seeds`` terrain seeds (0 = the config's
+        ``terrain_seeds_per_env``) drawn from (run seed, id); not added."""
         return Environment.make(self.archive.next_id() if id is None else id, encoding, run_seed=self.seed,
                                 parent=parent, created=self.iteration, name=name,
-                                seeds_per_env=self.config.terrain_seeds_per_env)
+                                seeds_per_env=terrain_seeds or self.config.terrain_seeds_per_env)
 
     # ------------------------------------------------------------ scores
     def score(self, agents: list[Agent], envs: list[Environment], *, purpose: str, episodes: int = 0) -> ScoreTable:
@@ -85,7 +87,8 @@ class School:
     # ------------------------------------------------------------ training
     def train(self, lesson: Lesson) -> list[list[StepResult]]:
         """Run the lesson's ARS steps in order (each step's trainees in one batch), updating the agents in
-        place and charging the steps to optimisation; ``results[k][i]`` is step k's trainee i."""
+        place and charging the steps to optimisation (a scoring trainee, ``learn=False``: its agent unchanged,
+        the steps charged to evaluation); ``results[k][i]`` is step k's trainee i."""
         results = []
         for step in lesson.steps:
             pairs = [Pair(t.agent.params, t.agent.stats, settings=self.training_settings, shaping=self.shaping,
@@ -95,13 +98,17 @@ class School:
             self.ars_step += 1
             done = []
             for trainee, update in zip(step, updates):
-                trainee.agent.params, trainee.agent.stats = update.params, update.stats
-                self.budget.add("optimisation", update.env_steps)
+                if trainee.learn:
+                    trainee.agent.params, trainee.agent.stats = update.params, update.stats
+                self.budget.add("optimisation" if trainee.learn else "evaluation", update.env_steps)
                 rollouts = tuple(
                     Rollout(trainee.envs[d.env].id, d.terrain_seed, float(d.objective[k]), float(d.reward[k]),
                             float(d.distance[k]), bool(d.fell[k]), direction, sign)
                     for direction, d in enumerate(update.directions) for k, sign in ((0, 1), (1, -1)))
-                done.append(StepResult(trainee.agent.copy(), rollouts, update.update_norm, update.env_steps))
+                norms: dict[int, float] = {}
+                for env, norm in zip(trainee.envs, update.env_update_norms):
+                    norms[env.id] = max(norms.get(env.id, 0.0), norm)  # an env listed twice: its larger share
+                done.append(StepResult(trainee.agent.copy(), rollouts, update.update_norm, update.env_steps, norms))
             results.append(done)
         return results
 

@@ -66,15 +66,23 @@ class Mutation:
 @dataclasses.dataclass(frozen=True)
 class RandomBox:
     """Domain randomisation's terrain source: each terrain type present with ``type_probability``, its two
-    parameters then uniform in [0, 1] (absent types are 0); the all-absent draw is flat ground."""
+    parameters then uniform in [0, 1] (absent types are 0); the all-absent draw is flat ground.
+
+    ``height_scale`` < 1 draws easy terrains: each type's first parameter (its height or amplitude) uniform in
+    [0, ``height_scale``] instead (ACCEL's "easy" base levels).
+    """
 
     type_probability: float = 0.5
+    height_scale: float = 1.0
 
     def __post_init__(self):
         if not 0.0 <= self.type_probability <= 1.0:
             raise ValueError("random_type_probability must be in [0, 1]")
+        if not 0.0 < self.height_scale <= 1.0:
+            raise ValueError("the height scale of new levels must be in (0, 1]")
 
     def draw(self, rng: np.random.Generator) -> tuple:
         present = np.repeat(rng.random(len(TERRAIN_TYPES)) < self.type_probability, 2)
         values = rng.random(ENCODING_SIZE)  # drawn for every entry, so one type's presence leaves the others' values
+        values[0::2] *= self.height_scale
         return tuple(float(v) for v in np.where(present, values, 0.0))

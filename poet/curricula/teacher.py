@@ -36,10 +36,16 @@ from poet.curricula.population import Agent
 
 @dataclasses.dataclass
 class Trainee:
-    """One ARS pair of a step: ``agent`` (updated in place) and the envs its directions are spread over."""
+    """One ARS pair of a step: ``agent`` (updated in place) and the envs its directions are spread over.
+
+    ``learn=False``: a scoring step (robust PLR's "no exploratory updates"):
+    the step's rollouts run and are reported, but the agent is left as it was
+    and the steps are charged to evaluation.
+    """
 
     agent: Agent
     envs: list[Environment]
+    learn: bool = True
 
 
 @dataclasses.dataclass
@@ -73,12 +79,15 @@ class Rollout:
 @dataclasses.dataclass
 class StepResult:
     """What one trainee's ARS step did: its rollouts (2 per direction: +, -), the size of the update it made
-    to the parameters, the env steps it took, and ``agent``, a copy of the agent after the step."""
+    to the parameters (or would have made, for a scoring step), the env steps it took, ``agent``, a copy of
+    the agent after the step, and ``env_update_norms``, per env id the size of the update its directions alone
+    make (``poet.curricula.level_scores.update_size``)."""
 
     agent: Agent
     rollouts: tuple
     update_norm: float = 0.0
     env_steps: int = 0
+    env_update_norms: dict = dataclasses.field(default_factory=dict)
 
     def per_env(self) -> dict[int, dict]:
         """Per env id: ``episodes``, mean ``objective``, mean ``distance`` and ``falls`` of its rollouts."""
