@@ -173,3 +173,29 @@ def test_the_gymnasium_wrapper_draws_terrains_from_a_teacher_and_tells_it_each_l
             TeacherEnv(inner, OpenGeneralist)
     finally:
         inner.close()
+
+
+def test_the_gymnasium_wrapper_marks_plrs_scoring_episodes_and_replays_its_buffer():
+    from envs import A1TerrainEnv
+    from poet.curricula.gym_wrapper import TeacherEnv
+    from poet.curricula.plr import PrioritisedLevelReplay, Settings
+    from poet.curricula.run_config import budget_config
+
+    config = budget_config("quick", {"ars_steps": 1})
+    env = TeacherEnv(A1TerrainEnv(max_steps=5), PrioritisedLevelReplay, config=config, seed=2,
+                     settings=Settings(population=2, buffer_size=2, minimum_fill=1.0, replay_probability=1.0))
+    try:
+        marks = []
+        for episode in range(4):
+            _, info = env.reset(seed=episode)
+            marks.append((info["teacher_env_id"], info["teacher_learn"]))
+            done = False
+            while not done:
+                _, _, terminated, truncated, info = env.step(env.action_space.sample() * 0)
+                done = terminated or truncated
+        # Two new levels scored (not learned from), then, the buffer full, both replayed to learn from.
+        assert [learn for _, learn in marks] == [False, False, True, True]
+        assert {i for i, _ in marks[2:]} == {i for i, _ in marks[:2]}
+        assert len(env.teacher.state.levels) == 2
+    finally:
+        env.close()

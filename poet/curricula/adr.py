@@ -37,8 +37,11 @@ class Settings:
     boundary_probability: float = 0.5
     queue_length: int = 24  # episodes per boundary decision
     step: float = 0.05
-    widen_above: float = 0.75
-    narrow_below: float = 0.25
+    # Calibrated on the pre-trained policy's ARS rollouts (training settings: pushes, kicks in half the
+    # episodes): 0.38-0.61 of them succeed on flat ground and gentle terrain, 0.13 on steps of height 0.75
+    # (docs/scripts/calibrate_adr.py, results/teachers/adr_calibration.csv).
+    widen_above: float = 0.4
+    narrow_below: float = 0.15
 
     def __post_init__(self):
         if self.population < 1 or self.queue_length < 1:

@@ -15,7 +15,7 @@ while there are at most 5 earlier tasks, as the reference code).  Every
 components (full covariance) are fitted on the last ``fit_every`` (task,
 ALP) points and the one with the lowest AIC is kept.  Defaults are the
 paper's and its reference code's (20% random tasks, AIC, 2 to 9
-components), except ``fit_every``: 250 episodes there, 128 tasks here (a
+components), except ``fit_every``: 250 episodes there, 64 tasks here (a
 `medium` run sees about 800 tasks).
 """
 
@@ -37,7 +37,7 @@ EARLIER_TASKS_BEFORE_ALP = 5  # the reference code computes ALP once it has more
 class Settings:
     population: int = 8  # tasks per iteration
     random_task_ratio: float = 0.2
-    fit_every: int = 128  # tasks between fits; the first fit after this many random tasks
+    fit_every: int = 64  # tasks between fits; the first fit after this many random tasks
     min_components: int = 2
     max_components: int = 9
     random_type_probability: float = 0.5  # the box random tasks come from: domain randomisation's

@@ -12,7 +12,10 @@ POET's minimal criterion, level checks, transfers) need this toolkit's ARS
 learner and are refused.
 
 Observation and action spaces, rewards and episode ends are the wrapped
-env's; ``info`` gains ``teacher_env_id`` and ``teacher_iteration``.
+env's; ``info`` gains ``teacher_env_id``, ``teacher_iteration`` and
+``teacher_learn``: False on a scoring episode (robust PLR's and ACCEL's
+new or edited levels), whose data the learner should not train on.  A
+level score that reads ARS's update (``update_norm``) is 0 here.
 """
 
 from __future__ import annotations
@@ -65,7 +68,7 @@ class TeacherEnv(gymnasium.Wrapper):
     def _next_lesson(self) -> None:
         self.school.iteration = self.iteration
         self._lesson = self.teacher.ask(iteration_rng(self.school.seed, self.iteration))
-        self._queue = [(k, i, env) for k, step in enumerate(self._lesson.steps)
+        self._queue = [(k, i, env, trainee.learn) for k, step in enumerate(self._lesson.steps)
                        for i, trainee in enumerate(step) for env in trainee.envs]
         if not self._queue:
             raise ValueError(f"teacher {self.teacher.name!r} asked for a lesson without envs")
@@ -74,19 +77,20 @@ class TeacherEnv(gymnasium.Wrapper):
     def reset(self, *, seed=None, options=None):
         if not self._queue:
             self._next_lesson()
-        k, i, env = self._queue.pop(0)
+        k, i, env, learn = self._queue.pop(0)
         visit = self._visits.get(env.id, 0)
         self._visits[env.id] = visit + 1
         terrain_seed = env.terrain_seeds[visit % len(env.terrain_seeds)]
-        self._current, self._return = (k, i, env, terrain_seed), 0.0
+        self._current, self._return = (k, i, env, terrain_seed, learn), 0.0
         observation, info = self.env.reset(seed=seed, options={**(options or {}), "encoding": env.encoding,
                                                                "terrain_seed": terrain_seed})
-        return observation, {**info, "teacher_env_id": env.id, "teacher_iteration": self.iteration}
+        return observation, {**info, "teacher_env_id": env.id, "teacher_iteration": self.iteration,
+                             "teacher_learn": learn}
 
     def step(self, action):
         observation, reward, terminated, truncated, info = self.env.step(action)
         self._return += float(reward)
-        k, i, env, terrain_seed = self._current
+        k, i, env, terrain_seed, learn = self._current
         if terminated or truncated:
             self._episodes[k][i].append(Rollout(env.id, int(terrain_seed), self._return, self._return,
                                                 float(info["distance"]), bool(terminated)))
@@ -96,4 +100,5 @@ class TeacherEnv(gymnasium.Wrapper):
                 self.teacher.tell(self._lesson, results)
                 self.iteration += 1
         return observation, reward, terminated, truncated, {**info, "teacher_env_id": env.id,
-                                                             "teacher_iteration": self.iteration}
+                                                             "teacher_iteration": self.iteration,
+                                                             "teacher_learn": learn}

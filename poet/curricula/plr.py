@@ -18,7 +18,7 @@ read from the ARS rollouts on it, which stand in for the critic PLR ranks
 levels with.  Defaults are the reference code's BipedalWalker ones
 (facebookresearch/dcd: replay 0.5, temperature 0.1, staleness 0.5, fill
 0.5) except the buffer, 1000 there, which a 4 M-step run would spend a
-fifth of its steps filling; ``docs/curricula.md`` says how each was checked.
+fifth of its steps filling; ``docs/curricula.md`` says why each was chosen.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ class Settings:
     population: int = 8  # levels per ARS step
     level_score: str = "learnability"
     replay_probability: float = 0.5
-    buffer_size: int = 256
+    buffer_size: int = 128
     minimum_fill: float = 0.5  # replay only once the buffer is this full (dcd's rho)
     temperature: float = 0.1
     staleness_coefficient: float = 0.5
