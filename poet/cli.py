@@ -615,7 +615,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("algorithm", nargs="?", help="a curriculum: specialists, generalist, open-poet, close-poet, "
                      "open-generalist, or a baseline: random, levels, ramp")
     run.add_argument("--out", help="run directory (never overwritten without --resume)")
-    run.add_argument("--budget", default="quick", help="smoke, quick, long or thesis (see --list)")
+    run.add_argument("--budget", default="quick", help="smoke, quick, medium, long or thesis (see --list)")
     run.add_argument("--config", help="JSON file overriding the budget's settings (docs/curricula.md)")
     run.add_argument("--seed", type=int, help="run seed (default 0)")
     run.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
@@ -631,7 +631,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep = commands.add_parser("sweep", help="run every (algorithm, seed) of a grid, one run directory each, resumable")
     sweep.add_argument("--algorithms", required=True, help="comma-separated algorithms (poet run --list)")
     sweep.add_argument("--seeds", default="0", help="run seeds: a range like 0-4 or a list like 0,1,5")
-    sweep.add_argument("--budget", default="quick", help="smoke, quick, long or thesis (see poet run --list)")
+    sweep.add_argument("--budget", default="quick", help="smoke, quick, medium, long or thesis (see poet run --list)")
     sweep.add_argument("--out", required=True, help="sweep directory (never overwritten without --resume)")
     sweep.add_argument("--config", help="JSON: curriculum keys for all, and per-algorithm sections (docs/workflow.md)")
     sweep.add_argument("--workers", type=int, help="rollout workers (default: one per core; on a cluster, per run)")
