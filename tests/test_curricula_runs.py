@@ -21,16 +21,17 @@ TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "childre
         "eval_episodes": 1, "ars": {"directions": 2, "top_directions": 1}, "test_every": 2, "test_episodes": 1,
         "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0,
         "levels_promote_m": 0.005, "levels_demote_m": -1.0, "ramp_success_m": 0.005, "ramp_step": 0.25,
-        "broad_test_set_file": "tests/test_set_broad_tiny.json", "broad_test_terrains": 1,
-        # Buffers, fits and queues small enough to replay, fit and decide within a tiny run.
-        "plr": {"buffer_size": 3}, "accel": {"buffer_size": 3}, "alp-gmm": {"fit_every": 4, "max_components": 3},
-        "adr": {"queue_length": 2}}
+        "broad_test_set_file": "tests/test_set_broad_tiny.json", "broad_test_terrains": 1}
+# The teachers' own sections: buffers, fits and queues small enough to replay, fit and decide within a tiny run
+# (apart from TINY, since a sweep refuses sections for algorithms it does not run).
+TINY_SECTIONS = {"plr": {"buffer_size": 3}, "accel": {"buffer_size": 3},
+                 "alp-gmm": {"fit_every": 4, "max_components": 3}, "adr": {"queue_length": 2}}
 
 
 @pytest.fixture
 def tiny_config(tmp_path):
     path = tmp_path / "tiny.json"
-    path.write_text(json.dumps(TINY))
+    path.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
     return path
 
 
