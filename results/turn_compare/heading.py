@@ -1,5 +1,5 @@
 """The heading table of issue 19's comparison: per init and test set, at iteration 0 and at the budget, the
-mean distance, the falls and the median |final heading| over every test episode of every seed.
+mean distance, the falls and the median |final heading| over every test episode of every finished seed.
 
     python results/turn_compare/heading.py results/turn_compare > results/turn_compare/heading.csv
 """
@@ -11,9 +11,9 @@ import pandas as pd
 
 
 def budget_iteration(test: pd.DataFrame) -> int:
-    """The iteration of the budget test (rows marked at_budget), else the last tested."""
+    """The iteration of the budget test (rows marked at_budget)."""
     marked = test[test["at_budget"] == 1]
-    return int(marked["iteration"].iloc[0]) if len(marked) else int(test["iteration"].max())
+    return int(marked["iteration"].iloc[0])
 
 
 def main(folder: str) -> None:
@@ -23,6 +23,8 @@ def main(folder: str) -> None:
             continue
         init, seed = run.name.rsplit("_s", 1)
         test = pd.read_csv(run / "test.csv")
+        if not (test["at_budget"] == 1).any():  # not finished: no budget test yet
+            continue
         for when, iteration in (("start", 0), ("budget", budget_iteration(test))):
             for test_set, part in test[test["iteration"] == iteration].groupby("test_set"):
                 rows.append(part.assign(init=init, seed=int(seed), when=when))
