@@ -127,12 +127,12 @@ class PrioritisedLevelReplay(Teacher):
             numbers = level_numbers([result])
             if trainee.learn:
                 state.replays += 1
-                for env_id, level_numbers_ in numbers.items():
+                for env_id, measured in numbers.items():
                     level = by_id.get(env_id)
                     if level is None:  # replaced earlier in this lesson by a level that scored higher
                         continue
-                    level.score = score_level(self.settings.level_score, level_numbers_, level.best_return)
-                    level.best_return = max(level.best_return, max(level_numbers_["returns"]))
+                    level.score = score_level(self.settings.level_score, measured, level.best_return)
+                    level.best_return = max(level.best_return, max(measured["returns"]))
                 continue
             state.explorations += 1
             for env in trainee.envs:
