@@ -14,15 +14,13 @@ from pathlib import Path
 import numpy as np
 
 from poet.curricula.heldout import answers
+from poet.curricula.level_scores import SUCCESS_DISTANCE_M  # a test episode's success, as the teachers'
 
 X_AXES = {"env_steps": "env steps (charged)", "iteration": "iteration", "wall_time": "wall time (s)"}
 METRICS = {"reward": "test reward per episode", "distance": "test distance (m in 7 s)",
            "falls": "test falls (fraction of episodes)", "success": "test success (fraction of episodes)"}
 # Per (iteration, terrain) one agent answers for a population (``answers``: chosen on held-out terrain seeds).
 _VALUE_COLUMNS = {"reward": "reward", "distance": "distance_m", "falls": "fell", "success": "success"}
-# A test episode succeeds (TeachMyAgent's "mastered") when it does not fall and walks at least this far in 7 s:
-# half of what the pre-trained policy walks on flat ground (docs/curricula.md says how it was chosen).
-SUCCESS_DISTANCE_M = 1.0
 
 
 def success(distance_m, fell):

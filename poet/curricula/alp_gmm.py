@@ -25,6 +25,7 @@ import dataclasses
 
 import numpy as np
 
+from poet.curricula.level_scores import level_numbers
 from poet.curricula.population import Agent
 from poet.curricula.sources import RandomBox
 from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
@@ -141,15 +142,12 @@ class AlpGmm(Teacher):
 
     def tell(self, lesson, results) -> Report:
         state = self.state
-        returns: dict[int, list[float]] = {}
-        for step in results:
-            for rollout in step[0].rollouts:
-                returns.setdefault(rollout.env_id, []).append(rollout.objective)
+        numbers = level_numbers([step[0] for step in results])
         alps = []
         for env in lesson.steps[0][0].envs:
-            if env.id not in returns:  # no direction reached it (more tasks than directions)
+            if env.id not in numbers:  # no direction reached it (more tasks than directions)
                 continue
-            task_return = float(np.mean(returns[env.id]))
+            task_return = float(np.mean(numbers[env.id]["returns"]))
             alp = absolute_learning_progress(env.encoding, task_return, state.tasks, state.returns)
             state.tasks.append(list(env.encoding))
             state.returns.append(task_return)
