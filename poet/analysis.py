@@ -67,9 +67,10 @@ def find_runs(paths) -> list[Path]:
     return runs
 
 
-def read_run(run_dir) -> dict:
+def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
     """``{"path", "algorithm", "seed", "budget", "config", "info", "finished", "test", "metrics"}`` of one run
-    (``info``: its run.json; ``test`` and ``metrics``: DataFrames)."""
+    (``info``: its run.json; ``test`` and ``metrics``: DataFrames; ``test`` read from ``test_file``, which
+    ``final_test.csv`` replaces for the final agents' scores, ``poet.final_test``)."""
     import pandas as pd
 
     from poet.rundir import run_status
@@ -77,7 +78,9 @@ def read_run(run_dir) -> dict:
     run_dir = Path(run_dir)
     try:
         info = json.loads((run_dir / "run.json").read_text())
-        test = pd.read_csv(run_dir / "test.csv")
+        if not (run_dir / test_file).is_file() and test_file != "test.csv":
+            raise AnalysisError(f"{run_dir} has no {test_file}: score it first with poet final-test {run_dir}")
+        test = pd.read_csv(run_dir / test_file)
         metrics = pd.read_csv(run_dir / "metrics.csv")
     except (OSError, json.JSONDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
         raise AnalysisError(f"{run_dir} is not a readable run ({error})") from None

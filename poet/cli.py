@@ -239,7 +239,8 @@ def cmd_compare(args) -> int:
 
     if args.reps < 1:
         raise UserError("--reps must be at least 1")
-    runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps, across_inits=args.across_inits)
+    runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps, across_inits=args.across_inits,
+                                     final=args.final)
     test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
     if not test_sets:
         raise UserError("the runs share no test set")
@@ -260,6 +261,36 @@ def cmd_compare(args) -> int:
     if args.out:
         for path in plot_comparison(figures, args.out, metric=args.metric):
             print(f"wrote {path}")
+    return 0
+
+
+def cmd_final_test(args) -> int:
+    from poet.analysis import find_runs
+    from poet.final_test import FINAL_TEST, FinalTestSettings, final_test
+    from poet.workers import make_pool
+
+    settings = FinalTestSettings(handmade_seeds=args.terrain_seeds, broad_seeds=args.broad_terrain_seeds,
+                                 episodes=args.episodes)
+    runs = find_runs(args.dirs)
+    ready = [run for run in runs if (run / "agents_at_budget").is_dir()]
+    for run in runs:
+        if run not in ready:
+            print(f"{run}: not at its budget yet, left for later")
+    if not ready:
+        raise UserError("no run has reached its budget (agents_at_budget/): nothing to score")
+    pool = None
+    try:
+        for run in ready:
+            if pool is None and not (run / FINAL_TEST).is_file():
+                pool = make_pool(workers=args.workers, address=args.address, local=args.local)
+            result = final_test(run, pool, settings)
+            print(f"{run}: {'already scored' if result['skipped'] else 'scored'}, {result['episodes']} episodes: "
+                  f"{result['distance']:.3f} m, success {result['success']:.2f}, {result['falls']} falls "
+                  f"({run / FINAL_TEST})")
+    finally:
+        if pool is not None:
+            pool.close()
+    print(f"done: compare them with: poet compare {' '.join(map(str, args.dirs))} --final")
     return 0
 
 
@@ -714,12 +745,26 @@ def build_parser() -> argparse.ArgumentParser:
     stats.add_argument("--across-inits", action="store_true", help="compare runs from different init policies, "
                        "each algorithm labelled with its init policy's file name (the question of one init "
                        "against another)")
+    stats.add_argument("--final", action="store_true", help="score each run by its final_test.csv (its agents at "
+                       "the budget on many test episodes: poet final-test) instead of its own tests")
     stats.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")
     stats.add_argument("--reps", type=int, default=10_000, help="bootstrap replicates of the IQM (default 10000; "
                        "the probability of improvement and the profiles take 2000)")
     stats.add_argument("--out", help="PNG file of the interval estimates (beside it *_profile.png)")
     stats.add_argument("--csv", help="write the table here")
     stats.set_defaults(handler=cmd_compare)
+
+    final = commands.add_parser("final-test", help="score runs' agents at their budget on many test episodes, "
+                                "into final_test.csv (for poet compare --final)")
+    final.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
+    final.add_argument("--terrain-seeds", type=int, default=8, help="terrain seeds per hand-made terrain (default 8)")
+    final.add_argument("--broad-terrain-seeds", type=int, default=2,
+                       help="terrain seeds per broad terrain (default 2)")
+    final.add_argument("--episodes", type=int, default=2, help="episodes per terrain seed (default 2)")
+    final.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
+    final.add_argument("--address", help="join a Ray cluster at HOST:PORT")
+    final.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
+    final.set_defaults(handler=cmd_final_test)
 
     plot_archive = plot.add_parser("archive", help="how a run's terrain archive spread over the encoding space")
     plot_archive.add_argument("run", help="a run directory")

@@ -189,13 +189,24 @@ def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, 
     return {k: (points[k], intervals[k][0], intervals[k][1]) for k in matrices}
 
 
-def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False):
+def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False, final: bool = False):
     """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
     (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
-    run's init policy file, so that one algorithm from two inits compares as two."""
+    run's init policy file, so that one algorithm from two inits compares as two.  ``final``: each run is
+    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.final_test``)."""
     from poet.analysis import find_runs
+    from poet.final_test import FINAL_TEST
 
-    runs = [read_run(path) for path in find_runs(paths)]
+    runs = [read_run(path, test_file=FINAL_TEST if final else "test.csv") for path in find_runs(paths)]
+    if final:
+        from poet.final_test import taken_settings
+
+        first = taken_settings(runs[0]["path"] / FINAL_TEST)
+        for run in runs[1:]:
+            other = taken_settings(run["path"] / FINAL_TEST)
+            if other != first:
+                raise CompareError(f"{run['path']} and {runs[0]['path']} took their final tests with different "
+                                   f"settings ({other} and {first})")
     for run, label in zip(runs, label_runs(runs)):
         init = Path(str(run["info"].get("init_policy", {}).get("path", "?"))).name
         run["label"] = f"{label} from {init}" if across_inits else label
