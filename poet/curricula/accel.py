@@ -18,26 +18,21 @@ from __future__ import annotations
 import dataclasses
 
 from poet.curricula import plr
-from poet.curricula.sources import Mutation
+from poet.curricula.sources import MutationSettings
 from poet.curricula.teacher import Trainee
 
 
 @dataclasses.dataclass
-class Settings(plr.Settings):
+class Settings(plr.Settings, MutationSettings):
     replay_probability: float = 0.9
     new_level_height_scale: float = 0.2
     edits: int = 3
-    mutation_probability: float = 0.5
-    mutation_scale: float = 0.15
 
     def __post_init__(self):
-        super().__post_init__()
+        plr.Settings.__post_init__(self)
+        MutationSettings.__post_init__(self)
         if self.edits < 1:
             raise ValueError(f"edits must be at least 1, got {self.edits}")
-        self.mutation()
-
-    def mutation(self) -> Mutation:
-        return Mutation(self.mutation_probability, self.mutation_scale)
 
 
 class Accel(plr.PrioritisedLevelReplay):

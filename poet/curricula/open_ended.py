@@ -15,18 +15,16 @@ import numpy as np
 from poet.curricula.criterion import MinimalCriterion
 from poet.curricula.environment import Environment
 from poet.curricula.novelty import novelties
-from poet.curricula.sources import Mutation
+from poet.curricula.sources import MutationSettings
 
 
 @dataclasses.dataclass
-class OpenEndedSettings:
-    """``population`` envs (or pairs) at once; ``children`` mutated per iteration (``Mutation``); the minimal
+class OpenEndedSettings(MutationSettings):
+    """``population`` envs (or pairs) at once; ``children`` mutated per iteration (``mutation()``); the minimal
     criterion's bounds (``MinimalCriterion``); novelty against the ``novelty_k`` nearest archived envs."""
 
     population: int = 8
     children: int = 8
-    mutation_probability: float = 0.5
-    mutation_scale: float = 0.15
     mc_lower: float = 15.0
     mc_upper: float = 35.0
     novelty_k: int = 5
@@ -35,13 +33,10 @@ class OpenEndedSettings:
         if self.population < 1 or self.children < 1 or self.novelty_k < 1:
             raise ValueError("population, children and novelty_k must be at least 1")
         self.criterion()
-        self.mutation()
+        super().__post_init__()
 
     def criterion(self) -> MinimalCriterion:
         return MinimalCriterion(self.mc_lower, self.mc_upper)
-
-    def mutation(self) -> Mutation:
-        return Mutation(self.mutation_probability, self.mutation_scale)
 
 
 @dataclasses.dataclass

@@ -63,6 +63,20 @@ class Mutation:
         return [(int(i), self.mutate(parents[int(i)], rng)) for i in chosen]
 
 
+@dataclasses.dataclass
+class MutationSettings:
+    """A teacher's mutation keys (open-ended POET and generalist, ACCEL): ``mutation()`` is their ``Mutation``."""
+
+    mutation_probability: float = 0.5
+    mutation_scale: float = 0.15
+
+    def __post_init__(self):
+        self.mutation()
+
+    def mutation(self) -> Mutation:
+        return Mutation(self.mutation_probability, self.mutation_scale)
+
+
 @dataclasses.dataclass(frozen=True)
 class RandomBox:
     """Domain randomisation's terrain source: each terrain type present with ``type_probability``, its two
