@@ -241,6 +241,7 @@ def cmd_compare(args) -> int:
         raise UserError("--reps must be at least 1")
     runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps, across_inits=args.across_inits,
                                      final=args.final)
+    types = tuple(t.strip() for t in args.types.split(",") if t.strip()) if args.types is not None else None
     test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
     if not test_sets:
         raise UserError("the runs share no test set")
@@ -248,7 +249,7 @@ def cmd_compare(args) -> int:
     for test_set in test_sets:
         table, matrices, terrains = compare(runs, metric=args.metric, test_set=test_set, at_steps=at_steps,
                                             reference=args.reference, seed=args.seed, reps=args.reps,
-                                            across_inits=args.across_inits)
+                                            across_inits=args.across_inits, types=types)
         tables.append(table)
         top = max(float(np.max(m)) for m in matrices.values())
         taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
@@ -300,7 +301,8 @@ def _print_comparison(table, terrains: int) -> None:
     first = table.iloc[0]
     lower = "" if COMPARE_METRICS[first["metric"]][1] else ", lower is better"
     print(f"{first['test_set']} test set, {first['metric']}{lower}, at {int(first['at_steps'])} charged env steps "
-          f"(each run's last test at or before them), {terrains} terrains; IQM over runs x terrains and "
+          f"(each run's last test at or before them), {terrains} terrains"
+          f"{'' if first['types'] == 'all' else ' of ' + first['types'] + ' alone'}; IQM over runs x terrains and "
           f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals")
     width = max(len(str(a)) for a in table["algorithm"]) + 2
     for row in table.itertuples():
@@ -745,6 +747,8 @@ def build_parser() -> argparse.ArgumentParser:
     stats.add_argument("--across-inits", action="store_true", help="compare runs from different init policies, "
                        "each algorithm labelled with its init policy's file name (the question of one init "
                        "against another)")
+    stats.add_argument("--types", help="only the test terrains made of these terrain types alone, e.g. "
+                       "steps,stairs (one or more of them, no other type)")
     stats.add_argument("--final", action="store_true", help="score each run by its final_test.csv (its agents at "
                        "the budget on many test episodes: poet final-test) instead of its own tests")
     stats.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")

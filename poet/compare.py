@@ -135,8 +135,24 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_i
             raise CompareError(f"{run['path']} is still running and has reached {reached} of {at_steps} env steps")
 
 
-def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: int):
-    """Per label, the scores (runs, terrains) on the terrains every run was tested on, and the env steps used.
+def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
+    """The names of the ``test_set`` terrains (as the first run's ``run.json`` lists them) made of ``types``
+    alone: one or more of them and no other type (``terrains.present_types``)."""
+    from terrains import TERRAIN_TYPES, present_types
+
+    unknown = sorted(set(types) - set(TERRAIN_TYPES))
+    if unknown or not types:
+        raise CompareError(f"unknown terrain type(s) {unknown}; choose from {', '.join(TERRAIN_TYPES)}")
+    terrains = runs[0]["info"].get({"handmade": "test_set", "broad": "broad_test_set"}[test_set]) or []
+    names = {t["name"] for t in terrains if present_types(t["encoding"]) and set(present_types(t["encoding"])) <= set(types)}
+    if not names:
+        raise CompareError(f"no terrain of the {test_set} test set is made of {'+'.join(types)} alone")
+    return names
+
+
+def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: int, keep: set | None = None):
+    """Per label, the scores (runs, terrains) on the terrains every run was tested on (those in ``keep`` if
+    given), and the env steps used.
 
     Returns (``{label: array}``, terrain names, ``{label: [env steps of each run's test]}``).
     """
@@ -146,8 +162,11 @@ def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: in
         table, steps = scores_at(run, test_set=test_set, at_steps=at_steps)
         tables.setdefault(run["label"], []).append((table.set_index("terrain")[column], steps))
     common = sorted(set.intersection(*[set(t.index) for own in tables.values() for t, _ in own]))
+    if keep is not None:
+        common = [name for name in common if name in keep]
     if not common:
-        raise CompareError(f"the runs share no terrain of the {test_set} test set")
+        raise CompareError(f"the runs share no terrain of the {test_set} test set"
+                           + (" among the chosen types" if keep is not None else ""))
     matrices = {label: np.array([[float(t[name]) for name in common] for t, _ in own]) for label, own in tables.items()}
     steps = {label: [s for _, s in own] for label, own in tables.items()}
     return matrices, common, steps
@@ -224,8 +243,10 @@ def available_test_sets(runs: list[dict]) -> list[str]:
 
 
 def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, reference: str | None = None,
-            seed: int = 0, reps: int = IQM_REPS, improvement_reps: int = IMPROVEMENT_REPS, across_inits: bool = False):
-    """The comparison of labelled runs on one test set: a DataFrame, one row per algorithm, and the matrices.
+            seed: int = 0, reps: int = IQM_REPS, improvement_reps: int = IMPROVEMENT_REPS, across_inits: bool = False,
+            types=None):
+    """The comparison of labelled runs on one test set (its terrains made of ``types`` alone, if given): a
+    DataFrame, one row per algorithm, and the matrices.
 
     Columns: algorithm, runs, terrains, env_steps_min, env_steps_max, iqm, iqm_low, iqm_high, mean,
     reference, improvement, improvement_low, improvement_high (empty for the reference itself).
@@ -235,7 +256,8 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
     if metric not in COMPARE_METRICS:
         raise CompareError(f"unknown metric {metric!r}; choose from {', '.join(COMPARE_METRICS)}")
     check_comparable(runs, test_set=test_set, at_steps=at_steps, across_inits=across_inits)
-    matrices, terrains, steps = score_matrices(runs, metric=metric, test_set=test_set, at_steps=at_steps)
+    keep = terrains_of_types(runs, test_set=test_set, types=types) if types else None
+    matrices, terrains, steps = score_matrices(runs, metric=metric, test_set=test_set, at_steps=at_steps, keep=keep)
     labels = list(matrices)
     if reference is None:
         reference = DEFAULT_REFERENCE if DEFAULT_REFERENCE in labels else labels[0]
@@ -258,6 +280,7 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
     table.insert(0, "test_set", test_set)
     table.insert(1, "metric", metric)
     table.insert(2, "at_steps", at_steps)
+    table.insert(3, "types", "+".join(types) if types else "all")
     return table, matrices, terrains
 
 

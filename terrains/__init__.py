@@ -9,6 +9,7 @@ from terrains.generate import (
     ROWS,
     heightfield,
     layer_parameters,
+    present_types,
     validate_encoding,
 )
 from terrains.cache import TerrainCache
@@ -33,5 +34,6 @@ __all__ = [
     "layer_parameters",
     "load_encodings",
     "named_test_set",
+    "present_types",
     "validate_encoding",
 ]

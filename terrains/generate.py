@@ -149,6 +149,12 @@ def layer_parameters(encoding) -> dict:
     }
 
 
+def present_types(encoding) -> tuple[str, ...]:
+    """The terrain types an encoding has (``TERRAIN_TYPES`` order): those whose height parameter is above 0."""
+    e = validate_encoding(encoding)
+    return tuple(kind for index, kind in enumerate(TERRAIN_TYPES) if e[2 * index] > 0.0)
+
+
 def heightfield(encoding, seed: int = 0) -> np.ndarray:
     """The terrain for ``encoding`` and ``seed``: float32 array of shape (256, 256), metres.
 

@@ -172,3 +172,35 @@ def test_runs_that_cannot_be_compared_are_refused_in_one_line(sweep, tmp_path):
     with pytest.raises(CompareError, match="no test on the broad test set"):
         runs, _ = load_comparison([sweep / "good"])
         compare(runs, metric="distance", test_set="broad", at_steps=100)
+
+
+def test_types_keep_the_terrains_made_of_those_types_alone(tmp_path):
+    mixed = [{"name": "s", "encoding": [0, 0, 0.5, 0.5, 0, 0, 0, 0], "seed": 1},
+             {"name": "st", "encoding": [0, 0, 0, 0, 0, 0, 0.5, 0.5], "seed": 2},
+             {"name": "both", "encoding": [0, 0, 0.3, 0.5, 0, 0, 0.3, 0.5], "seed": 3},
+             {"name": "h", "encoding": [0, 0, 0, 0, 0.5, 0.5, 0, 0], "seed": 4},
+             {"name": "h_s", "encoding": [0, 0, 0.5, 0.5, 0.5, 0.5, 0, 0], "seed": 5}]
+    # "a" beats "random" on the steps and stairs terrains and loses on those with hills, in every run pair.
+    for algorithm, win in (("a", 2.0), ("random", 1.0)):
+        for seed in range(2):
+            tests = {name: [(win + 0.1 * seed if name in ("s", "st", "both") else 3.0 - win + 0.1 * seed, 0)]
+                     for name in ("s", "st", "both", "h", "h_s")}
+            write_run(tmp_path / algorithm / f"seed_{seed}", algorithm=algorithm, seed=seed, test_set=mixed,
+                      tests={0: tests, 100: tests})
+    runs, at_steps = load_comparison([tmp_path / "a", tmp_path / "random"])
+    table, matrices, terrains = compare(runs, metric="distance", test_set="handmade", at_steps=at_steps,
+                                        types=("steps", "stairs"), reps=100, improvement_reps=100)
+    assert terrains == ["both", "s", "st"] and table["types"].iloc[0] == "steps+stairs"
+    assert table.set_index("algorithm").loc["a", "improvement"] == 1.0
+    table, _, terrains = compare(runs, metric="distance", test_set="handmade", at_steps=at_steps, reps=100,
+                                 improvement_reps=100)
+    # Over all five: 3 terrains won in every pair, 2 lost; seeds 0.1 apart tie nowhere.
+    assert len(terrains) == 5 and table.set_index("algorithm").loc["a", "improvement"] == pytest.approx(3 / 5)
+    with pytest.raises(CompareError, match="unknown terrain type"):
+        compare(runs, metric="distance", test_set="handmade", at_steps=at_steps, types=("lava",))
+    result = run_poet("compare", str(tmp_path / "a"), str(tmp_path / "random"), "--types", "mountains",
+                      "--reps", "100")
+    assert result.returncode == 2 and "made of mountains alone" in result.stderr
+    result = run_poet("compare", str(tmp_path / "a"), str(tmp_path / "random"), "--types", "steps,stairs",
+                      "--reps", "100")
+    assert result.returncode == 0 and "3 terrains of steps+stairs alone" in result.stdout

@@ -238,3 +238,13 @@ def test_poet_terrain_sample_writes_a_loadable_set_and_never_overwrites(tmp_path
     again = run_poet("terrain", "sample", "--count", "4", "--seed", "8", "--out", str(out))
     assert again.returncode == 2 and "exists" in again.stderr
     assert load_encodings(out) == draw_broad_test_set(4, seed=7)
+
+
+def test_present_types_are_those_with_a_height_above_zero():
+    from terrains import present_types
+
+    assert present_types([0.0] * 8) == ()
+    assert present_types([0.0, 0.9, 0.5, 0.0, 0.0, 0.0, 0.2, 0.0]) == ("steps", "stairs")  # sizes alone add nothing
+    assert present_types([0.1] * 8) == ("mountains", "steps", "hills", "stairs")
+    with pytest.raises(ValueError):
+        present_types([0.1] * 7)
