@@ -29,3 +29,18 @@ def flat_env():
     env = A1TerrainEnv()
     yield env
     env.close()
+
+
+def run_tiny(folder, algorithm, *extra):
+    """``poet run ALGORITHM`` at the tiny test budget (``test_curricula_runs.TINY``) into ``folder/ALGORITHM``,
+    in a subprocess without Ray; fails the test if it does not finish.  Returns the run directory."""
+    import json
+
+    from tests.test_curricula_runs import TINY
+
+    config = folder / "tiny.json"
+    config.write_text(json.dumps(TINY))
+    out = folder / algorithm
+    result = run_poet("run", algorithm, "--out", str(out), "--config", str(config), "--local", "--no-progress", *extra)
+    assert result.returncode == 0, result.stderr
+    return out

@@ -8,8 +8,7 @@ import pytest
 
 from poet.analysis import (AnalysisError, aggregate, archive_table, compare_table, find_runs, label_runs, lineage,
                            read_archive, read_run)
-from tests.conftest import ROOT, run_poet
-from tests.test_curricula_runs import TINY
+from tests.conftest import ROOT, run_poet, run_tiny
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
                 "final_heading_deg"]
@@ -155,13 +154,7 @@ def test_bad_directories_are_one_line(tmp_path, two_algorithms):
 
 @pytest.fixture(scope="module")
 def open_poet_run(tmp_path_factory):
-    root = tmp_path_factory.mktemp("archive")
-    config = root / "tiny.json"
-    config.write_text(json.dumps(TINY))
-    out = root / "run"
-    result = run_poet("run", "open-poet", "--out", str(out), "--config", str(config), "--local", "--no-progress")
-    assert result.returncode == 0, result.stderr
-    return out
+    return run_tiny(tmp_path_factory.mktemp("archive"), "open-poet")
 
 
 def test_archive_table_sorts_filters_and_traces_lineage(open_poet_run):

@@ -5,8 +5,7 @@ import json
 
 import pytest
 
-from tests.conftest import run_poet
-from tests.test_curricula_runs import TINY
+from tests.conftest import run_poet, run_tiny
 
 
 def rows(path):
@@ -16,14 +15,7 @@ def rows(path):
 
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("final")
-    config = folder / "tiny.json"
-    config.write_text(json.dumps(TINY))
-    out = folder / "random"
-    result = run_poet("run", "random", "--out", str(out), "--config", str(config), "--local", "--no-progress",
-                      "--seed", "4")
-    assert result.returncode == 0, result.stderr
-    return out
+    return run_tiny(tmp_path_factory.mktemp("final"), "random", "--seed", "4")
 
 
 def test_the_final_test_extends_the_budget_test_with_the_same_episodes(tiny_run):
