@@ -89,12 +89,7 @@ def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
     if "test_set" not in test:  # written before issue 20: the hand-made set only, no budget test
         test["test_set"], test["at_budget"] = "handmade", 0
     test["success"] = success(test["distance_m"], test["fell"])
-    budget = info.get("config", {}).get("budget_env_steps")
-    if not (run_dir / "checkpoint.npz").exists() and budget and "env_steps" in metrics and not metrics.empty:
-        # A run's CSVs copied without its checkpoint (as docs/ ships them): its rows say whether it got there.
-        finished = int(metrics["env_steps"].iloc[-1]) >= int(budget)
-    else:
-        finished = run_status(run_dir)["status"] == "finished"
+    finished = run_status(run_dir)["status"] == "finished"  # without a checkpoint: by metrics.csv's last row
     return {"path": run_dir, "algorithm": info.get("algorithm", "?"), "seed": info.get("seed"),
             "budget": info.get("budget"), "config": _settings(info.get("config", {}), info.get("algorithm")), "info": info,
             "finished": finished, "test": test, "metrics": metrics}

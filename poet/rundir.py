@@ -120,13 +120,35 @@ def truncate_csv(path: Path, keep) -> None:
     os.replace(temporary, path)
 
 
+def charged_without_checkpoint(run_dir: Path) -> tuple[int, int] | None:
+    """(charged env steps of the last ``metrics.csv`` row, budget) of a run whose checkpoint is gone (a finished
+    run's leaves the tree in ``results/``); None if it has a checkpoint or its files do not say."""
+    run_dir = Path(run_dir)
+    if (run_dir / "checkpoint.npz").exists():
+        return None
+    try:
+        budget = int(json.loads((run_dir / "run.json").read_text())["config"]["budget_env_steps"])
+        with open(run_dir / "metrics.csv", newline="") as stream:
+            last = list(csv.DictReader(stream))[-1]
+        return int(last["env_steps"]), budget
+    except (OSError, ValueError, KeyError, IndexError, TypeError):
+        return None
+
+
 def run_status(run_dir: Path) -> dict:
-    """``{"status": "pending" | "in progress" | "finished", "charged": env steps, "budget": env steps}``."""
+    """``{"status": "pending" | "in progress" | "finished", "charged": env steps, "budget": env steps}``.
+
+    A run without a checkpoint whose ``metrics.csv`` reaches its budget is finished (a finished run's
+    checkpoint may leave the tree); without one and short of it, it was killed before its first checkpoint.
+    """
     from poet.curricula.budget import Budget
 
     run_dir = Path(run_dir)
     if not (run_dir / "run.json").is_file():
         return {"status": "pending", "charged": 0, "budget": None}
+    copied = charged_without_checkpoint(run_dir)
+    if copied is not None and copied[0] >= copied[1]:
+        return {"status": "finished", "charged": copied[0], "budget": copied[1]}
     try:
         budget = Budget.from_json(read_checkpoint(run_dir, with_arrays=False)[0]["budget"])
     except (RunDirectoryError, KeyError):  # killed before its first checkpoint: it will start again

@@ -111,3 +111,24 @@ def test_cluster_commands_start_new_runs_with_their_config_and_resume_started_on
     (first.path / "run.json").write_text("{}")  # as if it had started
     resumed = sweep._command(first, "127.0.0.1:6379", 3, configs)
     assert resumed[-1] == "--resume" and "--config" not in resumed and "--seed" not in resumed
+
+
+def test_a_finished_run_whose_checkpoint_left_the_tree_stays_finished(tmp_path):
+    # results/ keeps a finished run's CSVs without its checkpoint: neither a sweep nor poet run --resume may
+    # start it again over them.
+    config = tmp_path / "tiny.json"
+    config.write_text(json.dumps(TINY))
+    out = tmp_path / "sweep"
+    args = ["sweep", "--algorithms", "random", "--seeds", "0", "--budget", "smoke", "--config", str(config),
+            "--out", str(out), "--local", "--no-progress"]
+    assert run_poet(*args).returncode == 0
+    run = out / "random" / "seed_0"
+    (run / "checkpoint.npz").unlink()
+    files = {path: path.read_bytes() for path in run.rglob("*") if path.is_file()}
+    assert run_status(run)["status"] == "finished" and run_status(run)["charged"] >= TINY["budget_env_steps"]
+    again = run_poet(*args, "--resume")
+    assert again.returncode == 0 and "nothing left to run" in again.stdout
+    resumed = run_poet("run", "random", "--out", str(run), "--resume", "--local", "--no-progress")
+    assert resumed.returncode == 2 and "nothing to resume" in resumed.stderr
+    assert len(resumed.stderr.strip().splitlines()) == 1
+    assert {path: path.read_bytes() for path in run.rglob("*") if path.is_file()} == files
