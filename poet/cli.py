@@ -234,7 +234,8 @@ def cmd_compare(args) -> int:
     import numpy as np
     import pandas as pd
 
-    from poet.compare import available_test_sets, compare, load_comparison, performance_profiles
+    from poet.compare import (COMPARE_METRICS, available_test_sets, compare, load_comparison, per_terrain,
+                              performance_profiles)
     from poet.plots import plot_comparison
 
     if args.reps < 1:
@@ -245,7 +246,7 @@ def cmd_compare(args) -> int:
     test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
     if not test_sets:
         raise UserError("the runs share no test set")
-    tables, figures = [], []
+    tables, figures, places = [], [], []
     for test_set in test_sets:
         table, matrices, terrains = compare(runs, metric=args.metric, test_set=test_set, at_steps=at_steps,
                                             reference=args.reference, seed=args.seed, reps=args.reps,
@@ -255,10 +256,19 @@ def cmd_compare(args) -> int:
         taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
         figures.append((test_set, table, performance_profiles(matrices, taus, seed=args.seed), taus))
         _print_comparison(table, len(terrains))
+        if args.per_terrain:
+            place = per_terrain(matrices, terrains, table["reference"].iloc[0],
+                                higher_is_better=COMPARE_METRICS[args.metric][1])
+            _print_per_terrain(place)
+            places.append(place.assign(test_set=test_set, metric=args.metric))
     if args.csv:
         Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
         pd.concat(tables, ignore_index=True).to_csv(args.csv, index=False)
         print(f"wrote {args.csv}")
+        if places:
+            path = Path(args.csv).with_name(Path(args.csv).stem + "_per_terrain.csv")
+            pd.concat(places, ignore_index=True).to_csv(path, index=False)
+            print(f"wrote {path}")
     if args.out:
         for path in plot_comparison(figures, args.out, metric=args.metric):
             print(f"wrote {path}")
@@ -312,6 +322,20 @@ def _print_comparison(table, terrains: int) -> None:
                   else f"  P(better) {row.improvement:.2f} [{row.improvement_low:.2f}, {row.improvement_high:.2f}]")
         print(f"  {row.algorithm:<{width}}{row.runs} runs at {steps:<12} IQM {row.iqm:.3f} "
               f"[{row.iqm_low:.3f}, {row.iqm_high:.3f}]  mean {row.mean:.3f}{better}")
+
+
+def _print_per_terrain(place) -> None:
+    """Terrains as rows, each algorithm's mean over runs, and P(better than the reference) beside it."""
+    labels = list(dict.fromkeys(place["algorithm"]))
+    width = max(len(t) for t in place["terrain"]) + 2
+    print("  per terrain: mean over runs (P(better than the reference) on that terrain alone)")
+    print("  " + " " * width + "".join(f"{label[:22]:>24}" for label in labels))
+    for terrain, rows in place.groupby("terrain", sort=False):
+        cells = []
+        for row in rows.set_index("algorithm").loc[labels].itertuples():
+            better = getattr(row, "improvement", math.nan)
+            cells.append(f"{row.mean:.3f}" + ("" if math.isnan(better) else f" ({better:.2f})"))
+        print(f"  {terrain:<{width}}" + "".join(f"{cell:>24}" for cell in cells))
 
 
 def _archive_run(run_dir):
@@ -749,6 +773,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "against another)")
     stats.add_argument("--types", help="only the test terrains made of these terrain types alone, e.g. "
                        "steps,stairs (one or more of them, no other type)")
+    stats.add_argument("--per-terrain", action="store_true", help="also each terrain alone: every algorithm's "
+                       "mean over runs and P(better than the reference) there (with --csv, FILE_per_terrain.csv)")
     stats.add_argument("--final", action="store_true", help="score each run by its final_test.csv (its agents at "
                        "the budget on many test episodes: poet final-test) instead of its own tests")
     stats.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")

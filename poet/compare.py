@@ -208,6 +208,24 @@ def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, 
     return {k: (points[k], intervals[k][0], intervals[k][1]) for k in matrices}
 
 
+def per_terrain(matrices: dict, terrains: list[str], reference: str, *, higher_is_better: bool = True):
+    """Where algorithms win and lose: a DataFrame with one row per (terrain, algorithm): the mean over runs, and
+    for every algorithm but ``reference`` P(algorithm > reference) on that terrain alone (over pairs of runs,
+    no interval: a few runs per terrain cannot carry one)."""
+    import pandas as pd
+
+    signed = _signed(matrices, higher_is_better)
+    rows = []
+    for t, terrain in enumerate(terrains):
+        for label, scores in matrices.items():
+            row = {"terrain": terrain, "algorithm": label, "runs": len(scores), "mean": float(scores[:, t].mean())}
+            if label != reference:
+                row["improvement"] = probability_of_improvement(signed[label][:, t:t + 1],
+                                                                signed[reference][:, t:t + 1])
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False, final: bool = False):
     """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
     (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
@@ -285,5 +303,5 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
 
 
 __all__ = ["COMPARE_METRICS", "CompareError", "compare", "improvement", "interval_estimates", "load_comparison",
-           "probability_of_improvement",
+           "per_terrain", "probability_of_improvement",
            "performance_profiles", "score_matrices", "scores_at"]

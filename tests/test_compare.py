@@ -204,3 +204,11 @@ def test_types_keep_the_terrains_made_of_those_types_alone(tmp_path):
     result = run_poet("compare", str(tmp_path / "a"), str(tmp_path / "random"), "--types", "steps,stairs",
                       "--reps", "100")
     assert result.returncode == 0 and "3 terrains of steps+stairs alone" in result.stdout
+    # Where it wins and loses: each terrain alone.
+    result = run_poet("compare", str(tmp_path / "a"), str(tmp_path / "random"), "--per-terrain", "--reps", "100",
+                      "--csv", str(tmp_path / "t.csv"))
+    assert result.returncode == 0, result.stderr
+    place = {(row["terrain"], row["algorithm"]): row for row in csv.DictReader(open(tmp_path / "t_per_terrain.csv"))}
+    assert len(place) == 10 and place[("h", "random")]["improvement"] == ""
+    assert float(place[("s", "a")]["improvement"]) == 1.0 and float(place[("h_s", "a")]["improvement"]) == 0.0
+    assert float(place[("h", "a")]["mean"]) == pytest.approx(1.05) and float(place[("s", "a")]["mean"]) == pytest.approx(2.05)
