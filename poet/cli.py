@@ -328,14 +328,15 @@ def _print_per_terrain(place) -> None:
     """Terrains as rows, each algorithm's mean over runs, and P(better than the reference) beside it."""
     labels = list(dict.fromkeys(place["algorithm"]))
     width = max(len(t) for t in place["terrain"]) + 2
-    print("  per terrain: mean over runs (P(better than the reference) on that terrain alone)")
-    print("  " + " " * width + "".join(f"{label[:22]:>24}" for label in labels))
+    print("  per terrain: mean over runs (P(better than the reference) on that terrain alone); "
+          + ", ".join(f"[{k}] {label}" for k, label in enumerate(labels, 1)))
+    print("  " + " " * width + "".join(f"{f'[{k}]':>14}" for k in range(1, len(labels) + 1)))
     for terrain, rows in place.groupby("terrain", sort=False):
         cells = []
         for row in rows.set_index("algorithm").loc[labels].itertuples():
             better = getattr(row, "improvement", math.nan)
             cells.append(f"{row.mean:.3f}" + ("" if math.isnan(better) else f" ({better:.2f})"))
-        print(f"  {terrain:<{width}}" + "".join(f"{cell:>24}" for cell in cells))
+        print(f"  {terrain:<{width}}" + "".join(f"{cell:>14}" for cell in cells))
 
 
 def _archive_run(run_dir):
