@@ -1,0 +1,59 @@
+"""Issue 22's third goal: does a teacher reach, in at most half the env steps, the test score the flagship open
+generalist's `long` run had at 5 M charged steps?
+
+The score at N steps is the mean hand-made test distance over a run's tests in the 1 M charged steps up to N
+(as results/medium_budget reads the long runs: one test's mean moves by up to 0.5 m from the next). The target
+is the flagship's at 5 M; for each run of the sweep, the first test at which its own trailing score reaches
+the target, and the IQM over the algorithm's runs x terrains (poet plot compare's curve) at 2.5 M.
+
+usage: python results/medium_sweep/reach.py results/flagship_long results/medium_sweep/sweep OUT.csv
+"""
+
+from __future__ import annotations
+
+import sys
+
+import pandas as pd
+
+from poet.analysis import compare_table, find_runs, label_runs, read_run, test_curve
+
+WINDOW = 1_000_000
+TARGET_AT = 5_000_000
+HALF = TARGET_AT // 2
+
+
+def trailing(curve: pd.DataFrame, at: float) -> float:
+    """The mean test score over the tests in (at - WINDOW, at]."""
+    own = curve[(curve["env_steps"] > at - WINDOW) & (curve["env_steps"] <= at)]
+    return float(own["value"].mean()) if len(own) else float("nan")
+
+
+def main(flagship_dir: str, sweep_dir: str, out: str) -> None:
+    flagship = test_curve(read_run(flagship_dir), within_budget=False)
+    target = trailing(flagship, TARGET_AT)
+    print(f"target: the flagship's mean hand-made test distance over its tests in ({(TARGET_AT - WINDOW) / 1e6:.0f} M, "
+          f"{TARGET_AT / 1e6:.0f} M]: {target:.3f} m")
+    paths = find_runs([sweep_dir])
+    runs = [read_run(path) for path in paths]
+    rows = []
+    for run, label in zip(runs, label_runs(runs)):
+        curve = test_curve(run)
+        reached = [steps for steps in curve["env_steps"] if trailing(curve, steps) >= target]
+        rows.append({"algorithm": label, "seed": run["seed"], "target_m": round(target, 4),
+                     "score_at_half_m": round(trailing(curve, HALF), 4),
+                     "score_at_budget_m": round(trailing(curve, float(curve["env_steps"].max())), 4),
+                     "first_reached_env_steps": int(reached[0]) if reached else None,
+                     "reached_within_half": bool(reached and reached[0] <= HALF)})
+    table = pd.DataFrame(rows)
+    curves, _ = compare_table(paths, metric="distance")
+    for label in table["algorithm"].unique():
+        own = curves[(curves["algorithm"] == label) & (curves["env_steps"] <= HALF)]
+        table.loc[table["algorithm"] == label, "iqm_at_half_m"] = round(float(own["iqm"].iloc[-1]), 4) if len(own) else None
+    table.to_csv(out, index=False)
+    print(table.to_string(index=False))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        raise SystemExit(__doc__.strip().splitlines()[-1])
+    main(*sys.argv[1:])
