@@ -315,13 +315,18 @@ def _print_comparison(table, terrains: int) -> None:
           f"{'' if first['types'] == 'all' else ' of ' + first['types'] + ' alone'}; IQM over runs x terrains and "
           f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals")
     width = max(len(str(a)) for a in table["algorithm"]) + 2
+    one_run = set(table.loc[table["runs"] == 1, "algorithm"])
     for row in table.itertuples():
         steps = (f"{row.env_steps_min / 1e6:.2f}M" if row.env_steps_min == row.env_steps_max
                  else f"{row.env_steps_min / 1e6:.2f}-{row.env_steps_max / 1e6:.2f}M")
+        # With one run per terrain the bootstrap has nothing to resample: a point, not an interval.
+        alone = row.runs == 1 or (row.reference in one_run)
         better = ("  (reference)" if math.isnan(getattr(row, "improvement", math.nan))
-                  else f"  P(better) {row.improvement:.2f} [{row.improvement_low:.2f}, {row.improvement_high:.2f}]")
-        print(f"  {row.algorithm:<{width}}{row.runs} runs at {steps:<12} IQM {row.iqm:.3f} "
-              f"[{row.iqm_low:.3f}, {row.iqm_high:.3f}]  mean {row.mean:.3f}{better}")
+                  else f"  P(better) {row.improvement:.2f}" + (" (one run: no interval)" if alone else
+                                                                f" [{row.improvement_low:.2f}, {row.improvement_high:.2f}]"))
+        interval = "(one run: no interval)" if row.runs == 1 else f"[{row.iqm_low:.3f}, {row.iqm_high:.3f}]"
+        print(f"  {row.algorithm:<{width}}{row.runs} run{'s' if row.runs != 1 else ' '} at {steps:<12} "
+              f"IQM {row.iqm:.3f} {interval}  mean {row.mean:.3f}{better}")
 
 
 def _print_per_terrain(place) -> None:

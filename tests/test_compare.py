@@ -212,3 +212,11 @@ def test_types_keep_the_terrains_made_of_those_types_alone(tmp_path):
     assert len(place) == 10 and place[("h", "random")]["improvement"] == ""
     assert float(place[("s", "a")]["improvement"]) == 1.0 and float(place[("h_s", "a")]["improvement"]) == 0.0
     assert float(place[("h", "a")]["mean"]) == pytest.approx(1.05) and float(place[("s", "a")]["mean"]) == pytest.approx(2.05)
+
+
+def test_one_run_per_algorithm_prints_points_not_intervals(sweep):
+    result = run_poet("compare", str(sweep / "good" / "seed_0"), str(sweep / "random" / "seed_0"), "--reps", "100")
+    assert result.returncode == 0, result.stderr
+    lines = [line for line in result.stdout.splitlines() if line.startswith("  ")]
+    assert len(lines) == 2 and all("IQM" in line and "(one run: no interval)" in line for line in lines)
+    assert "P(better) 1.00 (one run: no interval)" in lines[0] and "[" not in lines[0]
