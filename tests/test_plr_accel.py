@@ -35,8 +35,8 @@ def results_for(lesson, success_by_env):
 
 
 def test_plr_scores_new_levels_without_learning_then_replays_the_buffer():
-    teacher = PrioritisedLevelReplay(school(), Settings(population=2, buffer_size=4, minimum_fill=0.5,
-                                                        replay_probability=1.0))
+    teacher = PrioritisedLevelReplay(school(), Settings(level_score="learnability", population=2, buffer_size=4,
+                                                        minimum_fill=0.5, replay_probability=1.0))
     teacher.start()
     lesson = teacher.ask(np.random.default_rng(0))
     # An empty buffer: both steps explore, on new levels with one terrain seed each, without learning.
@@ -57,8 +57,8 @@ def test_plr_scores_new_levels_without_learning_then_replays_the_buffer():
 
 
 def test_accel_edits_replayed_levels_and_admits_children_above_the_lowest():
-    teacher = Accel(school(ars_steps=1), AccelSettings(population=2, buffer_size=2, minimum_fill=1.0,
-                                                       replay_probability=1.0))
+    teacher = Accel(school(ars_steps=1), AccelSettings(level_score="learnability", population=2, buffer_size=2,
+                                                       minimum_fill=1.0, replay_probability=1.0))
     teacher.start()
     lesson = teacher.ask(np.random.default_rng(0))  # empty: explore; new levels at the easy end of the box
     assert [step[0].learn for step in lesson.steps] == [False]

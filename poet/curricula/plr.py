@@ -35,7 +35,7 @@ from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
 @dataclasses.dataclass
 class Settings:
     population: int = 8  # levels per ARS step
-    level_score: str = "learnability"
+    level_score: str = "regret"  # of the three, the one ahead at quick (results/level_scores)
     replay_probability: float = 0.5
     buffer_size: int = 128
     minimum_fill: float = 0.5  # replay only once the buffer is this full (dcd's rho)
