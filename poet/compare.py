@@ -36,6 +36,7 @@ COMPARE_METRICS = {
     "falls": ("fell", False, "fall rate"),
 }
 DEFAULT_REFERENCE = "random"
+TEST_SET_KEYS = {"handmade": "test_set", "broad": "broad_test_set"}  # where run.json lists each test set
 IQM_REPS = 10_000  # rliable's default is 50000; 10000 moves a bound by about 0.005 m here, at a fifth of the time
 IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per terrain
 
@@ -107,7 +108,7 @@ def scores_at(run: dict, *, test_set: str, at_steps: int):
 def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
     """CompareError unless every run was tested on the same ``test_set``, started from the same init policy
     (unless ``across_inits``) and has a budget that reaches ``at_steps`` (and, if unfinished, has got there)."""
-    key = {"handmade": "test_set", "broad": "broad_test_set"}[test_set]
+    key = TEST_SET_KEYS[test_set]
     first = None
     for run in runs:
         info = run["info"]
@@ -143,8 +144,9 @@ def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
     unknown = sorted(set(types) - set(TERRAIN_TYPES))
     if unknown or not types:
         raise CompareError(f"unknown terrain type(s) {unknown}; choose from {', '.join(TERRAIN_TYPES)}")
-    terrains = runs[0]["info"].get({"handmade": "test_set", "broad": "broad_test_set"}[test_set]) or []
-    names = {t["name"] for t in terrains if present_types(t["encoding"]) and set(present_types(t["encoding"])) <= set(types)}
+    terrains = runs[0]["info"].get(TEST_SET_KEYS[test_set]) or []
+    names = {t["name"] for t in terrains if set(present_types(t["encoding"])) <= set(types)
+             and present_types(t["encoding"])}
     if not names:
         raise CompareError(f"no terrain of the {test_set} test set is made of {'+'.join(types)} alone")
     return names
@@ -236,11 +238,11 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
 
     runs = [read_run(path, test_file=FINAL_TEST if final else "test.csv") for path in find_runs(paths)]
     if final:
-        from poet.final_test import taken_settings
+        from poet.final_test import settings_of
 
-        first = taken_settings(runs[0]["path"] / FINAL_TEST)
+        first = settings_of(runs[0]["test"])
         for run in runs[1:]:
-            other = taken_settings(run["path"] / FINAL_TEST)
+            other = settings_of(run["test"])
             if other != first:
                 raise CompareError(f"{run['path']} and {runs[0]['path']} took their final tests with different "
                                    f"settings ({other} and {first})")

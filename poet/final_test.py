@@ -44,9 +44,6 @@ class FinalTestSettings:
             if int(value) < 1:
                 raise ValueError(f"{key.replace('_', '-')} must be at least 1, got {value}")
 
-    def episodes_per_agent(self, handmade_terrains: int, broad_terrains: int) -> int:
-        return self.episodes * (self.handmade_seeds * handmade_terrains + self.broad_seeds * broad_terrains)
-
 
 def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
     """(the agents of ``run_dir``'s budget test, their iteration, their env steps); FinalTestError if the run has
@@ -70,6 +67,14 @@ def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
     return agents, iteration, env_steps
 
 
+def settings_of(rows) -> FinalTestSettings:
+    """The settings a final test's rows (a DataFrame with ``TEST_COLUMNS``) were taken with; ValueError or
+    KeyError if they do not say."""
+    seeds = rows.groupby(["test_set", "terrain"])["terrain_seed"].nunique().groupby("test_set").max()
+    return FinalTestSettings(handmade_seeds=int(seeds.get("handmade", 0)), broad_seeds=int(seeds.get("broad", 0)),
+                             episodes=int(rows["episode"].max()) + 1)
+
+
 def taken_settings(path) -> FinalTestSettings | None:
     """The settings a ``final_test.csv`` was taken with, read off its rows; None if it does not exist."""
     import pandas as pd
@@ -78,10 +83,7 @@ def taken_settings(path) -> FinalTestSettings | None:
     if not path.is_file():
         return None
     try:
-        rows = pd.read_csv(path)
-        seeds = rows.groupby(["test_set", "terrain"])["terrain_seed"].nunique().groupby("test_set").max()
-        return FinalTestSettings(handmade_seeds=int(seeds.get("handmade", 0)), broad_seeds=int(seeds.get("broad", 0)),
-                                 episodes=int(rows["episode"].max()) + 1)
+        return settings_of(pd.read_csv(path))
     except (OSError, ValueError, KeyError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
         raise FinalTestError(f"{path} is unreadable ({error}); delete it to score the run again") from None
 

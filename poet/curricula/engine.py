@@ -46,8 +46,8 @@ from poet.curricula.run_config import resolve, stored_config
 from poet.curricula.school import School, iteration_rng, lesson_numbers
 from poet.curricula.sources import DEFAULT_GRID, load_grid
 from poet.curricula.state import StateError, decode, encode
-from poet.rundir import (RunDirectoryError, append_csv, charged_without_checkpoint, csv_header, read_checkpoint,
-                         read_run_json, require_new, start_csv, truncate_csv, write_checkpoint, write_run_json)
+from poet.rundir import (RunDirectoryError, append_csv, csv_header, read_checkpoint, read_run_json, require_new,
+                         run_status, start_csv, truncate_csv, write_checkpoint, write_run_json)
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
@@ -93,10 +93,10 @@ class CurriculumRun:
                 raise RunDirectoryError(f"{self.out}/run.json: {error}") from None
             self.init_metadata = stored["init_policy"]
             self._init_agent = None
-            copied = charged_without_checkpoint(self.out)
-            if copied is not None and copied[0] >= copied[1]:
-                raise RunDirectoryError(f"{self.out} has finished ({copied[0]} of {copied[1]} env steps) and its "
-                                        "checkpoint has been removed: there is nothing to resume")
+            status = run_status(self.out)
+            if status["status"] == "finished" and not (self.out / "checkpoint.npz").is_file():
+                raise RunDirectoryError(f"{self.out} has finished ({status['charged']} of {status['budget']} env "
+                                        "steps) and its checkpoint has been removed: there is nothing to resume")
             # Killed before its first checkpoint: it starts again from the beginning.
             self._restart = not (self.out / "checkpoint.npz").is_file()
             if self._restart:
