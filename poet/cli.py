@@ -255,7 +255,7 @@ def cmd_compare(args) -> int:
         top = max(float(np.max(m)) for m in matrices.values())
         taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
         figures.append((test_set, table, performance_profiles(matrices, taus, seed=args.seed), taus))
-        _print_comparison(table, len(terrains))
+        _print_comparison(table, len(terrains), final=args.final)
         if args.per_terrain:
             place = per_terrain(matrices, terrains, table["reference"].iloc[0],
                                 higher_is_better=COMPARE_METRICS[args.metric][1])
@@ -305,13 +305,14 @@ def cmd_final_test(args) -> int:
     return 0
 
 
-def _print_comparison(table, terrains: int) -> None:
+def _print_comparison(table, terrains: int, *, final: bool = False) -> None:
     from poet.compare import COMPARE_METRICS
 
     first = table.iloc[0]
     lower = "" if COMPARE_METRICS[first["metric"]][1] else ", lower is better"
+    source = "the agents at the budget, by final_test.csv" if final else "each run's last test at or before them"
     print(f"{first['test_set']} test set, {first['metric']}{lower}, at {int(first['at_steps'])} charged env steps "
-          f"(each run's last test at or before them), {terrains} terrains"
+          f"({source}), {terrains} terrains"
           f"{'' if first['types'] == 'all' else ' of ' + first['types'] + ' alone'}; IQM over runs x terrains and "
           f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals")
     width = max(len(str(a)) for a in table["algorithm"]) + 2

@@ -50,6 +50,7 @@ def test_the_final_test_extends_the_budget_test_with_the_same_episodes(tiny_run)
     result = run_poet("compare", str(tiny_run), "--final", "--test-set", "handmade", "--reps", "200",
                       "--csv", str(table))
     assert result.returncode == 0, result.stderr
+    assert "the agents at the budget, by final_test.csv" in result.stdout  # not "each run's last test"
     from scipy.stats import trim_mean
 
     means = {}

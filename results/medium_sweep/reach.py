@@ -6,7 +6,7 @@ The score at N steps is the mean hand-made test distance over a run's tests in t
 is the flagship's at 5 M; for each run of the sweep, the first test at which its own trailing score reaches
 the target, and the IQM over the algorithm's runs x terrains (poet plot compare's curve) at 2.5 M.
 
-usage: python results/medium_sweep/reach.py results/flagship_long results/medium_sweep/sweep OUT.csv
+usage: python results/medium_sweep/reach.py results/flagship_long OUT.csv DIR [DIR ...]  (runs, sweeps or folders of runs)
 """
 
 from __future__ import annotations
@@ -28,12 +28,12 @@ def trailing(curve: pd.DataFrame, at: float) -> float:
     return float(own["value"].mean()) if len(own) else float("nan")
 
 
-def main(flagship_dir: str, sweep_dir: str, out: str) -> None:
+def main(flagship_dir: str, out: str, *dirs: str) -> None:
     flagship = test_curve(read_run(flagship_dir), within_budget=False)
     target = trailing(flagship, TARGET_AT)
     print(f"target: the flagship's mean hand-made test distance over its tests in ({(TARGET_AT - WINDOW) / 1e6:.0f} M, "
           f"{TARGET_AT / 1e6:.0f} M]: {target:.3f} m")
-    paths = find_runs([sweep_dir])
+    paths = find_runs(list(dirs))
     runs = [read_run(path) for path in paths]
     rows = []
     for run, label in zip(runs, label_runs(runs)):
@@ -54,6 +54,6 @@ def main(flagship_dir: str, sweep_dir: str, out: str) -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
+    if len(sys.argv) < 4:
         raise SystemExit(__doc__.strip().splitlines()[-1])
     main(*sys.argv[1:])

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The tables and figures of the medium sweep, from its finished runs, with main's poet (which reads the pinned
+# runs as they are): the final agents scored again (poet final-test, 192 + 240 episodes each), then every
+# comparison issues 20 and 22 ask for, into tables/. usage: results/medium_sweep/report.sh [ALGORITHM,...]
+# (default: all seven; name a subset while the others are still running, e.g. open-generalist,random,levels).
+# SWEEP, TABLES and FINAL_TEST_ARGS change the sweep, the output folder and poet final-test's settings (to
+# check this script on a smoke sweep).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+algorithms=${1:-open-generalist,random,levels,alp-gmm,adr,plr,accel}
+dirs=()
+for name in ${algorithms//,/ }; do dirs+=("${SWEEP:-$here/sweep}/$name"); done
+out=${TABLES:-$here/tables}
+mkdir -p "$out"
+cd "$here/../.."  # the project's root, for runs/ and the pre-trained policy
+
+poet final-test "${dirs[@]}" --workers 2 ${FINAL_TEST_ARGS:-}  # skips agents already scored with these settings
+
+for final in "" --final; do
+  tag=${final:+final_}
+  for metric in distance success falls; do
+    poet compare "${dirs[@]}" $final --metric "$metric" --csv "$out/${tag}$metric.csv" --out "$out/${tag}$metric.png"
+  done
+  poet compare "${dirs[@]}" $final --types steps,stairs --csv "$out/${tag}distance_steps_stairs.csv"
+  poet compare "${dirs[@]}" $final --per-terrain --csv "$out/${tag}distance_vs_random.csv"
+  if [[ $algorithms == *open-generalist* && $algorithms == *,* ]]; then
+    poet compare "${dirs[@]}" $final --reference open-generalist --per-terrain \
+      --csv "$out/${tag}distance_vs_open_generalist.csv"
+  fi
+done
+python "$here/reach.py" results/flagship_long "$out/reach.csv" "${dirs[@]}"
