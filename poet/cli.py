@@ -135,7 +135,8 @@ def cmd_run(args) -> int:
             own = dataclasses.asdict(ALGORITHMS[name].Settings())
             if own:  # its config section's keys and defaults (docs/adding-a-curriculum.md)
                 print(f"  {'':<17}settings: " + ", ".join(f"{key}={value!r}" for key, value in own.items()))
-        print("budgets (charged env steps; time on this machine's 2 workers, docs/curricula.md):")
+        print("budgets (charged env steps; minutes on both workers of the benchmarks' machine, where `poet bench env` "
+              "gives about 1,900 env steps/s: scale by your own; docs/curricula.md):")
         for name in BUDGETS:
             steps = budget_config(name).budget_env_steps
             measured = {alg: m for (alg, budget), m in MEASURED_MINUTES.items() if budget == name}
