@@ -125,8 +125,8 @@ def cmd_pretrain(args) -> int:
 def cmd_run(args) -> int:
     from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
     from poet.curricula.engine import CurriculumRun
-    from poet.curricula.run_config import (BUDGETS, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, STARTUP_MINUTES,
-                                           budget_config)
+    from poet.curricula.run_config import (BUDGETS, MEASURED_ELSEWHERE, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS,
+                                           STARTUP_MINUTES, budget_config)
 
     if args.list:
         print("algorithms:")
@@ -140,7 +140,9 @@ def cmd_run(args) -> int:
         for name in BUDGETS:
             steps = budget_config(name).budget_env_steps
             measured = {alg: m for (alg, budget), m in MEASURED_MINUTES.items() if budget == name}
-            text = ", ".join(f"{alg} {m:,.1f}" for alg, m in measured.items())
+            text = ", ".join([f"{alg} {m:,.1f}" for alg, m in measured.items()]
+                             + [f"{alg} {m:,.1f} {machine}" for (alg, budget), (m, machine) in
+                                MEASURED_ELSEWHERE.items() if budget == name])
             print(f"  {name:<8}{steps:>13,} steps  estimate {STARTUP_MINUTES + steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.1f} min"
                   + (f"; measured (min): {text}" if text else ""))
         return 0

@@ -148,6 +148,11 @@ MEASURED_MINUTES: dict[tuple[str, str], float] = {
     ("open-generalist", "long"): 161.3,  # the flagship, seed 0, over three sessions (part shared the machine)
     ("close-poet", "long"): 154.2,  # seed 0, over two sessions (part shared the machine)
 }
+# Minutes measured on other machines, with what they were: (algorithm, budget) -> (minutes, the machine).
+MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
+    # results/medium_sweep, seed 0, over two sessions (part shared the machine)
+    ("open-generalist", "medium"): (161.9, "on a machine at 370-490 env steps/s"),
+}
 
 
 def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfig, dict]:
