@@ -4,28 +4,28 @@
 open generalist, domain randomisation and the levels, so they go first, all three seeds, then the teachers
 seed by seed. Each run is seeded on its own and the run directory does not depend on the order (one or two
 workers, first or last), so the order changes only when each result arrives. Run by run.sh with the pinned
-worktree's package: python drive.py SWEEP_DIR CONFIG.json
+worktree's package: python drive.py SWEEP_DIR (its arguments are the ones sweep.json stored)
 """
 import json
 import sys
+from pathlib import Path
 
 from poet.sweep import Sweep
 from poet.workers import make_pool
 
-ALGORITHMS_IN_SWEEP = ["open-generalist", "random", "levels", "alp-gmm", "adr", "plr", "accel"]
 FIRST = ["open-generalist", "random", "levels"]  # issue 20's comparison
 
 
-def priority(run) -> tuple:
-    if run.algorithm in FIRST:
-        return (0, run.seed, FIRST.index(run.algorithm))
-    return (1, run.seed, ALGORITHMS_IN_SWEEP.index(run.algorithm))
+def main(out: str) -> int:
+    stored = json.loads((Path(out) / "sweep.json").read_text())
+    sweep = Sweep(out, algorithms=stored["algorithms"], seeds=stored["seeds"], budget=stored["budget"],
+                  config=stored["config"], resume=True)
 
+    def priority(run) -> tuple:
+        first = run.algorithm in FIRST
+        order = FIRST if first else stored["algorithms"]
+        return (0 if first else 1, run.seed, order.index(run.algorithm))
 
-def main(out: str, config_path: str) -> int:
-    config = json.loads(open(config_path).read())
-    sweep = Sweep(out, algorithms=ALGORITHMS_IN_SWEEP, seeds=[0, 1, 2], budget="medium", config=config,
-                  resume=True)  # refuses a sweep directory made with other arguments
     sweep.runs = sorted(sweep.runs, key=priority)
     pool = make_pool(workers=2)
     try:

@@ -11,7 +11,7 @@ cd /work/pin && . .venv/bin/activate
 out=/work/main/results/medium_sweep/sweep
 if [ -f "$out/sweep.json" ]; then
   # = poet sweep ... --resume, with issue 20's three algorithms first (drive.py says why)
-  python /work/main/results/medium_sweep/drive.py "$out" /work/main/results/medium_sweep/config.json \
+  python /work/main/results/medium_sweep/drive.py "$out" \
     >> "$out.log" 2>&1
 else
   poet sweep --algorithms open-generalist,random,levels,alp-gmm,adr,plr,accel --seeds 0-2 --budget medium \
