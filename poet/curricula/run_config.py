@@ -152,6 +152,8 @@ MEASURED_MINUTES: dict[tuple[str, str], float] = {
 MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
     # results/medium_sweep, seed 0, over two sessions (part shared the machine)
     ("open-generalist", "medium"): (161.9, "on a machine at 370-490 env steps/s"),
+    # seed 0, over two sessions (16 minutes of them beside the open generalist's final test)
+    ("random", "medium"): (147.1, "on a machine at 370-490 env steps/s"),
 }
 
 
