@@ -256,6 +256,9 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
             axis.barh(i, row.iqm_high - row.iqm_low, left=row.iqm_low, height=0.6, color=colours[row.algorithm],
                       alpha=0.75)
             axis.vlines(row.iqm, i - 0.3, i + 0.3, color="k", linewidth=1.2)
+        # bars stick to the axis edge by default, which hides a zero-width interval (one run) at either end
+        axis.use_sticky_edges = False
+        axis.margins(x=0.08)
         axis.set_yticks(range(len(algorithms)), algorithms, fontsize=8)
         axis.set_xlabel(f"IQM of {label}", fontsize=8)
         axis.set_title(f"{test_set} test set at {int(table['at_steps'].iloc[0]):,} steps", fontsize=9)

@@ -34,3 +34,23 @@ def test_chain_rejects_bad_input(tmp_path):
     (tmp_path / "bad.csv").write_text("iteration,wall_time_s\n0,1\n")
     with pytest.raises(ValueError, match="lacks rows or columns"):
         chain_metrics([str(tmp_path / "bad.csv")])
+
+
+def test_comparison_figure_shows_zero_width_intervals_inside_the_axes(tmp_path, monkeypatch):
+    # One run per algorithm gives intervals of zero width; the lowest and highest IQM must not sit on the
+    # axis edge, where the bars' sticky edges would hide them.
+    import numpy as np
+
+    import poet.plots as plots
+
+    saved = []
+    monkeypatch.setattr(plots, "_save", lambda figure, out: saved.append(figure) or out)
+    table = pd.DataFrame({"algorithm": ["open-generalist", "random"], "at_steps": [4_000_000] * 2,
+                          "iqm": [1.4, 1.6], "iqm_low": [1.4, 1.6], "iqm_high": [1.4, 1.6],
+                          "reference": ["random"] * 2, "improvement": [0.2, np.nan],
+                          "improvement_low": [0.2, np.nan], "improvement_high": [0.2, np.nan]})
+    taus = np.linspace(0, 3, 5)
+    profiles = {a: (np.ones(5), np.ones(5), np.ones(5)) for a in table["algorithm"]}
+    plots.plot_comparison([("handmade", table, profiles, taus)], tmp_path / "c.png", metric="distance")
+    low, high = saved[0].axes[0].get_xlim()
+    assert low < 1.4 - 0.01 and high > 1.6 + 0.01
