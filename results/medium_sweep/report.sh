@@ -4,12 +4,20 @@
 # comparison issues 20 and 22 ask for, into tables/. usage: results/medium_sweep/report.sh [ALGORITHM,...]
 # (default: all seven; name a subset while the others are still running, e.g. open-generalist,random,levels).
 # SWEEP, TABLES and FINAL_TEST_ARGS change the sweep, the output folder and poet final-test's settings (to
-# check this script on a smoke sweep).
+# check this script on a smoke sweep); SEEDS (e.g. 0 or "0 1") takes only those seeds' runs, so that a report
+# can be made while later seeds of the same algorithms are still running (poet compare refuses a run short
+# of its budget).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 algorithms=${1:-open-generalist,random,levels,alp-gmm,adr,plr,accel}
 dirs=()
-for name in ${algorithms//,/ }; do dirs+=("${SWEEP:-$here/sweep}/$name"); done
+for name in ${algorithms//,/ }; do
+  if [ -n "${SEEDS:-}" ]; then
+    for seed in $SEEDS; do dirs+=("${SWEEP:-$here/sweep}/$name/seed_$seed"); done
+  else
+    dirs+=("${SWEEP:-$here/sweep}/$name")
+  fi
+done
 out=${TABLES:-$here/tables}
 mkdir -p "$out"
 cd "$here/../.."  # the project's root, for runs/ and the pre-trained policy
