@@ -154,6 +154,8 @@ MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
     ("open-generalist", "medium"): (161.9, "on a machine at 370-490 env steps/s"),
     # seed 0, over two sessions (16 minutes of them beside the open generalist's final test)
     ("random", "medium"): (147.1, "on a machine at 370-490 env steps/s"),
+    # seed 0, over two sessions (its first 20 minutes beside random's final test)
+    ("levels", "medium"): (139.9, "on a machine at 370-490 env steps/s"),
 }
 
 
