@@ -271,7 +271,11 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
                 {f"{a},{reference}": np.array([lo, hi]) for a, lo, hi in
                  zip(others["algorithm"], others["improvement_low"], others["improvement_high"])},
                 ax=axis, colors=[colours[a] for a in others["algorithm"]],
-                xlabel="P(X better than Y)")
+                xticks=[0, 0.25, 0.5, 0.75, 1], xlabel="P(X better than Y)")
+            # a probability's whole scale, the same in every panel, with room for a zero-width interval at 0
+            # or 1 (one run); 0.5 is "neither better"
+            axis.set_xlim(-0.04, 1.04)
+            axis.axvline(0.5, color="0.5", linestyle="--", linewidth=0.8)
         else:
             axis.axis("off")
     figure.tight_layout()

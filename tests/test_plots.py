@@ -54,3 +54,6 @@ def test_comparison_figure_shows_zero_width_intervals_inside_the_axes(tmp_path, 
     plots.plot_comparison([("handmade", table, profiles, taus)], tmp_path / "c.png", metric="distance")
     low, high = saved[0].axes[0].get_xlim()
     assert low < 1.4 - 0.01 and high > 1.6 + 0.01
+    # the probability of improvement on its whole scale, so that 0.2 (and 0 or 1) is not on the edge
+    low, high = saved[0].axes[1].get_xlim()
+    assert low < 0 and high > 1
