@@ -10,12 +10,13 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 algorithms=${1:-open-generalist,random,levels,alp-gmm,adr,plr,accel}
+sweep=${SWEEP:-$here/sweep}
 dirs=()
 for name in ${algorithms//,/ }; do
   if [ -n "${SEEDS:-}" ]; then
-    for seed in $SEEDS; do dirs+=("${SWEEP:-$here/sweep}/$name/seed_$seed"); done
+    for seed in $SEEDS; do dirs+=("$sweep/$name/seed_$seed"); done
   else
-    dirs+=("${SWEEP:-$here/sweep}/$name")
+    dirs+=("$sweep/$name")
   fi
 done
 out=${TABLES:-$here/tables}
