@@ -149,13 +149,14 @@ MEASURED_MINUTES: dict[tuple[str, str], float] = {
     ("close-poet", "long"): 154.2,  # seed 0, over two sessions (part shared the machine)
 }
 # Minutes measured on other machines, with what they were: (algorithm, budget) -> (minutes, the machine).
+_MEDIUM_SWEEP_MACHINE = "on a machine at 370-490 env steps/s"  # results/medium_sweep's
 MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
     # results/medium_sweep, seed 0, over two sessions (part shared the machine)
-    ("open-generalist", "medium"): (161.9, "on a machine at 370-490 env steps/s"),
+    ("open-generalist", "medium"): (161.9, _MEDIUM_SWEEP_MACHINE),
     # seed 0, over two sessions (16 minutes of them beside the open generalist's final test)
-    ("random", "medium"): (147.1, "on a machine at 370-490 env steps/s"),
+    ("random", "medium"): (147.1, _MEDIUM_SWEEP_MACHINE),
     # seed 0, over two sessions (its first 20 minutes beside random's final test)
-    ("levels", "medium"): (139.9, "on a machine at 370-490 env steps/s"),
+    ("levels", "medium"): (139.9, _MEDIUM_SWEEP_MACHINE),
 }
 
 
