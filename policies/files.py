@@ -34,13 +34,15 @@ def _umask() -> int:
 
 
 def atomic_save_npz(path, **arrays) -> None:
-    """Write ``arrays`` to ``path`` via a temporary file and ``os.replace``: never a half-written file."""
+    """Write ``arrays`` to ``path``, compressed, via a temporary file and ``os.replace``: never a half-written
+    file. Compressed because numpy stores a JSON string as UTF-32 (4 bytes a character): a checkpoint's
+    archive document would take four times its length."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(handle, "wb") as stream:
-            np.savez(stream, **arrays)
+            np.savez_compressed(stream, **arrays)
             stream.flush()
             os.fsync(stream.fileno())
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it owner-only; give it a normal file's mode

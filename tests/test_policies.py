@@ -110,6 +110,18 @@ def test_policy_file_round_trip(tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary file
 
 
+def test_a_json_string_is_stored_compressed_not_four_bytes_a_character(tmp_path):
+    # numpy keeps a str array as UTF-32; a checkpoint's archive document is hundreds of kB of JSON
+    from policies.files import atomic_save_npz
+
+    document = json.dumps({"archive": [{"encoding": [0.123456789] * 8, "status": "retired"}] * 2000})
+    path = tmp_path / "state.npz"
+    atomic_save_npz(path, state=np.array(document))
+    assert path.stat().st_size < len(document)
+    with np.load(path, allow_pickle=False) as data:
+        assert str(data["state"]) == document
+
+
 def rewrite(path, **changes):
     with np.load(path, allow_pickle=False) as data:
         arrays = {k: data[k] for k in data.files}
