@@ -2,11 +2,10 @@
 # The tables and figures of the medium sweep, from its finished runs, with main's poet (which reads the pinned
 # runs as they are): the final agents scored again (poet final-test, 192 + 240 episodes each), then every
 # comparison issues 20 and 22 ask for, into tables/. usage: results/medium_sweep/report.sh [ALGORITHM,...]
-# (default: all seven; name a subset while the others are still running, e.g. open-generalist,random,levels).
-# SWEEP, TABLES and FINAL_TEST_ARGS change the sweep, the output folder and poet final-test's settings (to
-# check this script on a smoke sweep); SEEDS (e.g. 0 or "0 1") takes only those seeds' runs, so that a report
-# can be made while later seeds of the same algorithms are still running (poet compare refuses a run short
-# of its budget).
+# (default: all seven). Only finished runs are taken, each algorithm with the seeds it has finished, and the
+# others are named on stderr (poet compare refuses a run short of its budget), so a report can be made while
+# the sweep runs. SWEEP, TABLES and FINAL_TEST_ARGS change the sweep, the output folder and poet final-test's
+# settings (to check this script on a smoke sweep); SEEDS (e.g. 0 or "0 1") takes only those seeds' runs.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 algorithms=${1:-open-generalist,random,levels,alp-gmm,adr,plr,accel}
@@ -16,9 +15,13 @@ for name in ${algorithms//,/ }; do
   if [ -n "${SEEDS:-}" ]; then
     for seed in $SEEDS; do dirs+=("$sweep/$name/seed_$seed"); done
   else
-    dirs+=("$sweep/$name")
+    for run in "$sweep/$name"/seed_*; do
+      status=$(python -c 'import sys; from poet.rundir import run_status; print(run_status(sys.argv[1])["status"])' "$run")
+      if [ "$status" = finished ]; then dirs+=("$run"); else echo "report.sh: $run left out ($status)" >&2; fi
+    done
   fi
 done
+[ ${#dirs[@]} -gt 0 ] || { echo "report.sh: no finished run of $algorithms in $sweep" >&2; exit 2; }
 out=${TABLES:-$here/tables}
 mkdir -p "$out"
 cd "$here/../.."  # the project's root, for runs/ and the pre-trained policy
