@@ -11,16 +11,25 @@ here=$(cd "$(dirname "$0")" && pwd)
 algorithms=${1:-open-generalist,random,levels,alp-gmm,adr,plr,accel}
 sweep=${SWEEP:-$here/sweep}
 dirs=()
+runs=()
+shopt -s nullglob  # an algorithm not started yet has no seed_* folder
 for name in ${algorithms//,/ }; do
   if [ -n "${SEEDS:-}" ]; then
     for seed in $SEEDS; do dirs+=("$sweep/$name/seed_$seed"); done
   else
-    for run in "$sweep/$name"/seed_*; do
-      status=$(python -c 'import sys; from poet.rundir import run_status; print(run_status(sys.argv[1])["status"])' "$run")
-      if [ "$status" = finished ]; then dirs+=("$run"); else echo "report.sh: $run left out ($status)" >&2; fi
-    done
+    runs+=("$sweep/$name"/seed_*)
   fi
 done
+if [ ${#runs[@]} -gt 0 ]; then  # one python for all runs: the finished ones on stdout, the others on stderr
+  mapfile -t finished < <(python -c '
+import sys
+from poet.rundir import run_status
+for run in sys.argv[1:]:
+    status = run_status(run)["status"]
+    print(run) if status == "finished" else print(f"report.sh: {run} left out ({status})", file=sys.stderr)
+' "${runs[@]}")
+  dirs+=("${finished[@]}")
+fi
 [ ${#dirs[@]} -gt 0 ] || { echo "report.sh: no finished run of $algorithms in $sweep" >&2; exit 2; }
 out=${TABLES:-$here/tables}
 mkdir -p "$out"
