@@ -7,6 +7,7 @@ import pytest
 from envs import OBSERVATION_SIZE
 from poet.rollout import run_episode
 from policies import GRUPolicy, Normalizer, PolicyFileError, RunningStats, load_policy, save_policy
+from policies.files import atomic_save_npz
 from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, unflatten
 
 
@@ -112,8 +113,6 @@ def test_policy_file_round_trip(tmp_path):
 
 def test_a_json_string_is_stored_compressed_not_four_bytes_a_character(tmp_path):
     # numpy keeps a str array as UTF-32; a checkpoint's archive document is hundreds of kB of JSON
-    from policies.files import atomic_save_npz
-
     document = json.dumps({"archive": [{"encoding": [0.123456789] * 8, "status": "retired"}] * 2000})
     path = tmp_path / "state.npz"
     atomic_save_npz(path, state=np.array(document))
