@@ -373,6 +373,18 @@ def cmd_archive(args) -> int:
         flat = all(float(root[name]) == 0.0 for name in ENCODING_NAMES)
         print(f"{len(chain) - 1} generation(s) back to env {int(root['env_id'])}" + (" (flat ground)" if flat else ""))
         return 0
+    if args.by_type:
+        from poet.analysis import archive_by_type
+
+        summary = archive_by_type(archive, status=args.status)
+        if summary.empty:
+            raise UserError("no env in the archive matches; nothing to summarise")
+        if args.csv:
+            Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
+            summary.to_csv(args.csv, index=False)
+        print(summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+        print("mean height parameter of each type over the entries of each dominant type; entries, not steps")
+        return 0
     table = archive_table(archive, sort=args.sort, status=args.status)
     if args.render:
         top = table.head(args.top) if args.top else table
@@ -819,6 +831,8 @@ def build_parser() -> argparse.ArgumentParser:
     archive.add_argument("--render", metavar="FILE.png", help="draw the envs' terrains into a gallery instead")
     archive.add_argument("--top", type=int, help="with --render: only the first N of the sorted table")
     archive.add_argument("--lineage", type=int, metavar="ENV", help="the env's ancestors back to the first env")
+    archive.add_argument("--by-type", action="store_true",
+                         help="what the run trained on: entries per dominant type and each type's mean height")
     archive.set_defaults(handler=cmd_archive)
 
     robustness = commands.add_parser("robustness", help="survival and distance of policies against pushes, payload, "

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from poet.analysis import (AnalysisError, aggregate, archive_table, compare_table, find_runs, label_runs, lineage,
+from poet.analysis import (AnalysisError, aggregate, archive_by_type, archive_table, compare_table, find_runs, label_runs, lineage,
                            read_archive, read_run)
 from tests.conftest import ROOT, run_poet, run_tiny
 
@@ -175,6 +175,25 @@ def test_archive_table_sorts_filters_and_traces_lineage(open_poet_run):
         archive_table(archive, sort="age")
 
 
+def test_the_archive_by_type_counts_entries_and_averages_each_types_height():
+    import pandas as pd
+    from terrains import ENCODING_NAMES
+
+    encodings = [[0] * 8, [0.4, 0.5, 0, 0, 0, 0, 0.2, 0.5], [0, 0, 0, 0, 0, 0, 0.6, 0.5], [0.2, 0, 0, 0, 0, 0, 0.8, 0.1]]
+    archive = pd.DataFrame(encodings, columns=list(ENCODING_NAMES))
+    archive["dominant_type"] = ["flat", "mountains", "stairs", "stairs"]
+    archive["status"] = ["retired", "active", "active", "retired"]
+    table = archive_by_type(archive).set_index("dominant_type")
+    assert table.index.tolist() == ["flat", "mountains", "stairs", "all"]  # no steps or hills entry: no row
+    assert table["envs"].tolist() == [1, 1, 2, 4] and table.loc["stairs", "share"] == 0.5
+    assert table.loc["stairs", "stairs"] == pytest.approx(0.7) and table.loc["stairs", "mountains"] == pytest.approx(0.1)
+    assert table.loc["all", "stairs"] == pytest.approx(0.4) and table.loc["all", "steps"] == 0.0
+    active = archive_by_type(archive, status="active").set_index("dominant_type")
+    assert active["envs"].to_dict() == {"mountains": 1, "stairs": 1, "all": 2}
+    with pytest.raises(AnalysisError, match="unknown status"):
+        archive_by_type(archive, status="asleep")
+
+
 def test_a_runs_csvs_without_its_checkpoint_say_whether_it_finished(open_poet_run, tmp_path):
     import shutil
 
@@ -217,6 +236,12 @@ def test_archive_commands(open_poet_run, tmp_path):
     result = run_poet("archive", str(open_poet_run), "--render", str(gallery), "--top", "2")
     assert result.returncode == 0 and "2 envs" in result.stdout, result.stderr
     assert gallery.stat().st_size > 10_000
+    summary = tmp_path / "by_type.csv"
+    result = run_poet("archive", str(open_poet_run), "--by-type", "--csv", str(summary))
+    assert result.returncode == 0 and "entries, not steps" in result.stdout, result.stderr
+    with open(summary, newline="") as stream:
+        by_type = {row["dominant_type"]: row for row in csv.DictReader(stream)}
+    assert int(by_type["all"]["envs"]) == len(rows)
     spread = tmp_path / "spread.png"
     result = run_poet("plot", "archive", str(open_poet_run), "--out", str(spread))
     assert result.returncode == 0 and spread.stat().st_size > 20_000, result.stderr
