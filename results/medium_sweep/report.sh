@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The tables and figures of the medium sweep, from its finished runs, with main's poet (which reads the pinned
 # runs as they are): the final agents scored again (poet final-test, 192 + 240 episodes each), then every
-# comparison issues 20 and 22 ask for, into tables/. usage: results/medium_sweep/report.sh [ALGORITHM,...]
-# (default: all seven). Only finished runs are taken, each algorithm with the seeds it has finished, and the
-# others are named on stderr (poet compare refuses a run short of its budget), so a report can be made while
-# the sweep runs. SWEEP, TABLES and FINAL_TEST_ARGS change the sweep, the output folder and poet final-test's
-# settings (to check this script on a smoke sweep); SEEDS (e.g. 0 or "0 1") takes only those seeds' runs.
+# comparison issues 20 and 22 ask for and what each run trained on (poet archive --by-type), into tables/.
+# usage: results/medium_sweep/report.sh [ALGORITHM,...] (default: all seven). Only finished runs are taken,
+# each algorithm with the seeds it has finished, and the others are named on stderr (poet compare refuses a
+# run short of its budget), so a report can be made while the sweep runs. SWEEP, TABLES and FINAL_TEST_ARGS
+# change the sweep, the output folder and poet final-test's settings (to check this script on a smoke sweep);
+# SEEDS (e.g. 0 or "0 1") takes only those seeds' runs.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 algorithms=${1:-open-generalist,random,levels,alp-gmm,adr,plr,accel}
@@ -50,3 +51,20 @@ for final in "" --final; do
   fi
 done
 python "$here/reach.py" results/flagship_long "$out/reach.csv" "${dirs[@]}"
+python - "$out/archive_by_type.csv" "${dirs[@]}" <<'PY'  # what each run trained on (poet archive --by-type)
+import json
+import sys
+from pathlib import Path
+
+import pandas as pd
+from poet.analysis import archive_by_type, read_archive
+
+tables = []
+for run in sys.argv[2:]:
+    info = json.loads((Path(run) / "run.json").read_text())
+    table = archive_by_type(read_archive(run))
+    table.insert(0, "seed", info["seed"])
+    table.insert(0, "algorithm", info["algorithm"])
+    tables.append(table)
+pd.concat(tables).to_csv(sys.argv[1], index=False, float_format="%.4f")
+PY
