@@ -6,8 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from poet.analysis import (AnalysisError, aggregate, archive_by_type, archive_table, compare_table, find_runs, label_runs, lineage,
-                           read_archive, read_run)
+from poet.analysis import (AnalysisError, aggregate, archive_by_type, archive_table, compare_table, find_runs,
+                           label_runs, lineage, read_archive, read_run)
 from tests.conftest import ROOT, run_poet, run_tiny
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
@@ -179,14 +179,16 @@ def test_the_archive_by_type_counts_entries_and_averages_each_types_height():
     import pandas as pd
     from terrains import ENCODING_NAMES
 
-    encodings = [[0] * 8, [0.4, 0.5, 0, 0, 0, 0, 0.2, 0.5], [0, 0, 0, 0, 0, 0, 0.6, 0.5], [0.2, 0, 0, 0, 0, 0, 0.8, 0.1]]
+    encodings = [[0] * 8, [0.4, 0.5, 0, 0, 0, 0, 0.2, 0.5], [0, 0, 0, 0, 0, 0, 0.6, 0.5],
+                 [0.2, 0, 0, 0, 0, 0, 0.8, 0.1]]
     archive = pd.DataFrame(encodings, columns=list(ENCODING_NAMES))
     archive["dominant_type"] = ["flat", "mountains", "stairs", "stairs"]
     archive["status"] = ["retired", "active", "active", "retired"]
     table = archive_by_type(archive).set_index("dominant_type")
     assert table.index.tolist() == ["flat", "mountains", "stairs", "all"]  # no steps or hills entry: no row
     assert table["envs"].tolist() == [1, 1, 2, 4] and table.loc["stairs", "share"] == 0.5
-    assert table.loc["stairs", "stairs"] == pytest.approx(0.7) and table.loc["stairs", "mountains"] == pytest.approx(0.1)
+    assert table.loc["stairs", "stairs"] == pytest.approx(0.7)
+    assert table.loc["stairs", "mountains"] == pytest.approx(0.1)
     assert table.loc["all", "stairs"] == pytest.approx(0.4) and table.loc["all", "steps"] == 0.0
     active = archive_by_type(archive, status="active").set_index("dominant_type")
     assert active["envs"].to_dict() == {"mountains": 1, "stairs": 1, "all": 2}
