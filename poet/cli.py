@@ -15,6 +15,11 @@ class UserError(Exception):
     """Bad input from the user: printed as one line, exit status 2."""
 
 
+def _write_csv(frame, path) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    frame.to_csv(path, index=False)
+
+
 def parse_encoding(text: str) -> list[float]:
     from terrains import validate_encoding
 
@@ -225,8 +230,7 @@ def cmd_plot_compare(args) -> int:
         plot_compare(table, summaries, args.out, x=args.x, metric=args.metric, log_x=args.log_x,
                      excluded=args.exclude_terrain, test_set=args.test_set, past_budget=args.past_budget)
     if args.csv:
-        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
-        table.to_csv(args.csv, index=False)
+        _write_csv(table, args.csv)
     running = sum(not s["finished"] for s in summaries)
     print(f"wrote {args.out}: {len(summaries)} runs of {len(set(s['algorithm'] for s in summaries))} algorithm(s)"
           + (f", {running} still in progress" if running else "") + (f"; table in {args.csv}" if args.csv else ""))
@@ -265,12 +269,11 @@ def cmd_compare(args) -> int:
             _print_per_terrain(place)
             places.append(place.assign(test_set=test_set, metric=args.metric))
     if args.csv:
-        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
-        pd.concat(tables, ignore_index=True).to_csv(args.csv, index=False)
+        _write_csv(pd.concat(tables, ignore_index=True), args.csv)
         print(f"wrote {args.csv}")
         if places:
             path = Path(args.csv).with_name(Path(args.csv).stem + "_per_terrain.csv")
-            pd.concat(places, ignore_index=True).to_csv(path, index=False)
+            _write_csv(pd.concat(places, ignore_index=True), path)
             print(f"wrote {path}")
     if args.out:
         for path in plot_comparison(figures, args.out, metric=args.metric):
@@ -356,12 +359,31 @@ def _archive_run(run_dir):
     return archive, int(info.get("seed", 0)), info
 
 
+def _archive_options_conflict(args) -> str | None:
+    """The first pair of `poet archive` options that cannot go together, said as a message; None if none."""
+    views = [flag for flag, given in (("--lineage", args.lineage is not None), ("--by-type", args.by_type),
+                                      ("--render", bool(args.render))) if given]
+    if len(views) > 1:
+        return f"{views[0]} and {views[1]} are different views; give one"
+    ignored = {"--lineage": ("--sort", "--status", "--csv", "--top"), "--by-type": ("--sort", "--top"),
+               "--render": ("--csv",)}.get(views[0] if views else None, ("--top",))
+    given = {"--sort": args.sort != "created", "--status": args.status is not None, "--csv": bool(args.csv),
+             "--top": args.top is not None}
+    for flag in ignored:
+        if given[flag]:
+            return f"{flag} has no effect " + (f"with {views[0]}" if views else "without --render")
+    return None
+
+
 def cmd_archive(args) -> int:
     from poet.analysis import archive_table, lineage
     from poet.curricula.environment import Environment
     from poet.plots import plot_archive_gallery
     from terrains import ENCODING_NAMES
 
+    conflict = _archive_options_conflict(args)
+    if conflict:
+        raise UserError(conflict)
     archive, run_seed, info = _archive_run(args.run)
     if args.lineage is not None:
         chain = lineage(archive, args.lineage)
@@ -380,8 +402,7 @@ def cmd_archive(args) -> int:
         if summary.empty:
             raise UserError("no env in the archive matches; nothing to summarise")
         if args.csv:
-            Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
-            summary.to_csv(args.csv, index=False)
+            _write_csv(summary, args.csv)
         print(summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
         print("mean height parameter of each type over the entries of each dominant type; entries, not steps")
         return 0
@@ -400,8 +421,7 @@ def cmd_archive(args) -> int:
         print(f"wrote {args.render}: {len(rows)} envs (sorted by {args.sort}), each on its first training terrain seed")
         return 0
     if args.csv:
-        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
-        table.to_csv(args.csv, index=False)
+        _write_csv(table, args.csv)
     import pandas as pd
 
     with pd.option_context("display.max_rows", None, "display.width", 200):
@@ -548,7 +568,7 @@ def cmd_plot_pretrain(args) -> int:
     frame = chain_metrics(args.metrics)  # read once, for the figure and the CSV
     path = plot_metrics_frame(frame, args.out, window=args.window)
     if args.write_csv:
-        frame.to_csv(args.write_csv, index=False)
+        _write_csv(frame, args.write_csv)
         print(f"wrote {args.write_csv}")
     print(f"wrote {path}")
     return 0

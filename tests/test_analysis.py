@@ -248,9 +248,14 @@ def test_archive_commands(open_poet_run, tmp_path):
     result = run_poet("plot", "archive", str(open_poet_run), "--out", str(spread))
     assert result.returncode == 0 and spread.stat().st_size > 20_000, result.stderr
     for args, message in [(["--lineage", "999"], "not in the archive"), (["--sort", "age"], "unknown sort key"),
-                          (["--status", "asleep"], "unknown status")]:
+                          (["--status", "asleep"], "unknown status"),
+                          (["--by-type", "--lineage", "0"], "--lineage and --by-type are different views"),
+                          (["--by-type", "--sort", "score"], "--sort has no effect with --by-type"),
+                          (["--lineage", "0", "--csv", str(tmp_path / "x.csv")], "--csv has no effect with --lineage"),
+                          (["--top", "2"], "--top has no effect without --render")]:
         result = run_poet("archive", str(open_poet_run), *args)
         assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert not (tmp_path / "x.csv").exists()
 
 
 def test_render_writes_a_small_looping_gif(tmp_path):
