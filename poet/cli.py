@@ -179,6 +179,36 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_status(args) -> int:
+    from poet.rundir import RUN_FILE, run_progress
+    from poet.sweep import SWEEP_FILE, loop_time_left_s, sweep_progress
+
+    where = Path(args.dir)
+    if (where / SWEEP_FILE).is_file():
+        rows = sweep_progress(where)
+    elif (where / RUN_FILE).is_file():
+        info = read_config_object(where / RUN_FILE, "run file")
+        rows = [{"algorithm": info.get("algorithm", "?"), "seed": info.get("seed"), **run_progress(where)}]
+    else:
+        raise UserError(f"{where} is neither a sweep directory ({SWEEP_FILE}) nor a run directory ({RUN_FILE})")
+    print(f"{'algorithm':<17}{'seed':>5}  {'status':<12}{'iterations':>11}{'charged':>12}{'budget':>12}"
+          f"{'loop_min':>10}{'last_test_m':>13}")
+    for row in rows:
+        budget = f"{row['budget']:,}" if row["budget"] else "-"
+        print(f"{row['algorithm']:<17}{row['seed']!s:>5}  {row['status']:<12}{row['iterations']:>11}"
+              f"{row['charged']:>12,}{budget:>12}{row['loop_s'] / 60:>10.1f}{row['last_test_m']:>13.2f}")
+    counts = {status: sum(r["status"] == status for r in rows) for status in ("finished", "in progress", "pending")}
+    if counts["finished"] == len(rows):
+        print(f"all {len(rows)} run(s) finished")
+        return 0
+    left = loop_time_left_s(rows)
+    print(f"{counts['finished']} of {len(rows)} finished, {counts['in progress']} in progress, {counts['pending']} "
+          "pending; " + (f"about {left / 3600:.1f} h of loop time left at the finished runs' pace (per algorithm "
+                         "where one has finished)" if left == left else "no run has finished yet to estimate "
+                         "the time left from"))
+    return 0
+
+
 def cmd_sweep(args) -> int:
     from poet.sweep import Sweep, parse_seeds
 
@@ -739,6 +769,11 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--local", action="store_true", help="run rollouts in this process, without Ray")
     sweep.add_argument("--no-progress", action="store_true", help="no progress bars")
     sweep.set_defaults(handler=cmd_sweep)
+
+    status = commands.add_parser("status", help="where a sweep or a run stands: each run's steps, loop time, "
+                                 "last test, and the loop time left (reads only)")
+    status.add_argument("dir", help="a sweep directory (poet sweep --out) or a run directory")
+    status.set_defaults(handler=cmd_status)
 
     evaluate = commands.add_parser("evaluate", help="run a policy file's episodes without learning")
     evaluate.add_argument("--policy", required=True, help="a policy .npz file")

@@ -155,3 +155,25 @@ def run_status(run_dir: Path) -> dict:
         return {"status": "in progress", "charged": 0, "budget": None}
     return {"status": "finished" if budget.exhausted else "in progress", "charged": budget.charged,
             "budget": budget.limit}
+
+
+def run_progress(run_dir: Path) -> dict:
+    """``run_status`` and what ``metrics.csv`` says so far: ``iterations`` (rows), ``loop_s`` (the last row's
+    ``wall_time_s``, the run's own loop time summed over its sessions) and ``last_test_m``, the mean hand-made
+    test distance at the last iteration tested (NaN before the first test)."""
+    run_dir = Path(run_dir)
+    out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan")}
+    try:
+        with open(run_dir / "metrics.csv", newline="") as stream:
+            rows = list(csv.DictReader(stream))
+        if rows:
+            out["iterations"], out["loop_s"] = len(rows), float(rows[-1]["wall_time_s"])
+        with open(run_dir / "test.csv", newline="") as stream:
+            tests = [row for row in csv.DictReader(stream) if row.get("test_set", "handmade") == "handmade"]
+        if tests:
+            last = max(int(row["iteration"]) for row in tests)
+            distances = [float(row["distance_m"]) for row in tests if int(row["iteration"]) == last]
+            out["last_test_m"] = sum(distances) / len(distances)
+    except (OSError, ValueError, KeyError):  # not started, or killed before its first row
+        pass
+    return out

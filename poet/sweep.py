@@ -22,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from poet.rundir import run_status
+from poet.rundir import run_progress, run_status
 
 SWEEP_FILE = "sweep.json"
 SWEEP_KIND = "poet-sweep"
@@ -241,3 +241,40 @@ def _last_line(text: str) -> str:
 
 def is_sweep(path) -> bool:
     return (Path(path) / SWEEP_FILE).is_file()
+
+
+def sweep_progress(out) -> list[dict]:
+    """One row per run of the sweep in ``out`` (in ``sweep.json``'s order): ``algorithm``, ``seed`` and
+    ``poet.rundir.run_progress``'s numbers.  Reads only; SweepError if ``out`` holds no readable sweep."""
+    out = Path(out)
+    try:
+        stored = json.loads((out / SWEEP_FILE).read_text())
+        runs = [(str(r["algorithm"]), int(r["seed"]), out / r["path"]) for r in stored["runs"]]
+    except FileNotFoundError:
+        raise SweepError(f"{out} holds no sweep ({SWEEP_FILE} is missing)") from None
+    except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError) as error:
+        raise SweepError(f"{out / SWEEP_FILE} is unreadable ({error})") from None
+    return [{"algorithm": algorithm, "seed": seed, **run_progress(path)} for algorithm, seed, path in runs]
+
+
+def loop_time_left_s(rows: list[dict]) -> float:
+    """Loop seconds the unfinished runs of ``rows`` still need, at the pace (loop seconds per charged env
+    step) of the finished runs of the same algorithm, or of all finished runs for an algorithm none of whose
+    runs has finished; NaN if no run has finished.  A run short of its first checkpoint counts as not started.
+    """
+    finished = [row for row in rows if row["status"] == "finished" and row["charged"] > 0]
+    if not finished:
+        return float("nan")
+
+    def pace(group):
+        return sum(row["loop_s"] for row in group) / sum(row["charged"] for row in group)
+
+    overall = pace(finished)
+    budget = max(row["budget"] for row in finished)  # a sweep has one budget
+    left = 0.0
+    for row in rows:
+        if row["status"] == "finished":
+            continue
+        own = [f for f in finished if f["algorithm"] == row["algorithm"]]
+        left += (pace(own) if own else overall) * max(0, budget - row["charged"])
+    return left

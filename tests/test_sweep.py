@@ -6,9 +6,11 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
-from poet.sweep import Sweep, SweepError, parse_seeds, run_status, side_by_side, split_config
+from poet.sweep import (Sweep, SweepError, loop_time_left_s, parse_seeds, run_status, side_by_side, split_config,
+                        sweep_progress)
 from tests.conftest import ROOT, run_poet
 from tests.test_curricula_runs import TINY, run_outcome
 
@@ -132,3 +134,62 @@ def test_a_finished_run_whose_checkpoint_left_the_tree_stays_finished(tmp_path):
     assert resumed.returncode == 2 and "nothing to resume" in resumed.stderr
     assert len(resumed.stderr.strip().splitlines()) == 1
     assert {path: path.read_bytes() for path in run.rglob("*") if path.is_file()} == files
+    status = run_poet("status", str(out))
+    assert status.returncode == 0 and "all 1 run(s) finished" in status.stdout, status.stderr
+    assert {path: path.read_bytes() for path in run.rglob("*") if path.is_file()} == files
+
+
+def write_progress_run(path, *, algorithm, seed, rows, budget=1000, checkpoint_charged=None):
+    """A run directory by hand: ``rows`` of (env_steps, wall_time_s) in metrics.csv, a hand-made test of
+    distances 1 and 2 m at the last row (and 5 m on the broad set, which the status leaves out)."""
+    from poet.curricula.budget import Budget
+
+    path.mkdir(parents=True)
+    (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed,
+                                               "config": {"budget_env_steps": budget}}))
+    metrics = ["iteration,wall_time_s,env_steps"] + [f"{i},{wall},{steps}" for i, (steps, wall) in enumerate(rows)]
+    (path / "metrics.csv").write_text("\n".join(metrics) + "\n")
+    last = len(rows) - 1
+    (path / "test.csv").write_text("iteration,distance_m,test_set\n0,9.0,handmade\n"
+                                   f"{last},1.0,handmade\n{last},2.0,handmade\n{last},5.0,broad\n")
+    if checkpoint_charged is not None:
+        budget_state = Budget(budget)
+        budget_state.add("optimisation", checkpoint_charged)
+        np.savez(path / "checkpoint.npz", state=np.array(json.dumps({"budget": budget_state.to_json()})))
+
+
+def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
+    out = tmp_path / "sweep"
+    out.mkdir()
+    runs = [("random", 0), ("levels", 0), ("random", 1), ("levels", 1)]
+    (out / "sweep.json").write_text(json.dumps({"runs": [{"algorithm": a, "seed": s, "path": f"{a}/seed_{s}"}
+                                                         for a, s in runs]}))
+    # random's pace: 100 loop s over 1000 steps; levels': 330 s over 1100 (both finished, no checkpoint).
+    write_progress_run(out / "random/seed_0", algorithm="random", seed=0, rows=[(500, 40.0), (1000, 100.0)])
+    write_progress_run(out / "levels/seed_0", algorithm="levels", seed=0, rows=[(600, 100.0), (1100, 330.0)])
+    write_progress_run(out / "random/seed_1", algorithm="random", seed=1, rows=[(400, 35.0)], checkpoint_charged=400)
+    rows = sweep_progress(out)
+    assert [(r["algorithm"], r["seed"], r["status"]) for r in rows] == [
+        ("random", 0, "finished"), ("levels", 0, "finished"), ("random", 1, "in progress"), ("levels", 1, "pending")]
+    assert [r["iterations"] for r in rows] == [2, 2, 1, 0] and rows[1]["loop_s"] == 330.0
+    assert rows[2]["charged"] == 400 and rows[0]["last_test_m"] == 1.5 and np.isnan(rows[3]["last_test_m"])
+    # random seed 1: 600 steps at 0.1 s; levels seed 1: 1000 steps at 0.3 s.
+    assert loop_time_left_s(rows) == pytest.approx(60.0 + 300.0)
+    # An algorithm with no finished run goes at all finished runs' pace, 430 s / 2100 steps.
+    stranger = {"algorithm": "adr", "seed": 0, "status": "pending", "charged": 0, "budget": None}
+    assert loop_time_left_s(rows[:2] + [stranger]) == pytest.approx(1000 * 430 / 2100)
+    assert np.isnan(loop_time_left_s(rows[2:]))
+    files = {path: path.read_bytes() for path in out.rglob("*") if path.is_file()}
+    result = run_poet("status", str(out))
+    assert result.returncode == 0, result.stderr
+    assert "2 of 4 finished, 1 in progress, 1 pending; about 0.1 h of loop time left" in result.stdout
+    assert "random               1  in progress           1         400       1,000       0.6" in result.stdout
+    one = run_poet("status", str(out / "levels/seed_0"))
+    assert one.returncode == 0 and "all 1 run(s) finished" in one.stdout and "5.5" in one.stdout
+    assert {path: path.read_bytes() for path in out.rglob("*") if path.is_file()} == files
+    for bad, message in [(tmp_path, "neither a sweep directory"), (out / "random", "neither a sweep directory")]:
+        result = run_poet("status", str(bad))
+        assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
+    (out / "sweep.json").write_text("{")
+    result = run_poet("status", str(out))
+    assert result.returncode == 2 and "unreadable" in result.stderr, result.stderr
