@@ -181,10 +181,10 @@ def cmd_run(args) -> int:
 
 def cmd_status(args) -> int:
     from poet.rundir import RUN_FILE, run_progress
-    from poet.sweep import SWEEP_FILE, loop_time_left_s, sweep_progress
+    from poet.sweep import SWEEP_FILE, is_sweep, loop_time_left_s, sweep_progress
 
     where = Path(args.dir)
-    if (where / SWEEP_FILE).is_file():
+    if is_sweep(where):
         rows = sweep_progress(where)
     elif (where / RUN_FILE).is_file():
         info = read_config_object(where / RUN_FILE, "run file")
@@ -204,7 +204,7 @@ def cmd_status(args) -> int:
     left = loop_time_left_s(rows)
     print(f"{counts['finished']} of {len(rows)} finished, {counts['in progress']} in progress, {counts['pending']} "
           "pending; " + (f"about {left / 3600:.1f} h of loop time left at the finished runs' pace (per algorithm "
-                         "where one has finished)" if left == left else "no run has finished yet to estimate "
+                         "where one has finished)" if not math.isnan(left) else "no run has finished yet to estimate "
                          "the time left from"))
     return 0
 
