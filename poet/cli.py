@@ -192,11 +192,12 @@ def cmd_status(args) -> int:
     else:
         raise UserError(f"{where} is neither a sweep directory ({SWEEP_FILE}) nor a run directory ({RUN_FILE})")
     print(f"{'algorithm':<17}{'seed':>5}  {'status':<12}{'iterations':>11}{'charged':>12}{'budget':>12}"
-          f"{'loop_min':>10}{'last_test_m':>13}")
+          f"{'loop_min':>10}{'last_test_m':>13}{'train_%':>9}")
     for row in rows:
         budget = f"{row['budget']:,}" if row["budget"] else "-"
         print(f"{row['algorithm']:<17}{row['seed']!s:>5}  {row['status']:<12}{row['iterations']:>11}"
-              f"{row['charged']:>12,}{budget:>12}{row['loop_s'] / 60:>10.1f}{row['last_test_m']:>13.2f}")
+              f"{row['charged']:>12,}{budget:>12}{row['loop_s'] / 60:>10.1f}{row['last_test_m']:>13.2f}"
+              f"{100 * row['train_share']:>9.1f}")
     counts = {status: sum(r["status"] == status for r in rows) for status in ("finished", "in progress", "pending")}
     if counts["finished"] == len(rows):
         print(f"all {len(rows)} run(s) finished")

@@ -160,14 +160,21 @@ def run_status(run_dir: Path) -> dict:
 def run_progress(run_dir: Path) -> dict:
     """``run_status`` and what ``metrics.csv`` says so far: ``iterations`` (rows), ``loop_s`` (the last row's
     ``wall_time_s``, the run's own loop time summed over its sessions) and ``last_test_m``, the mean hand-made
-    test distance at the last iteration tested (NaN before the first test)."""
+    test distance at the last iteration tested (NaN before the first test), and ``train_share``, the share of
+    the charged steps that went into ARS updates (``steps_optimisation`` over all charged ``steps_*`` columns;
+    the rest went to the minimal criterion, evaluations and transfers; NaN without those columns)."""
     run_dir = Path(run_dir)
-    out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan")}
+    out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan"),
+           "train_share": float("nan")}
     try:
         with open(run_dir / "metrics.csv", newline="") as stream:
             rows = list(csv.DictReader(stream))
         if rows:
             out["iterations"], out["loop_s"] = len(rows), float(rows[-1]["wall_time_s"])
+            charged = [key for key in rows[0] if key.startswith("steps_") and key != "steps_test"]  # tests are free
+            total = sum(float(row[key]) for row in rows for key in charged)
+            if "steps_optimisation" in charged and total > 0:
+                out["train_share"] = sum(float(row["steps_optimisation"]) for row in rows) / total
         with open(run_dir / "test.csv", newline="") as stream:
             tests = [row for row in csv.DictReader(stream) if row.get("test_set", "handmade") == "handmade"]
         if tests:
