@@ -161,8 +161,11 @@ def run_progress(run_dir: Path) -> dict:
     """``run_status`` and what ``metrics.csv`` says so far: ``iterations`` (rows), ``loop_s`` (the last row's
     ``wall_time_s``, the run's own loop time summed over its sessions) and ``last_test_m``, the mean hand-made
     test distance at the last iteration tested (NaN before the first test), and ``train_share``, the share of
-    the charged steps that went into ARS updates (``steps_optimisation`` over all charged ``steps_*`` columns;
-    the rest went to the minimal criterion, evaluations and transfers; NaN without those columns)."""
+    the charged steps that went into ARS updates (the last row's ``steps_optimisation`` over its charged
+    ``steps_*`` columns, ``budget.CHARGED``; the rest went to the minimal criterion, evaluations and transfers;
+    NaN without those columns)."""
+    from poet.curricula.budget import CHARGED
+
     run_dir = Path(run_dir)
     out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan"),
            "train_share": float("nan")}
@@ -171,10 +174,11 @@ def run_progress(run_dir: Path) -> dict:
             rows = list(csv.DictReader(stream))
         if rows:
             out["iterations"], out["loop_s"] = len(rows), float(rows[-1]["wall_time_s"])
-            charged = [key for key in rows[0] if key.startswith("steps_") and key != "steps_test"]  # tests are free
-            total = sum(float(row[key]) for row in rows for key in charged)
+            last = rows[-1]  # the steps_* columns are running totals
+            charged = [f"steps_{purpose}" for purpose in CHARGED if f"steps_{purpose}" in last]
+            total = sum(float(last[key]) for key in charged)
             if "steps_optimisation" in charged and total > 0:
-                out["train_share"] = sum(float(row["steps_optimisation"]) for row in rows) / total
+                out["train_share"] = float(last["steps_optimisation"]) / total
         with open(run_dir / "test.csv", newline="") as stream:
             tests = [row for row in csv.DictReader(stream) if row.get("test_set", "handmade") == "handmade"]
         if tests:

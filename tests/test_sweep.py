@@ -140,8 +140,9 @@ def test_a_finished_run_whose_checkpoint_left_the_tree_stays_finished(tmp_path):
 
 
 def write_progress_run(path, *, algorithm, seed, rows, budget=1000, checkpoint_charged=None):
-    """A run directory by hand: ``rows`` of (env_steps, wall_time_s) in metrics.csv, each row's steps charged
-    100 to the minimal criterion and the rest to ARS updates (its free test steps left out), a
+    """A run directory by hand: ``rows`` of (env_steps, wall_time_s) in metrics.csv, the running totals
+    charging 100 steps per row to the minimal criterion and the rest to ARS updates (its free test steps left
+    out), a
     hand-made test of distances 1 and 2 m at the last row (and 5 m on the broad set, which the status leaves
     out)."""
     from poet.curricula.budget import Budget
@@ -150,7 +151,7 @@ def write_progress_run(path, *, algorithm, seed, rows, budget=1000, checkpoint_c
     (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed,
                                                "config": {"budget_env_steps": budget}}))
     metrics = ["iteration,wall_time_s,env_steps,steps_optimisation,steps_criterion,steps_test"] + [
-        f"{i},{wall},{steps},{steps - 100},100,{steps}" for i, (steps, wall) in enumerate(rows)]
+        f"{i},{wall},{steps},{steps - 100 * (i + 1)},{100 * (i + 1)},{steps}" for i, (steps, wall) in enumerate(rows)]
     (path / "metrics.csv").write_text("\n".join(metrics) + "\n")
     last = len(rows) - 1
     (path / "test.csv").write_text("iteration,distance_m,test_set\n0,9.0,handmade\n"
@@ -176,8 +177,8 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
         ("random", 0, "finished"), ("levels", 0, "finished"), ("random", 1, "in progress"), ("levels", 1, "pending")]
     assert [r["iterations"] for r in rows] == [2, 2, 1, 0] and rows[1]["loop_s"] == 330.0
     assert rows[2]["charged"] == 400 and rows[0]["last_test_m"] == 1.5 and np.isnan(rows[3]["last_test_m"])
-    # levels seed 0: (500 + 1000) of (600 + 1100) charged steps in updates; none yet for a pending run.
-    assert rows[1]["train_share"] == pytest.approx(1500 / 1700) and np.isnan(rows[3]["train_share"])
+    # levels seed 0 at its last row: 900 of 1100 charged steps in updates; none yet for a pending run.
+    assert rows[1]["train_share"] == pytest.approx(900 / 1100) and np.isnan(rows[3]["train_share"])
     # random seed 1: 600 steps at 0.1 s; levels seed 1: 1000 steps at 0.3 s.
     assert loop_time_left_s(rows) == pytest.approx(60.0 + 300.0)
     # An algorithm with no finished run goes at all finished runs' pace, 430 s / 2100 steps.
@@ -189,7 +190,7 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "2 of 4 finished, 1 in progress, 1 pending; about 0.1 h of loop time left" in result.stdout
     assert "random               1  in progress           1         400       1,000       0.6" in result.stdout
-    assert "       0.6         4.00     75.0" in result.stdout and "1.50     88.2" in result.stdout
+    assert "       0.6         4.00     75.0" in result.stdout and "1.50     80.0" in result.stdout and "1.50     81.8" in result.stdout
     assert "0.0          nan      nan" in result.stdout
     one = run_poet("status", str(out / "levels/seed_0"))
     assert one.returncode == 0 and "all 1 run(s) finished" in one.stdout and "5.5" in one.stdout
