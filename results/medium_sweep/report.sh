@@ -50,6 +50,9 @@ for final in "" --final; do
       --csv "$out/${tag}distance_vs_open_generalist.csv"
   fi
 done
+for set in handmade broad; do  # learning curves: IQM over runs x terrains with 95% bootstrap bands
+  poet plot compare "${dirs[@]}" --test-set "$set" --out "$out/curves_$set.png" --csv "$out/curves_$set.csv"
+done
 python "$here/reach.py" results/flagship_long "$out/reach.csv" "${dirs[@]}"
 python - "$out/archive_by_type.csv" "${dirs[@]}" <<'PY'  # what each run trained on (poet archive --by-type)
 import json
