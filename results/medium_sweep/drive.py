@@ -6,6 +6,7 @@ seed by seed. Each run is seeded on its own and the run directory does not depen
 workers, first or last), so the order changes only when each result arrives. Run by run.sh with the pinned
 worktree's package: python drive.py SWEEP_DIR (its arguments are the ones sweep.json stored)
 """
+import csv
 import json
 import sys
 from pathlib import Path
@@ -14,6 +15,17 @@ from poet.sweep import Sweep
 from poet.workers import make_pool
 
 FIRST = ["open-generalist", "random", "levels"]  # issue 20's comparison
+
+
+def finished_without_checkpoint(run_dir: Path) -> bool:
+    """A finished run whose checkpoint has left the tree: no checkpoint.npz and metrics.csv at the budget.
+    The pinned package tells a finished run by its checkpoint only, and would start this one again."""
+    if (run_dir / "checkpoint.npz").exists() or not (run_dir / "metrics.csv").is_file():
+        return False
+    budget = int(json.loads((run_dir / "run.json").read_text())["config"]["budget_env_steps"])
+    with open(run_dir / "metrics.csv", newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    return bool(rows) and int(rows[-1]["env_steps"]) >= budget
 
 
 def main(out: str) -> int:
@@ -26,7 +38,8 @@ def main(out: str) -> int:
         order = FIRST if first else stored["algorithms"]
         return (0 if first else 1, run.seed, order.index(run.algorithm))
 
-    sweep.runs = sorted(sweep.runs, key=priority)
+    sweep.runs = sorted((run for run in sweep.runs if not finished_without_checkpoint(Path(run.path))),
+                        key=priority)
     pool = make_pool(workers=2)
     try:
         statuses = sweep.run_here(pool, progress=False)
