@@ -149,14 +149,15 @@ MEASURED_MINUTES: dict[tuple[str, str], float] = {
     ("close-poet", "long"): 154.2,  # seed 0, over two sessions (part shared the machine)
 }
 # Minutes measured on other machines, with what they were: (algorithm, budget) -> (minutes, the machine).
-_MEDIUM_SWEEP_MACHINE = "on a machine at 370-490 env steps/s"  # results/medium_sweep's
+_MEDIUM_SWEEP_FIRST = "on a machine at 370-490 env steps/s"  # results/medium_sweep's first machine
+_MEDIUM_SWEEP_SECOND = "on a machine at 1,220 env steps/s"  # its second (poet bench env, 2026-12-17)
 MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
     # results/medium_sweep, seed 0, over two sessions (part shared the machine)
-    ("open-generalist", "medium"): (161.9, _MEDIUM_SWEEP_MACHINE),
-    # seed 0, over two sessions (16 minutes of them beside the open generalist's final test)
-    ("random", "medium"): (147.1, _MEDIUM_SWEEP_MACHINE),
-    # seed 0, over two sessions (its first 20 minutes beside random's final test)
-    ("levels", "medium"): (139.9, _MEDIUM_SWEEP_MACHINE),
+    ("open-generalist", "medium"): (161.9, _MEDIUM_SWEEP_FIRST),
+    # seed 2, one session (5 minutes of it beside the open generalist's final test)
+    ("random", "medium"): (65.9, _MEDIUM_SWEEP_SECOND),
+    # seed 2, over two sessions on that machine
+    ("levels", "medium"): (68.2, _MEDIUM_SWEEP_SECOND),
 }
 
 
