@@ -142,9 +142,8 @@ def test_a_finished_run_whose_checkpoint_left_the_tree_stays_finished(tmp_path):
 def write_progress_run(path, *, algorithm, seed, rows, budget=1000, checkpoint_charged=None):
     """A run directory by hand: ``rows`` of (env_steps, wall_time_s) in metrics.csv, the running totals
     charging 100 steps per row to the minimal criterion and the rest to ARS updates (its free test steps left
-    out), a
-    hand-made test of distances 1 and 2 m at the last row (and 5 m on the broad set, which the status leaves
-    out)."""
+    out), a hand-made test of distances 1 and 2 m at the last row (and 5 m on the broad set, which the status
+    leaves out)."""
     from poet.curricula.budget import Budget
 
     path.mkdir(parents=True)
@@ -190,7 +189,8 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "2 of 4 finished, 1 in progress, 1 pending; about 0.1 h of loop time left" in result.stdout
     assert "random               1  in progress           1         400       1,000       0.6" in result.stdout
-    assert "       0.6         4.00     75.0" in result.stdout and "1.50     80.0" in result.stdout and "1.50     81.8" in result.stdout
+    assert "       0.6         4.00     75.0" in result.stdout
+    assert "1.50     80.0" in result.stdout and "1.50     81.8" in result.stdout
     assert "0.0          nan      nan" in result.stdout
     one = run_poet("status", str(out / "levels/seed_0"))
     assert one.returncode == 0 and "all 1 run(s) finished" in one.stdout and "5.5" in one.stdout
