@@ -130,8 +130,8 @@ def cmd_pretrain(args) -> int:
 def cmd_run(args) -> int:
     from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
     from poet.curricula.engine import CurriculumRun
-    from poet.curricula.run_config import (BUDGETS, MEASURED_ELSEWHERE, MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS,
-                                           STARTUP_MINUTES, budget_config)
+    from poet.curricula.run_config import (BUDGETS, MEASURED_ELSEWHERE, MEASURED_MINUTES, STARTUP_MINUTES,
+                                           budget_config, seconds_per_million_steps)
 
     if args.list:
         print("algorithms:")
@@ -148,7 +148,7 @@ def cmd_run(args) -> int:
             text = ", ".join([f"{alg} {m:,.1f}" for alg, m in measured.items()]
                              + [f"{alg} {m:,.1f} {machine}" for (alg, budget), (m, machine) in
                                 MEASURED_ELSEWHERE.items() if budget == name])
-            print(f"  {name:<8}{steps:>13,} steps  estimate {STARTUP_MINUTES + steps / 1e6 * SECONDS_PER_MILLION_STEPS / 60:,.1f} min"
+            print(f"  {name:<8}{steps:>13,} steps  estimate {STARTUP_MINUTES + steps / 1e6 * seconds_per_million_steps(name) / 60:,.1f} min"
                   + (f"; measured (min): {text}" if text else ""))
         return 0
     if args.algorithm is None or args.out is None:

@@ -323,3 +323,18 @@ def test_the_medium_budget_is_the_long_settings_at_4_million_steps():
     medium, long = to_dict(medium), to_dict(long)
     assert medium.pop("budget_env_steps") == 4_000_000 and long.pop("budget_env_steps") == 20_000_000
     assert medium == long and medium_settings == long_settings
+
+
+def test_a_budget_is_estimated_at_the_rate_measured_at_its_own_iteration_scale():
+    from poet.curricula.run_config import MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, seconds_per_million_steps
+
+    long_rates = [60 * minutes / 20 for (_, budget), minutes in MEASURED_MINUTES.items() if budget == "long"]
+    quick_rates = [60 * minutes / 1.3 for (_, budget), minutes in MEASURED_MINUTES.items() if budget == "quick"]
+    assert long_rates and quick_rates
+    # medium differs from long in its step budget alone, so it goes at long's measured rate, not quick's.
+    assert seconds_per_million_steps("medium") == pytest.approx(np.mean(long_rates))
+    assert seconds_per_million_steps("long") == pytest.approx(np.mean(long_rates))
+    assert seconds_per_million_steps("quick") == pytest.approx(np.mean(quick_rates))
+    assert seconds_per_million_steps("medium") > seconds_per_million_steps("quick")
+    # Nothing measured at thesis's scale (smoke's whole-command time does not count): the fallback rate.
+    assert seconds_per_million_steps("thesis") == seconds_per_million_steps("smoke") == SECONDS_PER_MILLION_STEPS

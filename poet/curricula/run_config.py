@@ -130,7 +130,8 @@ BUDGETS = {
                "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
                "transfer_every": 1},
 }
-# Both workers here, in the loop: the mean over the quick runs of seed 1 (alone on the machine), 370-470 s.
+# Both workers here, in the loop: the mean over the quick runs of seed 1 (alone on the machine), 370-470 s;
+# the estimate for a budget measured at no budget of its scale (seconds_per_million_steps).
 SECONDS_PER_MILLION_STEPS = 410.0
 STARTUP_MINUTES = 0.5  # Ray's start, the first and the last test: the smoke run's whole command took 0.85 min
 # Minutes measured on this machine (2 workers), by (algorithm, budget): smoke is the whole command, quick the
@@ -206,6 +207,20 @@ def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfi
     settings = {name: from_dict(TEACHERS[name].Settings, section, where=f"config section {name!r}")
                 for name, section in sections.items()}
     return config, settings
+
+
+def seconds_per_million_steps(budget: str) -> float:
+    """Loop seconds per million charged env steps on this machine's two workers, to estimate ``budget`` with:
+    the mean rate of ``MEASURED_MINUTES``' loop times at the budgets whose settings differ from ``budget``'s in
+    the step budget alone (their iterations cost alike); ``SECONDS_PER_MILLION_STEPS`` (quick's) where none was
+    measured.  ``smoke``'s time is the whole command, so it is left out."""
+    def scale(name):
+        return {key: value for key, value in BUDGETS[name].items() if key != "budget_env_steps"}
+
+    rates = [60 * minutes / (BUDGETS[measured]["budget_env_steps"] / 1e6)
+             for (_, measured), minutes in MEASURED_MINUTES.items()
+             if measured != "smoke" and scale(measured) == scale(budget)]
+    return sum(rates) / len(rates) if rates else SECONDS_PER_MILLION_STEPS
 
 
 def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:
