@@ -16,7 +16,8 @@ import numpy as np
 from poet.curricula.heldout import answers
 from poet.curricula.level_scores import SUCCESS_DISTANCE_M  # a test episode's success, as the teachers'
 
-X_AXES = {"env_steps": "env steps (charged)", "iteration": "iteration", "wall_time": "wall time (s)"}
+X_AXES = {"env_steps": "env steps (charged)", "update_steps": "env steps in ARS updates",
+          "iteration": "iteration", "wall_time": "wall time (s)"}
 METRICS = {"reward": "test reward per episode", "distance": "test distance (m in 7 s)",
            "falls": "test falls (fraction of episodes)", "success": "test success (fraction of episodes)"}
 # Per (iteration, terrain) one agent answers for a population (``answers``: chosen on held-out terrain seeds).
@@ -151,8 +152,10 @@ def _budget_preset(name, algorithm) -> dict:
 
 def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False, exclude_terrains=(),
                test_set: str = "handmade", within_budget: bool = True):
-    """One run's test score at every test: a DataFrame with iteration, env_steps, wall_time, value
-    (and terrain when ``per_terrain``).
+    """One run's test score at every test: a DataFrame with iteration, env_steps, update_steps, wall_time,
+    value (and terrain when ``per_terrain``).  ``update_steps``: the charged steps that went into ARS updates
+    so far (``metrics.csv``'s ``steps_optimisation``; NaN for runs without that column), for telling how
+    much a curriculum's levels teach per update from how many steps it spends choosing them.
 
     Per (test, terrain) the run's answer (``answers``: a generalist's own
     score; a population's agent chosen on held-out terrain seeds); without
@@ -189,8 +192,14 @@ def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False
         curve = best.groupby(["iteration", "env_steps"], sort=True)[column].mean().reset_index().rename(
             columns={column: "value"})
     # The test after iteration i is written with metrics row i - 1 (the test at iteration 0 comes first).
-    wall = dict(zip(run["metrics"]["iteration"] + 1, run["metrics"]["wall_time_s"]))
+    metrics = run["metrics"]
+    wall = dict(zip(metrics["iteration"] + 1, metrics["wall_time_s"]))
     curve["wall_time"] = [0.0 if i == 0 else wall.get(i, np.nan) for i in curve["iteration"]]
+    if "steps_optimisation" in metrics:
+        updates = dict(zip(metrics["iteration"] + 1, metrics["steps_optimisation"]))
+        curve["update_steps"] = [0.0 if i == 0 else float(updates.get(i, np.nan)) for i in curve["iteration"]]
+    else:
+        curve["update_steps"] = np.nan
     return curve.sort_values("iteration").reset_index(drop=True)
 
 
@@ -274,6 +283,10 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
         own = [run for run in runs if run["label"] == algorithm]
         curves = [test_curve(run, metric=metric, per_terrain=True, exclude_terrains=exclude_terrains,
                              test_set=test_set, within_budget=not past_budget) for run in own]
+        for run in own:
+            if x == "update_steps" and "steps_optimisation" not in run["metrics"]:
+                raise AnalysisError(f"{run['path']}: its metrics.csv has no steps_optimisation column to plot "
+                                    "against update_steps")
         if per_terrain:
             for terrain in dict.fromkeys(curves[0]["terrain"]):
                 table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x, reps=reps)

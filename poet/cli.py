@@ -822,7 +822,9 @@ def build_parser() -> argparse.ArgumentParser:
                               "its 95%% stratified bootstrap interval per algorithm")
     compare.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
     compare.add_argument("--out", required=True, help="PNG file to write")
-    compare.add_argument("--x", default="env_steps", choices=["env_steps", "iteration", "wall_time"])
+    compare.add_argument("--x", default="env_steps", choices=["env_steps", "update_steps", "iteration", "wall_time"],
+                         help="x axis: charged env steps (default), the charged steps that went into ARS updates, "
+                              "iteration or loop time")
     compare.add_argument("--metric", default="distance", help="reward, distance, success or falls")
     compare.add_argument("--test-set", default="handmade", choices=test_set_names,
                          help="the test set the curves are on (default handmade)")

@@ -14,8 +14,9 @@ TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "e
                 "final_heading_deg"]
 
 
-def write_run(path, *, algorithm, seed, tests, finished=True, config=None, budget_name="tiny"):
-    """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]}."""
+def write_run(path, *, algorithm, seed, tests, finished=True, config=None, budget_name="tiny", updates=None):
+    """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]};
+    ``updates``: metrics.csv's ``steps_optimisation`` column, one value per row (no such column without it)."""
     from poet.curricula.budget import Budget
 
     path.mkdir(parents=True)
@@ -32,9 +33,9 @@ def write_run(path, *, algorithm, seed, tests, finished=True, config=None, budge
     iterations = sorted({iteration for iteration, _ in tests})
     with open(path / "metrics.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["iteration", "wall_time_s"])
+        writer.writerow(["iteration", "wall_time_s"] + (["steps_optimisation"] if updates else []))
         for iteration in range(max(iterations, default=0)):
-            writer.writerow([iteration, 10.0 * (iteration + 1)])
+            writer.writerow([iteration, 10.0 * (iteration + 1)] + ([updates[iteration]] if updates else []))
     budget = Budget(100)
     budget.add("optimisation", 100 if finished else 50)
     np.savez(path / "checkpoint.npz", state=np.array(json.dumps({"budget": budget.to_json()})))
@@ -81,6 +82,29 @@ def test_the_best_agent_per_terrain_answers_and_seeds_aggregate_without_extrapol
     # Wall time: the test after iteration 2 came with metrics row 1 (20 s).
     by_time, _ = compare_table(runs[2:], metric="distance", x="wall_time")
     assert by_time["wall_time"].max() == pytest.approx(20.0)
+
+
+def test_curves_against_the_steps_that_went_into_updates(tmp_path):
+    # Two runs of 100 charged steps: "scorer" spent 60 of them only scoring levels, "trainer" none.
+    tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}, (2, 100): {("g", "t1"): [(1.5, 0)]}}
+    write_run(tmp_path / "scorer", algorithm="scorer", seed=0, tests=tests, updates=[20, 40])
+    write_run(tmp_path / "trainer", algorithm="trainer", seed=0, tests=tests, updates=[50, 100])
+    table, _ = compare_table([tmp_path / "scorer", tmp_path / "trainer"], x="update_steps")
+    # The test after iteration 2 came with metrics row 1: 40 and 100 steps of updates.
+    ends = table.groupby("algorithm")["update_steps"].max()
+    assert ends["scorer"] == pytest.approx(40.0) and ends["trainer"] == pytest.approx(100.0)
+    scorer = table[table["algorithm"] == "scorer"].set_index("update_steps")
+    assert scorer.loc[0.0, "mean"] == pytest.approx(1.0) and scorer.loc[40.0, "mean"] == pytest.approx(1.5)
+    # Against charged steps the two curves are one.
+    charged, _ = compare_table([tmp_path / "scorer", tmp_path / "trainer"], x="env_steps")
+    assert charged.groupby("algorithm")["env_steps"].max().tolist() == [100.0, 100.0]
+    write_run(tmp_path / "old", algorithm="old", seed=0, tests=tests)  # metrics.csv without the column
+    with pytest.raises(AnalysisError, match="no steps_optimisation column"):
+        compare_table([tmp_path / "old"], x="update_steps")
+    result = run_poet("plot", "compare", str(tmp_path / "scorer"), str(tmp_path / "trainer"), "--x", "update_steps",
+                      "--out", str(tmp_path / "updates.png"))
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "updates.png").stat().st_size > 0
 
 
 def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):

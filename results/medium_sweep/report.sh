@@ -52,6 +52,10 @@ for final in "" --final; do
 done
 for set in handmade broad; do  # learning curves: IQM over runs x terrains with 95% bootstrap bands
   poet plot compare "${dirs[@]}" --test-set "$set" --out "$out/curves_$set.png" --csv "$out/curves_$set.csv"
+  # against the steps that trained the agent: what a curriculum's levels teach per update, apart from its
+  # cost of choosing them (the minimal criterion, PLR's scoring steps)
+  poet plot compare "${dirs[@]}" --test-set "$set" --x update_steps --out "$out/curves_updates_$set.png" \
+    --csv "$out/curves_updates_$set.csv"
 done
 python "$here/reach.py" results/flagship_long "$out/reach.csv" "${dirs[@]}"
 python - "$out/archive_by_type.csv" "${dirs[@]}" <<'PY'  # what each run trained on (poet archive --by-type)
