@@ -3,8 +3,10 @@ generalist's `long` run had at 5 M charged steps?
 
 The score at N steps is the mean hand-made test distance over a run's tests in the 1 M charged steps up to N
 (as results/medium_budget reads the long runs: one test's mean moves by up to 0.5 m from the next). The target
-is the flagship's at 5 M; for each run of the sweep, the first test at which its own trailing score reaches
-the target, and the IQM over the algorithm's runs x terrains (poet plot compare's curve) at 2.5 M.
+is the flagship's at 5 M; for each run of the sweep, the first number of charged steps at which its own
+trailing score reaches the target, and the IQM over the algorithm's runs x terrains (poet plot compare's curve)
+at 2.5 M. The trailing score changes where a test enters the window and where one leaves it (1 M steps after
+it), so both kinds of point are candidates.
 
 usage: python results/medium_sweep/reach.py results/flagship_long OUT.csv DIR [DIR ...]  (runs, sweeps or folders of runs)
 """
@@ -38,7 +40,10 @@ def main(flagship_dir: str, out: str, *dirs: str) -> None:
     rows = []
     for run, label in zip(runs, label_runs(runs)):
         curve = test_curve(run)
-        reached = [steps for steps in curve["env_steps"] if trailing(curve, steps) >= target]
+        tests = curve["env_steps"].astype(float)
+        end = float(tests.max())
+        candidates = sorted({*tests, *(t + WINDOW for t in tests if t + WINDOW <= end)})
+        reached = [steps for steps in candidates if trailing(curve, steps) >= target]
         rows.append({"algorithm": label, "seed": run["seed"], "target_m": round(target, 4),
                      "score_at_half_m": round(trailing(curve, HALF), 4),
                      "score_at_budget_m": round(trailing(curve, float(curve["env_steps"].max())), 4),
