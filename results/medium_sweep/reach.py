@@ -30,6 +30,15 @@ def trailing(curve: pd.DataFrame, at: float) -> float:
     return float(own["value"].mean()) if len(own) else float("nan")
 
 
+def first_reached(curve: pd.DataFrame, target: float) -> float | None:
+    """The fewest charged steps at which ``trailing`` reaches ``target`` (None if it never does): it can change
+    only where a test enters the window (at the test) or leaves it (``WINDOW`` steps later)."""
+    tests = curve["env_steps"].astype(float)
+    end = float(tests.max())
+    candidates = sorted({*tests, *(t + WINDOW for t in tests if t + WINDOW <= end)})
+    return next((steps for steps in candidates if trailing(curve, steps) >= target), None)
+
+
 def main(flagship_dir: str, out: str, *dirs: str) -> None:
     flagship = test_curve(read_run(flagship_dir), within_budget=False)
     target = trailing(flagship, TARGET_AT)
@@ -40,15 +49,12 @@ def main(flagship_dir: str, out: str, *dirs: str) -> None:
     rows = []
     for run, label in zip(runs, label_runs(runs)):
         curve = test_curve(run)
-        tests = curve["env_steps"].astype(float)
-        end = float(tests.max())
-        candidates = sorted({*tests, *(t + WINDOW for t in tests if t + WINDOW <= end)})
-        reached = [steps for steps in candidates if trailing(curve, steps) >= target]
+        reached = first_reached(curve, target)
         rows.append({"algorithm": label, "seed": run["seed"], "target_m": round(target, 4),
                      "score_at_half_m": round(trailing(curve, HALF), 4),
                      "score_at_budget_m": round(trailing(curve, float(curve["env_steps"].max())), 4),
-                     "first_reached_env_steps": int(reached[0]) if reached else None,
-                     "reached_within_half": bool(reached and reached[0] <= HALF)})
+                     "first_reached_env_steps": int(reached) if reached is not None else None,
+                     "reached_within_half": reached is not None and reached <= HALF})
     table = pd.DataFrame(rows)
     curves, _ = compare_table(paths, metric="distance")
     for label in table["algorithm"].unique():

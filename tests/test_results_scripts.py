@@ -1,0 +1,28 @@
+"""The scripts under results/ that make reported numbers, on hand-made curves."""
+
+import importlib.util
+
+import pandas as pd
+
+from tests.conftest import ROOT
+
+
+def load(path):
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_reach_finds_the_first_step_count_where_the_trailing_mean_gets_to_the_target():
+    reach = load(ROOT / "results/medium_sweep/reach.py")
+    assert reach.WINDOW == 1_000_000
+    curve = pd.DataFrame({"env_steps": [0, 400_000, 1_200_000, 1_800_000, 2_600_000],
+                          "value": [1.0, 1.0, 1.6, 1.6, 1.2]})
+    # At the tests: (0.2 M, 1.2 M] holds 1.0 and 1.6, mean 1.3; (0.8 M, 1.8 M] holds 1.6 twice.
+    assert reach.trailing(curve, 1_200_000) == 1.3 and reach.trailing(curve, 1_800_000) == 1.6
+    # The 0.4 M test leaves the window at 1.4 M, between tests: that is where 1.6 is first reached.
+    assert reach.first_reached(curve, 1.6) == 1_400_000
+    assert reach.first_reached(curve, 1.3) == 1_200_000
+    assert reach.first_reached(curve, 1.0) == 0
+    assert reach.first_reached(curve, 1.7) is None
