@@ -159,6 +159,12 @@ MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
     ("random", "medium"): (65.9, _MEDIUM_SWEEP_SECOND),
     # seed 2, over two sessions on that machine
     ("levels", "medium"): (68.2, _MEDIUM_SWEEP_SECOND),
+    # the teachers' seed 0: alp-gmm 36 minutes beside the test command, adr alone, plr alone (its first
+    # iteration a session earlier), accel 11 minutes beside a final test and pytest
+    ("alp-gmm", "medium"): (87.1, _MEDIUM_SWEEP_SECOND),
+    ("adr", "medium"): (59.1, _MEDIUM_SWEEP_SECOND),
+    ("plr", "medium"): (49.6, _MEDIUM_SWEEP_SECOND),
+    ("accel", "medium"): (48.2, _MEDIUM_SWEEP_SECOND),
 }
 
 
