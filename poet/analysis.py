@@ -193,13 +193,13 @@ def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False
             columns={column: "value"})
     # The test after iteration i is written with metrics row i - 1 (the test at iteration 0 comes first).
     metrics = run["metrics"]
-    wall = dict(zip(metrics["iteration"] + 1, metrics["wall_time_s"]))
-    curve["wall_time"] = [0.0 if i == 0 else wall.get(i, np.nan) for i in curve["iteration"]]
-    if "steps_optimisation" in metrics:
-        updates = dict(zip(metrics["iteration"] + 1, metrics["steps_optimisation"]))
-        curve["update_steps"] = [0.0 if i == 0 else float(updates.get(i, np.nan)) for i in curve["iteration"]]
-    else:
-        curve["update_steps"] = np.nan
+
+    def at_tests(column):
+        by_test = dict(zip(metrics["iteration"] + 1, metrics[column]))
+        return [0.0 if i == 0 else float(by_test.get(i, np.nan)) for i in curve["iteration"]]
+
+    curve["wall_time"] = at_tests("wall_time_s")
+    curve["update_steps"] = at_tests("steps_optimisation") if "steps_optimisation" in metrics else np.nan
     return curve.sort_values("iteration").reset_index(drop=True)
 
 
@@ -281,12 +281,12 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
     frames = []
     for algorithm in dict.fromkeys(run["label"] for run in runs):
         own = [run for run in runs if run["label"] == algorithm]
-        curves = [test_curve(run, metric=metric, per_terrain=True, exclude_terrains=exclude_terrains,
-                             test_set=test_set, within_budget=not past_budget) for run in own]
         for run in own:
             if x == "update_steps" and "steps_optimisation" not in run["metrics"]:
                 raise AnalysisError(f"{run['path']}: its metrics.csv has no steps_optimisation column to plot "
                                     "against update_steps")
+        curves = [test_curve(run, metric=metric, per_terrain=True, exclude_terrains=exclude_terrains,
+                             test_set=test_set, within_budget=not past_budget) for run in own]
         if per_terrain:
             for terrain in dict.fromkeys(curves[0]["terrain"]):
                 table = aggregate([c[c["terrain"] == terrain] for c in curves], x=x, reps=reps)
