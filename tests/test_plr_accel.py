@@ -1,6 +1,7 @@
 """Robust PLR's and ACCEL's lessons and admissions, on a school without workers and hand-made results."""
 
 import numpy as np
+import pytest
 
 from poet.curricula.accel import Accel
 from poet.curricula.accel import Settings as AccelSettings
@@ -80,3 +81,13 @@ def test_accel_edits_replayed_levels_and_admits_children_above_the_lowest():
     archive = teacher.school.archive
     assert archive.entries[children[1].id].status == "retired" and archive.entries[first].status == "active"
     assert sorted(archive.active_ids()) == sorted(ids)
+
+
+def test_plr_new_levels_take_terrain_seeds_per_level_and_bad_values_are_refused():
+    teacher = PrioritisedLevelReplay(school(ars_steps=1), Settings(population=2, terrain_seeds_per_level=3))
+    teacher.start()
+    (step,) = teacher.ask(np.random.default_rng(0)).steps
+    seeds = [env.terrain_seeds for env in step[0].envs]
+    assert [len(s) for s in seeds] == [3, 3] and all(len(set(s)) == 3 for s in seeds)
+    with pytest.raises(ValueError, match="terrain_seeds_per_level must be at least 1"):
+        Settings(terrain_seeds_per_level=0)

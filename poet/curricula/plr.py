@@ -9,7 +9,7 @@ probability ``replay_probability`` and otherwise an exploration step:
   replay distribution; the agent trains on them (a batched ARS step) and
   their scores are updated from that step's rollouts;
 * exploration: ``population`` new levels from the domain-randomisation box
-  (``RandomBox``), each with one terrain seed; the step's rollouts only
+  (``RandomBox``), each with one terrain seed (``terrain_seeds_per_level``); the step's rollouts only
   score them (no update from them: robust PLR's point), and each enters
   the buffer if there is room or it scores above the buffer's lowest.
 
@@ -43,10 +43,13 @@ class Settings:
     staleness_coefficient: float = 0.5
     random_type_probability: float = 0.5  # the box new levels come from: domain randomisation's
     new_level_height_scale: float = 1.0
+    terrain_seeds_per_level: int = 1  # PLR's level is one terrain; more makes a level's score a mean over terrains
 
     def __post_init__(self):
         if self.population < 1:
             raise ValueError("population must be at least 1")
+        if self.terrain_seeds_per_level < 1:
+            raise ValueError(f"terrain_seeds_per_level must be at least 1, got {self.terrain_seeds_per_level}")
         check_level_score(self.level_score)
         if not 0.0 <= self.replay_probability <= 1.0:
             raise ValueError(f"replay_probability must be in [0, 1], got {self.replay_probability}")
@@ -95,7 +98,7 @@ class PrioritisedLevelReplay(Teacher):
         return Trainee(state.generalist, [self.school.archive.env(state.levels[i].env_id) for i in chosen])
 
     def _new_level(self, encoding, *, parent=None):
-        env = self.school.make_env(encoding, parent=parent, terrain_seeds=1)
+        env = self.school.make_env(encoding, parent=parent, terrain_seeds=self.settings.terrain_seeds_per_level)
         self.school.archive.add(env)
         return env
 
