@@ -9,9 +9,10 @@ probability ``replay_probability`` and otherwise an exploration step:
   replay distribution; the agent trains on them (a batched ARS step) and
   their scores are updated from that step's rollouts;
 * exploration: ``population`` new levels from the domain-randomisation box
-  (``RandomBox``), each with one terrain seed (``terrain_seeds_per_level``); the step's rollouts only
-  score them (no update from them: robust PLR's point), and each enters
-  the buffer if there is room or it scores above the buffer's lowest.
+  (``RandomBox``), each with ``terrain_seeds_per_level`` terrain seeds (1,
+  PLR's one terrain per level); the step's rollouts only score them (no
+  update from them: robust PLR's point), and each enters the buffer if
+  there is room or it scores above the buffer's lowest.
 
 A level's score is one of ``poet.curricula.level_scores`` (``level_score``),
 read from the ARS rollouts on it, which stand in for the critic PLR ranks
