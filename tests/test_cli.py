@@ -14,6 +14,16 @@ def test_help_on_every_subcommand():
         assert "usage: poet" in result.stdout
 
 
+def test_run_help_names_every_algorithm():
+    from poet.curricula.algorithms import ALGORITHMS
+
+    result = run_poet("run", "--help", env={"COLUMNS": "400"})  # wide, so argparse wraps no name
+    assert result.returncode == 0, result.stderr
+    words = set(result.stdout.replace(",", " ").replace(";", " ").split())
+    missing = [name for name in ALGORITHMS if name not in words]
+    assert not missing, f"poet run --help does not name {missing}"
+
+
 def test_terrain_render_writes_a_png(tmp_path):
     out = tmp_path / "terrains.png"
     result = run_poet("terrain", "render", "0,0,0.5,0.5,0,0,0,0", "0,0,0,0,0,0,0.4,0.6", "--seed", "3", "--out", str(out))
