@@ -26,3 +26,14 @@ def test_reach_finds_the_first_step_count_where_the_trailing_mean_gets_to_the_ta
     assert reach.first_reached(curve, 1.3) == 1_200_000
     assert reach.first_reached(curve, 1.0) == 0
     assert reach.first_reached(curve, 1.7) is None
+
+
+def test_why_reads_the_dominant_height_and_the_update_share():
+    why = load(ROOT / "results/medium_sweep/why.py")
+    archive = pd.DataFrame({"dominant_type": ["flat", "steps", "stairs", "mountains"],
+                            "mountains_amplitude": [0.0, 0.1, 0.0, 0.8], "steps_height": [0.0, 0.6, 0.2, 0.0],
+                            "hills_amplitude": [0.0, 0.0, 0.0, 0.3], "stairs_height": [0.0, 0.0, 0.4, 0.0]})
+    # flat 0, steps 0.6, stairs 0.4, mountains 0.8: the other types' heights do not count
+    assert abs(why.dominant_height(archive) - 0.45) < 1e-12
+    metrics = pd.DataFrame({"env_steps": [100, 1_000], "steps_optimisation": [100, 450]})
+    assert why.update_share(metrics) == 0.45

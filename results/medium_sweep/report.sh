@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The tables and figures of the medium sweep, from its finished runs, with main's poet (which reads the pinned
 # runs as they are): the final agents scored again (poet final-test, 192 + 240 episodes each), then every
-# comparison issues 20 and 22 ask for and what each run trained on (poet archive --by-type), into tables/.
+# comparison issues 20 and 22 ask for and what each run trained on (poet archive --by-type, why.py), into tables/.
 # usage: results/medium_sweep/report.sh [ALGORITHM,...] (default: all seven). Only finished runs are taken,
 # each algorithm with the seeds it has finished, and the others are named on stderr (poet compare refuses a
 # run short of its budget), so a report can be made while the sweep runs. SWEEP, TABLES and FINAL_TEST_ARGS
@@ -58,6 +58,7 @@ for set in handmade broad; do  # learning curves: IQM over runs x terrains with 
     --csv "$out/curves_updates_$set.csv"
 done
 python "$here/reach.py" results/flagship_long "$out/reach.csv" "${dirs[@]}"
+python "$here/why.py" "$out/why.csv" "${dirs[@]}"  # per run: update share, height of what it made, final scores
 python - "$out/archive_by_type.csv" "${dirs[@]}" <<'PY'  # what each run trained on (poet archive --by-type)
 import json
 import sys
