@@ -3,10 +3,10 @@ how hard what it made was, and how far its final agent walked.
 
 Columns: ``update_share`` (the share of the charged env steps that went into ARS updates, ``metrics.csv``'s
 ``steps_optimisation`` over ``env_steps`` at its last iteration; the rest scored levels or ran the minimal
-criterion, and the tests are not charged), ``dominant_height`` (the mean over the run's archive entries of the height parameter
-of each entry's dominant type, 0 for flat ground; entries, not steps), ``flat_share`` (of the entries), and the
-final agents' mean distance, success and falls per test set (``final_test.csv``; success as ``poet compare``
-counts it, ``poet.analysis.success``).
+criterion, and the tests are not charged), ``dominant_height`` (the mean over the run's archive entries of the
+height parameter of each entry's dominant type, 0 for flat ground; entries, not steps), ``flat_share`` (of the
+entries), and the final agents' mean distance, success and falls per test set (``final_test.csv``; success as
+``poet compare`` counts it, ``poet.analysis.success``).
 
 usage: python results/medium_sweep/why.py OUT.csv DIR [DIR ...]  (runs, sweeps or folders of runs)
 """
@@ -17,17 +17,18 @@ import sys
 
 import pandas as pd
 
-from poet.analysis import find_runs, read_archive, read_run, success
-
-HEIGHTS = {"mountains": "mountains_amplitude", "steps": "steps_height", "hills": "hills_amplitude",
-           "stairs": "stairs_height"}
+from poet.analysis import archive_by_type, find_runs, read_archive, read_run
 
 
 def dominant_height(archive: pd.DataFrame) -> float:
-    """The mean, over entries, of the height parameter of each entry's dominant type (flat ground: 0)."""
-    heights = [0.0 if row["dominant_type"] == "flat" else float(row[HEIGHTS[row["dominant_type"]]])
-               for row in archive.to_dict("records")]
-    return sum(heights) / len(heights) if heights else float("nan")
+    """The mean, over entries, of the height parameter of each entry's dominant type (flat ground: 0): from
+    ``archive_by_type``, each type's mean height of its own kind weighted by its entries."""
+    table = archive_by_type(archive)
+    if table.empty:
+        return float("nan")
+    types = table[~table["dominant_type"].isin(["flat", "all"])]
+    own = sum(row["envs"] * row[row["dominant_type"]] for row in types.to_dict("records"))
+    return float(own) / float(table.loc[table["dominant_type"] == "all", "envs"].iloc[0])
 
 
 def update_share(metrics: pd.DataFrame) -> float:
@@ -37,16 +38,16 @@ def update_share(metrics: pd.DataFrame) -> float:
 
 
 def run_row(run_dir) -> dict:
-    run = read_run(run_dir)
+    run = read_run(run_dir, test_file="final_test.csv")  # its "success" column as poet compare counts it
     archive = read_archive(run_dir)
-    final = pd.read_csv(run["path"] / "final_test.csv")
+    final = run["test"]
     row = {"algorithm": run["algorithm"], "seed": run["seed"], "update_share": update_share(run["metrics"]),
            "dominant_height": dominant_height(archive),
            "flat_share": float((archive["dominant_type"] == "flat").mean())}
     for test_set, part in final.groupby("test_set"):
-        won = success(part["distance_m"], part["fell"])
         row |= {f"{test_set}_distance_m": float(part["distance_m"].mean()),
-                f"{test_set}_success": float(won.mean()), f"{test_set}_falls": float(part["fell"].mean())}
+                f"{test_set}_success": float(part["success"].mean()),
+                f"{test_set}_falls": float(part["fell"].mean())}
     return row
 
 
