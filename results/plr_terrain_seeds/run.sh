@@ -3,15 +3,12 @@
 # (runs/teachers/plr_regret_seeds4.json), against results/level_scores/regret (1 seed per level, the default),
 # from a worktree pinned at the commit that added the config; a run with a run.json is resumed.
 # usage: results/plr_terrain_seeds/run.sh SEED [WORKERS]   (WORKERS 1, the default, runs without Ray)
-commit=f6e6fb4
+. "$(dirname "$0")/../pinned_worktree.sh"
 pin=/work/pin_seeds
-if [ ! -d $pin/.venv ]; then  # a new machine: the worktree at the runs' commit, with its own venv
-  git -C /work/main worktree add --detach $pin $commit || exit 1
-  (cd $pin && python3 -m venv .venv && . .venv/bin/activate && pip install -q -e .) || exit 1
-fi
+pinned_worktree f6e6fb4 $pin || exit 1
 seed=$1; workers=${2:-1}
 if [ "$workers" = 1 ]; then how="--local"; else how="--workers $workers"; fi
-out=/work/main/results/plr_terrain_seeds/seeds4/seed_$seed
+out=$root/results/plr_terrain_seeds/seeds4/seed_$seed
 cd $pin && . .venv/bin/activate
 if [ -f "$out/run.json" ]; then
   poet run plr --out "$out" --resume $how --no-progress >> "$out.log" 2>&1
