@@ -37,3 +37,17 @@ def test_why_reads_the_dominant_height_and_the_update_share():
     assert abs(why.dominant_height(archive) - 0.45) < 1e-12
     metrics = pd.DataFrame({"env_steps": [100, 1_000], "steps_optimisation": [100, 450]})
     assert why.update_share(metrics) == 0.45
+
+
+def test_why_measures_how_alike_one_iterations_levels_are():
+    why = load(ROOT / "results/medium_sweep/why.py")
+    zeros = {name: [0.0] * 5 for name in why.ENCODING_NAMES}
+    archive = pd.DataFrame(zeros | {"created": [0, 0, 0, 1, 1]})
+    # iteration 0: three levels at 0, e1 and 2 e1 in the first coordinate, pairwise 1, 2, 1; iteration 1 has
+    # two levels only and is left out
+    archive.loc[[1, 2], "mountains_amplitude"] = [1.0, 2.0]
+    archive.loc[4, "stairs_height"] = 9.0
+    assert abs(why.batch_spread(archive) - 4 / 3) < 1e-12
+    archive.loc[[3, 4], "created"] = 0  # now one batch of five
+    assert why.batch_spread(archive) > 4 / 3
+    assert pd.isna(why.batch_spread(archive[archive["created"] > 0]))
