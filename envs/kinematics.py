@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from envs import portable_math
+
 from envs.a1 import ABDUCTION_OFFSET, LEG_SIDE, LOWER_LENGTH, UPPER_LENGTH
 
 _MIN_REACH = 0.05  # keep the knee from folding completely
@@ -22,11 +24,11 @@ def forward_kinematics(angles: np.ndarray, side: np.ndarray = LEG_SIDE) -> np.nd
     angles = np.asarray(angles, dtype=np.float64).reshape(-1, 3)
     q0, q1, q2 = angles[:, 0], angles[:, 1], angles[:, 2]
     # The leg in its own (x, z) plane, then the plane rotated about x by the abduction.
-    x = -UPPER_LENGTH * np.sin(q1) - LOWER_LENGTH * np.sin(q1 + q2)
-    z_plane = -UPPER_LENGTH * np.cos(q1) - LOWER_LENGTH * np.cos(q1 + q2)
+    x = -UPPER_LENGTH * portable_math.sin(q1) - LOWER_LENGTH * portable_math.sin(q1 + q2)
+    z_plane = -UPPER_LENGTH * portable_math.cos(q1) - LOWER_LENGTH * portable_math.cos(q1 + q2)
     y_plane = side * ABDUCTION_OFFSET
-    y = y_plane * np.cos(q0) - z_plane * np.sin(q0)
-    z = y_plane * np.sin(q0) + z_plane * np.cos(q0)
+    y = y_plane * portable_math.cos(q0) - z_plane * portable_math.sin(q0)
+    z = y_plane * portable_math.sin(q0) + z_plane * portable_math.cos(q0)
     return np.stack([x, y, z], axis=1)
 
 

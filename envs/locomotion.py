@@ -129,6 +129,7 @@ from envs.commands import (
 )
 from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, wrap_angle
 from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
+from envs.portable_math import rotate_transposed
 from envs.rewards import REWARDS
 from terrains import CELL_SIZE, COLS, FLAT, ROWS, TerrainCache, validate_encoding
 
@@ -435,8 +436,7 @@ class A1TerrainEnv(gymnasium.Env):
         if push is None:
             return None
         # Forces are given in the world frame; PyBullet's LINK_FRAME applies at the COM.
-        rotation = np.array(self.client.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-        return rotation.T @ push
+        return rotate_transposed(np.reshape(self.client.getMatrixFromQuaternion(orientation), (3, 3)), push)
 
     def step(self, action):
         action = np.asarray(action, dtype=np.float64)
@@ -493,12 +493,12 @@ class A1TerrainEnv(gymnasium.Env):
         cid = self._cid
         if orientation is None:
             orientation = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[1]
-        # getMatrixFromQuaternion gives R (body to world); body-frame vectors are R^T v.
-        rotation_t = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3).T
+        # getMatrixFromQuaternion gives R (body to world); body-frame vectors are R^T v, term by term (no BLAS).
+        rotation = np.reshape(pybullet.getMatrixFromQuaternion(orientation), (3, 3))
         roll, pitch, yaw = pybullet.getEulerFromQuaternion(orientation)
         self.yaw += wrap_angle(yaw - self.yaw)  # unwrapped: a whole turn counts as 2 pi
-        angular = rotation_t @ pybullet.getBaseVelocity(self.robot, physicsClientId=cid)[1]
-        velocity = rotation_t @ world_velocity
+        angular = rotate_transposed(rotation, pybullet.getBaseVelocity(self.robot, physicsClientId=cid)[1])
+        velocity = rotate_transposed(rotation, world_velocity)
         states = pybullet.getJointStates(self.robot, self.joint_ids, physicsClientId=cid)
         observation = np.array(
             [s[0] for s in states]

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs import portable_math
+
 from envs.a1 import ABDUCTION_OFFSET, LEG_SIDE, STANCE_HEIGHT
 
 BASE_FREQUENCY = 1.25  # Hz
@@ -55,6 +57,6 @@ class TrajectoryGenerators:
     def features(self) -> np.ndarray:
         """cos and sin of each leg's phase, interleaved per leg: shape (8,)."""
         features = np.empty(8)
-        features[0::2] = np.cos(self.phase)
-        features[1::2] = np.sin(self.phase)
+        features[0::2] = portable_math.cos(self.phase)  # the C library's, not NumPy's vectorised ones
+        features[1::2] = portable_math.sin(self.phase)
         return features

@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from envs import portable_math
+
 TARGET_SPEED = 0.25  # m/s
 
 THESIS_WEIGHTS = {
@@ -54,7 +56,7 @@ def thesis_reward_parts(
     return {
         "linear_velocity": w["linear_velocity"] * linear,
         "angular_velocity": w["angular_velocity"] * math.exp(-15 * (yaw_rate - yaw_rate_command) ** 2),
-        "smoothness": -w["smoothness"] * math.sqrt(float(second_difference @ second_difference)),
+        "smoothness": -w["smoothness"] * portable_math.norm(second_difference),
         "base_roll": w["base_roll"] * math.exp(-2 * abs(roll_rate)),
         "base_pitch": w["base_pitch"] * math.exp(-2 * abs(pitch_rate)),
         "torque": -w["torque"] * abs_torque_sum,

@@ -29,6 +29,7 @@ import dataclasses
 
 import numpy as np
 
+from envs import portable_math
 from poet.curricula.level_scores import update_size
 from poet.rollout import NO_SHAPING, Shaping
 from poet.workers import EpisodeSpec, PolicyBatch, perturbation
@@ -170,7 +171,7 @@ def ars_step(params, deltas, rewards_plus, rewards_minus, *, top: int, step_size
     if sigma < 1e-8:  # all kept rewards equal: no information, no step
         return np.array(params, dtype=np.float64), sigma
     differences = rewards_plus[order] - rewards_minus[order]
-    step = (step_size / (top * sigma)) * (differences @ np.asarray(deltas)[order])
+    step = (step_size / (top * sigma)) * portable_math.combine(differences, np.asarray(deltas)[order])
     return np.asarray(params, dtype=np.float64) + step, sigma
 
 
@@ -260,7 +261,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
                 falls=int(sum(o.fell for o in mine)),
                 reward_std=sigma,
                 directions=results,
-                update_norm=float(np.linalg.norm(new_params - np.asarray(pair.params, dtype=np.float64))),
+                update_norm=portable_math.norm(new_params - np.asarray(pair.params, dtype=np.float64)),
                 env_update_norms=env_norms,
             )
         )

@@ -970,6 +970,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    if argv is None:  # the command itself, not a call from Python: glibc's maths pinned for the run (envs.libm)
+        from envs import libm
+
+        libm.pin_by_reexec()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -57,13 +57,34 @@ def read_run_json(out: Path, *, required=("seed", "config"), advice: str = "") -
     return stored
 
 
+def warn_if_other_arithmetic(out: Path, stored: dict) -> None:
+    """On resume: say so on stderr if this machine's C library computes otherwise than the run's first one.
+
+    The run goes on (a run cannot always come back to its machine), but from
+    here it may differ from an uninterrupted run; ``run.json`` keeps the first.
+    """
+    import sys
+
+    from envs import libm
+
+    recorded = (stored.get("arithmetic") or {}).get("libm_fingerprint")
+    here = libm.fingerprint()
+    if recorded is not None and recorded != here:
+        print(f"poet: warning: {out} was started where the C library's maths has fingerprint {recorded}, here it is "
+              f"{here} ({'pinned' if libm.is_pinned() else 'not pinned'}): the resumed run may differ from an "
+              f"uninterrupted one", file=sys.stderr)
+
+
 def write_run_json(out: Path, document: dict) -> None:
-    """``run.json`` (the directory made if needed), with the project and observation versions added."""
+    """``run.json`` (the directory made if needed), with the project and observation versions and the C
+    library's maths (``envs.libm.describe``: equal on machines that compute a run alike) added."""
+    from envs import libm
     from poet import __version__
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    document = {**document, "project_version": __version__, "observation_version": OBSERVATION_VERSION}
+    document = {**document, "project_version": __version__, "observation_version": OBSERVATION_VERSION,
+                "arithmetic": libm.describe()}
     temporary = out / f".{RUN_FILE}.tmp"
     temporary.write_text(json.dumps(document, indent=2))
     os.replace(temporary, out / RUN_FILE)

@@ -146,6 +146,14 @@ class RolloutWorker:
     def pid(self) -> int:
         return os.getpid()
 
+    def arithmetic(self) -> dict:
+        """What this process computes with (``envs.libm.describe``) and where it runs."""
+        import socket
+
+        from envs import libm
+
+        return {**libm.describe(), "host": socket.gethostname(), "pid": os.getpid()}
+
 
 def terrain_order(specs: list[EpisodeSpec]) -> list[int]:
     """Spec indices grouped by terrain (stable within a terrain): a worker then changes terrain rarely.
@@ -198,7 +206,7 @@ class RayPool:
         self.in_flight_per_worker = in_flight_per_worker
         self.actors = [self._actor_class.remote() for _ in range(num_workers)]
         self.replaced_actors = 0
-        ray.get([actor.pid.remote() for actor in self.actors])  # wait until all are up
+        self._check_arithmetic(self.actors)  # also waits until all are up
 
     def run(self, batch: PolicyBatch, specs: list[EpisodeSpec], *, on_submitted=None) -> list[EpisodeOutcome]:
         """Outcomes of ``specs``, in their order.  ``on_submitted(pool)`` runs once the first episodes are out."""
@@ -234,6 +242,7 @@ class RayPool:
                 queue[:0] = sorted(lost, key=rank.__getitem__)
                 ray.kill(self.actors[slot], no_restart=True)
                 self.actors[slot] = self._actor_class.remote()
+                self._check_arithmetic([self.actors[slot]])
                 self.replaced_actors += 1
                 for _ in range(self.in_flight_per_worker):
                     if queue:
@@ -242,6 +251,20 @@ class RayPool:
             if queue:
                 submit(slot)
         return results
+
+    def _check_arithmetic(self, actors) -> None:
+        """LibmMismatch (one line) if a worker's C library computes otherwise than this process's."""
+        from envs import libm
+
+        expected = libm.fingerprint()
+        for found in self._ray.get([actor.arithmetic.remote() for actor in actors]):
+            if found["libm_fingerprint"] != expected:
+                pinned = "pinned" if found["libm_pinned"] else "not pinned"
+                raise libm.LibmMismatch(
+                    f"the Ray worker on {found['host']} ({found['libc']}, {pinned}) computes the C library's maths "
+                    f"differently from this process (fingerprint {found['libm_fingerprint']}, here {expected}): "
+                    f"its results would differ; use nodes with this glibc, started with "
+                    f"GLIBC_TUNABLES={libm.PINNED_TUNABLE}")
 
     def reset_timings(self) -> None:
         self._ray.get([actor.reset_timings.remote() for actor in self.actors])
@@ -286,8 +309,14 @@ def start_ray(*, address: str | None = None, num_workers: int | None = None) -> 
 
     if ray.is_initialized():
         return num_workers or int(ray.cluster_resources().get("CPU", 1))
-    thread_env = {name: "1" for name in THREAD_VARIABLES}
-    common = dict(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": thread_env})
+    from envs import libm
+
+    worker_env = {name: "1" for name in THREAD_VARIABLES}
+    if libm.is_pinned():
+        # A worker starts with this environment, on this machine or a node that joined elsewhere, so glibc
+        # chooses its maths functions as this process did; ``RayPool`` checks that each one does.
+        worker_env["GLIBC_TUNABLES"] = libm.pinned_tunables(os.environ.get("GLIBC_TUNABLES"))
+    common = dict(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": worker_env})
     if address:
         check_cluster_address(address)
         ray.init(address=address, **common)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs import portable_math
 from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, PROPRIOCEPTIVE_SIZE
 
 HIDDEN_SIZE = 8
@@ -84,39 +85,52 @@ def unflatten(params: np.ndarray) -> dict[str, np.ndarray]:
     return weights
 
 
-def _sigmoid(x):
-    return 1.0 / (1.0 + np.exp(-x))
+try:  # the compiled step (setup.py); the NumPy one below gives the same bits, slower
+    from policies import _forward
+except ImportError:  # a source tree that was not built
+    _forward = None
 
 
 class GRUPolicy:
     """Acts from raw observations: normalise, GRU over the proprioceptive part, MLP.
 
     ``params`` (NUM_PARAMETERS,) and a normaliser with ``normalize(obs)``.
-    Call ``reset()`` at every episode start (zeroes the GRU state).
+    Call ``reset()`` at every episode start (zeroes the GRU state).  Every
+    dot product adds its terms first to last, with no fused multiply-add, and
+    tanh and exp are the C library's: an action has the same bits on every
+    CPU (``policies/_forward.c``, or ``envs.portable_math`` without it).
     """
 
-    def __init__(self, params: np.ndarray, normalizer):
+    def __init__(self, params: np.ndarray, normalizer, *, compiled: bool = True):
         weights = unflatten(params)
         self.normalizer = normalizer
-        self.gru_input = weights["gru_input"]
-        self.gru_hidden_gates = weights["gru_hidden"][: 2 * HIDDEN_SIZE]
-        self.gru_hidden_candidate = weights["gru_hidden"][2 * HIDDEN_SIZE :]
-        self.mlp = (weights["mlp_0"], weights["mlp_1"], weights["mlp_2"])
+        self.params = np.ascontiguousarray(params, dtype=np.float64)
+        self.compiled = compiled and _forward is not None
+        # Transposed weights for portable_math.matvec, which sums along the slow axis.
+        self.gru_input_t = np.ascontiguousarray(weights["gru_input"].T)
+        self.gru_hidden_gates_t = np.ascontiguousarray(weights["gru_hidden"][: 2 * HIDDEN_SIZE].T)
+        self.gru_hidden_candidate_t = np.ascontiguousarray(weights["gru_hidden"][2 * HIDDEN_SIZE :].T)
+        self.mlp_t = tuple(np.ascontiguousarray(weights[name].T) for name in ("mlp_0", "mlp_1", "mlp_2"))
         self.hidden = np.zeros(HIDDEN_SIZE)
 
     def reset(self) -> None:
         self.hidden = np.zeros(HIDDEN_SIZE)
 
     def act(self, observation: np.ndarray) -> np.ndarray:
-        x = self.normalizer.normalize(observation)
+        x = np.ascontiguousarray(self.normalizer.normalize(observation), dtype=np.float64)
+        if self.compiled:
+            action = np.empty(ACTION_SIZE)
+            _forward.step(self.params, x, self.hidden, action)
+            return action
+        matvec, tanh = portable_math.matvec, portable_math.tanh
         h = self.hidden
-        from_input = self.gru_input @ x[:PROPRIOCEPTIVE_SIZE]
-        gates = _sigmoid(from_input[: 2 * HIDDEN_SIZE] + self.gru_hidden_gates @ h)
+        from_input = matvec(self.gru_input_t, x[:PROPRIOCEPTIVE_SIZE])
+        gates = portable_math.sigmoid(from_input[: 2 * HIDDEN_SIZE] + matvec(self.gru_hidden_gates_t, h))
         update, reset = gates[:HIDDEN_SIZE], gates[HIDDEN_SIZE:]
-        candidate = np.tanh(from_input[2 * HIDDEN_SIZE :] + self.gru_hidden_candidate @ (reset * h))
+        candidate = tanh(from_input[2 * HIDDEN_SIZE :] + matvec(self.gru_hidden_candidate_t, reset * h))
         h = (1.0 - update) * h + update * candidate
         self.hidden = h
-        layer_0, layer_1, layer_2 = self.mlp
-        y = np.tanh(layer_0 @ np.concatenate([h, x]))
-        y = np.tanh(layer_1 @ y)
-        return np.tanh(layer_2 @ y)
+        layer_0, layer_1, layer_2 = self.mlp_t
+        y = tanh(matvec(layer_0, np.concatenate([h, x])))
+        y = tanh(matvec(layer_1, y))
+        return tanh(matvec(layer_2, y))

@@ -5,6 +5,12 @@ from pathlib import Path
 
 import pytest
 
+from envs import libm
+
+# The tests run with glibc's maths pinned, as every `poet` command does (envs.libm): what a test computes in
+# this process is then what the commands it starts compute.
+libm.pin_by_reexec()
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

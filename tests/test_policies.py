@@ -274,8 +274,9 @@ def test_old_observation_layout_is_refused_with_what_to_do(tmp_path, version):
     assert "yaw-rate command" in message and "\n" not in message
 
 
-def _acts_alike(old_params, old_stats, new_params, new_stats, old_inputs, new_inputs, seed=9):
-    """Whether the old policy fed ``old_inputs`` (40-42) and the new one fed ``new_inputs()`` act the same for 20 steps."""
+def _acts_alike(old_params, old_stats, new_params, new_stats, old_inputs, new_inputs, seed=9, tolerance=0.0):
+    """Whether the old policy fed ``old_inputs`` (40-42) and the new one fed ``new_inputs()`` act the same for 20
+    steps (within ``tolerance`` on every action value; 0: the same bits)."""
     from envs import OBSERVATION_SLICES
 
     rng = np.random.default_rng(seed)
@@ -285,7 +286,7 @@ def _acts_alike(old_params, old_stats, new_params, new_stats, old_inputs, new_in
         observation = rng.normal(size=OBSERVATION_SIZE)
         old_observation, new_observation = observation.copy(), observation.copy()
         old_observation[command], new_observation[command] = old_inputs, new_inputs(rng)
-        if not np.array_equal(new_policy.act(new_observation), old_policy.act(old_observation)):
+        if not np.all(np.abs(new_policy.act(new_observation) - old_policy.act(old_observation)) <= tolerance):
             return False
     return True
 
@@ -321,9 +322,11 @@ def test_migration_from_v2_acts_as_before_on_course(tmp_path):
     assert metadata["migrated_from"]["observation_version"] == "a1-pmtg-obs-v2"
     assert not metadata["migrated_from"]["exact"]  # the old policy used its heading: off course it acted otherwise
     new_params, new_stats, _ = load_policy(tmp_path / "new.npz")
-    # On course v2 saw (1, cos 0, sin 0) = (1, 1, 0).
-    assert _acts_alike(params, stats, new_params, new_stats, (1.0, 1.0, 0.0), any_command)
-    assert not _acts_alike(params, stats, new_params, new_stats, (1.0, np.cos(0.5), -np.sin(0.5)), any_command)
+    # On course v2 saw (1, cos 0, sin 0) = (1, 1, 0).  The migration adds two weights into one, and the step adds
+    # its terms in order, so the two round apart in the last bits only.
+    assert _acts_alike(params, stats, new_params, new_stats, (1.0, 1.0, 0.0), any_command, tolerance=1e-14)
+    assert not _acts_alike(params, stats, new_params, new_stats, (1.0, np.cos(0.5), -np.sin(0.5)), any_command,
+                           tolerance=1e-6)
 
 
 def test_migration_from_v2_is_exact_for_a_policy_that_never_used_its_heading(tmp_path):

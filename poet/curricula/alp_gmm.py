@@ -12,8 +12,9 @@ mean ARS objective of its rollouts in the iteration; its ALP is |return -
 return of the nearest earlier task| (``absolute_learning_progress``; 0
 while there are at most 5 earlier tasks, as the reference code).  Every
 ``fit_every`` tasks, mixtures of ``min_components``..``max_components``
-components (full covariance) are fitted on the last ``fit_every`` (task,
-ALP) points and the one with the lowest AIC is kept.  Defaults are the
+components (full covariance, ``poet.curricula.gaussian_mixture``: EM in an
+order of operations no CPU changes) are fitted on the last ``fit_every``
+(task, ALP) points and the one with the lowest AIC is kept.  Defaults are the
 paper's and its reference code's (20% random tasks, AIC, 2 to 9
 components), except ``fit_every``: 250 episodes there, 64 tasks here (a
 `medium` run sees about 800 tasks).
@@ -25,6 +26,7 @@ import dataclasses
 
 import numpy as np
 
+from poet.curricula import gaussian_mixture
 from poet.curricula.level_scores import level_numbers
 from poet.curricula.population import Agent
 from poet.curricula.sources import RandomBox
@@ -81,25 +83,20 @@ def absolute_learning_progress(task, task_return: float, earlier_tasks, earlier_
     0 with at most ``EARLIER_TASKS_BEFORE_ALP`` earlier tasks."""
     if len(earlier_tasks) <= EARLIER_TASKS_BEFORE_ALP:
         return 0.0
-    from sklearn.neighbors import NearestNeighbors
-
-    finder = NearestNeighbors(n_neighbors=1).fit(np.asarray(earlier_tasks, dtype=np.float64))
-    _, index = finder.kneighbors(np.asarray(task, dtype=np.float64).reshape(1, -1))
-    return float(abs(task_return - earlier_returns[int(index[0, 0])]))
+    earlier = np.asarray(earlier_tasks, dtype=np.float64)
+    squared = np.add.reduce((earlier - np.asarray(task, dtype=np.float64)) ** 2, axis=1)
+    return float(abs(task_return - earlier_returns[int(np.argmin(squared))]))
 
 
 def fit_mixture(points, *, components: range, seed: int) -> Mixture:
     """The Gaussian mixture (full covariance) with the lowest AIC on ``points`` (n, d) among ``components``."""
-    from sklearn.mixture import GaussianMixture
-
     points = np.asarray(points, dtype=np.float64)
     best, best_aic = None, np.inf
     for k in components:
-        model = GaussianMixture(n_components=k, covariance_type="full", random_state=seed).fit(points)
-        aic = model.aic(points)
-        if aic < best_aic:
-            best, best_aic = model, aic
-    return Mixture(best.weights_.tolist(), best.means_.tolist(), best.covariances_.tolist())
+        model = gaussian_mixture.fit(points, k, seed=seed)
+        if model.aic() < best_aic:
+            best, best_aic = model, model.aic()
+    return Mixture(best.weights.tolist(), best.means.tolist(), best.covariances.tolist())
 
 
 def draw_from_mixture(mixture: Mixture, rng: np.random.Generator) -> tuple:
@@ -108,7 +105,8 @@ def draw_from_mixture(mixture: Mixture, rng: np.random.Generator) -> tuple:
     alp = np.maximum(np.array([mean[-1] for mean in mixture.means]), 0.0)
     p = alp / alp.sum() if alp.sum() > 0 else np.full(len(alp), 1.0 / len(alp))
     k = int(rng.choice(len(alp), p=p))
-    point = rng.multivariate_normal(np.array(mixture.means[k]), np.array(mixture.covariances[k]))
+    low = gaussian_mixture.cholesky(mixture.covariances[k])
+    point = np.array(mixture.means[k]) + gaussian_mixture.transform(low, rng.standard_normal(len(low)))
     return tuple(float(v) for v in np.clip(point[:ENCODING_SIZE], 0.0, 1.0))
 
 

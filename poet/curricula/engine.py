@@ -47,6 +47,7 @@ from poet.curricula.school import School, iteration_rng, lesson_numbers
 from poet.curricula.sources import DEFAULT_GRID, load_grid
 from poet.curricula.state import StateError, decode, encode
 from poet.rundir import (RunDirectoryError, append_csv, csv_header, read_checkpoint, read_run_json, require_new,
+                         warn_if_other_arithmetic,
                          run_status, start_csv, truncate_csv, write_checkpoint, write_run_json)
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
@@ -81,6 +82,7 @@ class CurriculumRun:
         self._stored = {}
         if resume:
             stored = self._stored = read_run_json(self.out, required=("seed", "budget", "config", "init_policy"))
+            warn_if_other_arithmetic(self.out, stored)
             if stored.get("algorithm") != algorithm.name:
                 raise RunDirectoryError(f"{self.out} holds a {stored.get('algorithm')!r} run, not {algorithm.name!r}")
             if config_overrides or init_policy or (seed is not None and seed != stored["seed"]):

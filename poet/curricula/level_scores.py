@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs import portable_math
+
 SUCCESS_DISTANCE_M = 1.0  # poet.analysis.SUCCESS_DISTANCE_M, the test set's success (a test checks they agree)
 LEVEL_SCORES = ("learnability", "regret", "update_norm")
 
@@ -52,7 +54,7 @@ def update_size(deltas, plus, minus, *, scale: float) -> float:
     """``scale`` |sum_k (plus_k - minus_k) deltas_k|: ``deltas`` (n, P), ``plus`` and ``minus`` (n,)."""
     deltas = np.asarray(deltas, dtype=np.float64).reshape(len(plus), -1)
     differences = np.asarray(plus, dtype=np.float64) - np.asarray(minus, dtype=np.float64)
-    return float(abs(scale) * np.linalg.norm(differences @ deltas))
+    return float(abs(scale) * portable_math.norm(portable_math.combine(differences, deltas)))
 
 
 def check_level_score(name: str) -> None:

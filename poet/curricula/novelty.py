@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs import portable_math
+
 
 def novelty(candidate, archive, *, k: int = 5) -> float:
     """``candidate`` (8,), ``archive`` (n, 8): mean distance to the min(k, n) nearest; inf if the archive is empty."""
     archive = np.asarray(archive, dtype=np.float64).reshape(-1, np.size(candidate))
     if len(archive) == 0:
         return float("inf")
-    distances = np.sort(np.linalg.norm(archive - np.asarray(candidate, dtype=np.float64), axis=1))
+    distances = np.sort(portable_math.row_norms(archive - np.asarray(candidate, dtype=np.float64)))
     return float(distances[: max(1, min(k, len(distances)))].mean())
 
 

@@ -1,0 +1,94 @@
+/* One step of the GRU + MLP policy (policies/network.py) in a fixed order of IEEE-754 operations.
+ *
+ * Built without fast-math and without FMA contraction, so every product and every sum is rounded on its
+ * own, in the order written here, on any CPU and with any compiler: each dot product starts from its first
+ * term and adds the rest from first to last, as envs.portable_math.matvec does.  tanh and exp are the C
+ * library's (pinned by envs.libm), the same functions Python's math module calls.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+
+#define HIDDEN 8
+#define PROPRIO 29
+#define OBS 43
+#define MLP 64
+#define ACTIONS 16
+#define NUM_PARAMETERS (3 * HIDDEN * PROPRIO + 3 * HIDDEN * HIDDEN + MLP * (HIDDEN + OBS) + MLP * MLP + ACTIONS * MLP)
+
+static double dot(const double *row, const double *x, int n) {
+    double sum = row[0] * x[0];
+    for (int j = 1; j < n; j++) {
+        double term = row[j] * x[j];
+        sum = sum + term;
+    }
+    return sum;
+}
+
+static int get(PyObject *object, Py_buffer *view, Py_ssize_t count, int writable, const char *name) {
+    if (PyObject_GetBuffer(object, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0)) < 0)
+        return -1;
+    if (view->itemsize != sizeof(double) || view->format == NULL || strcmp(view->format, "d") != 0 ||
+        view->len != count * (Py_ssize_t)sizeof(double)) {
+        PyErr_Format(PyExc_ValueError, "%s must be %zd contiguous float64 values", name, count);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/* step(params, x, hidden, action): x (43,) the normalised observation; hidden (8,) updated in place;
+ * action (16,) written. */
+static PyObject *step(PyObject *self, PyObject *args) {
+    PyObject *p_obj, *x_obj, *h_obj, *a_obj;
+    if (!PyArg_ParseTuple(args, "OOOO", &p_obj, &x_obj, &h_obj, &a_obj)) return NULL;
+    Py_buffer pv, xv, hv, av;
+    if (get(p_obj, &pv, NUM_PARAMETERS, 0, "params") < 0) return NULL;
+    if (get(x_obj, &xv, OBS, 0, "x") < 0) { PyBuffer_Release(&pv); return NULL; }
+    if (get(h_obj, &hv, HIDDEN, 1, "hidden") < 0) { PyBuffer_Release(&pv); PyBuffer_Release(&xv); return NULL; }
+    if (get(a_obj, &av, ACTIONS, 1, "action") < 0) {
+        PyBuffer_Release(&pv); PyBuffer_Release(&xv); PyBuffer_Release(&hv); return NULL;
+    }
+    const double *p = pv.buf, *x = xv.buf;
+    double *h = hv.buf, *action = av.buf;
+    const double *gru_input = p, *gru_hidden = gru_input + 3 * HIDDEN * PROPRIO;
+    const double *mlp_0 = gru_hidden + 3 * HIDDEN * HIDDEN, *mlp_1 = mlp_0 + MLP * (HIDDEN + OBS);
+    const double *mlp_2 = mlp_1 + MLP * MLP;
+    double from_input[3 * HIDDEN], gates[2 * HIDDEN], reset_h[HIDDEN], candidate[HIDDEN];
+    double features[HIDDEN + OBS], y0[MLP], y1[MLP];
+
+    for (int i = 0; i < 3 * HIDDEN; i++) from_input[i] = dot(gru_input + i * PROPRIO, x, PROPRIO);
+    for (int i = 0; i < 2 * HIDDEN; i++) {
+        double z = from_input[i] + dot(gru_hidden + i * HIDDEN, h, HIDDEN);
+        gates[i] = 1.0 / (1.0 + exp(-z));
+    }
+    for (int i = 0; i < HIDDEN; i++) reset_h[i] = gates[HIDDEN + i] * h[i];
+    for (int i = 0; i < HIDDEN; i++)
+        candidate[i] = tanh(from_input[2 * HIDDEN + i] + dot(gru_hidden + (2 * HIDDEN + i) * HIDDEN, reset_h, HIDDEN));
+    for (int i = 0; i < HIDDEN; i++) {
+        double keep = (1.0 - gates[i]) * h[i];
+        double take = gates[i] * candidate[i];
+        h[i] = keep + take;
+    }
+    for (int i = 0; i < HIDDEN; i++) features[i] = h[i];
+    for (int i = 0; i < OBS; i++) features[HIDDEN + i] = x[i];
+    for (int i = 0; i < MLP; i++) y0[i] = tanh(dot(mlp_0 + i * (HIDDEN + OBS), features, HIDDEN + OBS));
+    for (int i = 0; i < MLP; i++) y1[i] = tanh(dot(mlp_1 + i * MLP, y0, MLP));
+    for (int i = 0; i < ACTIONS; i++) action[i] = tanh(dot(mlp_2 + i * MLP, y1, MLP));
+
+    PyBuffer_Release(&pv); PyBuffer_Release(&xv); PyBuffer_Release(&hv); PyBuffer_Release(&av);
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"step", step, METH_VARARGS, "step(params, x, hidden, action): one policy step, hidden updated in place"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_forward", "The policy's step in a fixed order.", -1, methods};
+
+PyMODINIT_FUNC PyInit__forward(void) {
+    PyObject *m = PyModule_Create(&module);
+    if (m != NULL) PyModule_AddIntConstant(m, "NUM_PARAMETERS", NUM_PARAMETERS);
+    return m;
+}
