@@ -7,11 +7,19 @@ import pytest
 
 from envs import libm
 
-# The tests run with glibc's maths pinned, as every `poet` command does (envs.libm): what a test computes in
-# this process is then what the commands it starts compute.
-libm.pin_by_reexec()
-
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def pytest_configure(config):
+    """Start the tests again with glibc's maths pinned, as every `poet` command is (envs.libm): what a test
+    computes in this process is then what the commands it starts compute.  Capture is suspended first, so that
+    the started-again process writes to the terminal, not to this one's capture files."""
+    if libm.is_pinned() or os.environ.get(libm.REEXEC_MARK) == "1" or not libm.uses_glibc():
+        return
+    capture = config.pluginmanager.getplugin("capturemanager")
+    if capture is not None:
+        capture.suspend_global_capture(in_=True)
+    libm.pin_by_reexec()
 
 
 def run_poet(*args, cwd=None, timeout=300, env=None):
