@@ -36,13 +36,20 @@ import sys
 # Every extension a glibc maths variant is chosen by; glibc ignores names it does not know.
 PINNED_HWCAPS = "-AVX,-AVX2,-FMA,-FMA4,-AVX512F"
 PINNED_TUNABLE = f"glibc.cpu.hwcaps={PINNED_HWCAPS}"
-REEXEC_MARK = "POET_LIBM_REEXEC"  # set in the environment of the started-again process: never loop
+# Set in the started-again process's environment to the GLIBC_TUNABLES it was given: if the pin still did not
+# take there, it goes on unpinned instead of starting again and again.
+REEXEC_MARK = "POET_LIBM_REEXEC"
 
 
 def pinned_tunables(current: str | None) -> str:
-    """``GLIBC_TUNABLES``'s value with the pin added: the user's other tunables kept, any hwcaps replaced."""
+    """``GLIBC_TUNABLES``'s value with the pin added: the user's other tunables kept, any hwcaps replaced.
+
+    The pin goes first: glibc 2.36 cuts the variable at its first ``:`` in
+    the start-up environment (``/proc/self/environ``) as it parses it, and
+    ``is_pinned`` reads it there.
+    """
     kept = [part for part in (current or "").split(":") if part and not part.startswith("glibc.cpu.hwcaps=")]
-    return ":".join(kept + [PINNED_TUNABLE])
+    return ":".join([PINNED_TUNABLE, *kept])
 
 
 def startup_environment() -> dict[str, str] | None:
@@ -77,6 +84,12 @@ def pinned_environment(environment: dict | None = None) -> dict[str, str]:
     return environment
 
 
+def already_started_again() -> bool:
+    """Whether this process is one ``pin_by_reexec`` started, with the tunables it still has."""
+    mark = os.environ.get(REEXEC_MARK)
+    return mark is not None and mark == os.environ.get("GLIBC_TUNABLES")
+
+
 def pin_by_reexec() -> None:
     """Start this program again, the same command line, with glibc pinned; return if it already is.
 
@@ -85,10 +98,10 @@ def pin_by_reexec() -> None:
     was already started again (then the pin did not take: ``is_pinned`` says
     so and the run records it).
     """
-    if not uses_glibc() or is_pinned() or os.environ.get(REEXEC_MARK) == "1":
+    if not uses_glibc() or is_pinned() or already_started_again():
         return
     environment = pinned_environment()
-    environment[REEXEC_MARK] = "1"
+    environment[REEXEC_MARK] = environment["GLIBC_TUNABLES"]
     sys.stdout.flush()
     sys.stderr.flush()
     argv = [sys.executable, *sys.orig_argv[1:]]

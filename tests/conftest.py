@@ -14,7 +14,7 @@ def pytest_configure(config):
     """Start the tests again with glibc's maths pinned, as every `poet` command is (envs.libm): what a test
     computes in this process is then what the commands it starts compute.  Capture is suspended first, so that
     the started-again process writes to the terminal, not to this one's capture files."""
-    if libm.is_pinned() or os.environ.get(libm.REEXEC_MARK) == "1" or not libm.uses_glibc():
+    if libm.is_pinned() or libm.already_started_again() or not libm.uses_glibc():
         return
     capture = config.pluginmanager.getplugin("capturemanager")
     if capture is not None:

@@ -120,7 +120,16 @@ def test_the_shipped_policy_acts_within_rounding_of_the_blas_arithmetic():
 def test_tunables_keep_the_users_others_and_replace_hwcaps():
     assert libm.pinned_tunables(None) == libm.PINNED_TUNABLE
     merged = libm.pinned_tunables("glibc.malloc.arena_max=2:glibc.cpu.hwcaps=-AVX2")
-    assert merged == f"glibc.malloc.arena_max=2:{libm.PINNED_TUNABLE}"
+    assert merged == f"{libm.PINNED_TUNABLE}:glibc.malloc.arena_max=2"
+
+
+def test_a_process_pins_itself_by_starting_again_once():
+    code = "import os; from envs import libm; print('start'); libm.pin_by_reexec(); print(libm.is_pinned())"
+    env = {k: v for k, v in os.environ.items() if k not in ("GLIBC_TUNABLES", libm.REEXEC_MARK)}
+    env["GLIBC_TUNABLES"] = "glibc.malloc.arena_max=4"  # a user's own tunable, kept
+    done = subprocess.run([sys.executable, "-c", code + "; print(os.environ['GLIBC_TUNABLES'])"], capture_output=True,
+                          text=True, cwd=ROOT, env=env, timeout=60)
+    assert done.stdout.split() == ["start", "start", "True", f"{libm.PINNED_TUNABLE}:glibc.malloc.arena_max=4"]
 
 
 def test_this_process_and_a_pinned_one_agree_and_the_pin_is_what_makes_them():
@@ -257,3 +266,22 @@ def test_an_emulated_cpu_without_avx_and_fma_prints_the_same_evaluation():
                               capture_output=True, text=True, cwd=ROOT, env=env, timeout=900)
     assert emulated.returncode == 0, emulated.stderr
     assert emulated.stdout == native.stdout
+
+
+def test_a_run_killed_on_one_cpu_and_resumed_on_another_equals_an_uninterrupted_run(tmp_path):
+    from tests.test_curricula_runs import kill_after_two_iterations, rows
+
+    config = tmp_path / "tiny.json"
+    config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    args = ["--config", str(config), "--local", "--no-progress", "--seed", "5"]
+    assert run_clean("run", "open-generalist", "--out", str(whole), *args, selection="default").returncode == 0
+    # Killed where this CPU's kernels ran; resumed where the older ones do, as on a new machine.
+    kill_after_two_iterations([sys.executable, "-m", "poet", "run", "open-generalist", "--out", str(killed), *args],
+                              killed)
+    assert len(rows(killed / "metrics.csv")) < len(rows(whole / "metrics.csv"))
+    resumed = run_clean("run", "open-generalist", "--out", str(killed), "--local", "--no-progress", "--resume",
+                        selection="all-older")
+    assert resumed.returncode == 0, resumed.stderr
+    assert "may differ" not in resumed.stderr  # the same fingerprint: nothing to warn of
+    assert run_outcome(killed) == run_outcome(whole)
