@@ -406,6 +406,7 @@ class A1TerrainEnv(gymnasium.Env):
         self._previous_position = np.array(start)
         self._targets = (NOMINAL_FEET, NOMINAL_FEET, NOMINAL_FEET)  # this and the two previous foot targets
         self.fell = False
+        self.kicked = False  # the strong push has come (a level's score leaves such episodes out)
         self.yaw, self._path_distance = self.start_yaw, 0.0
         observation, _ = self._observe(np.zeros(3))
         return observation, self._info({})
@@ -433,6 +434,7 @@ class A1TerrainEnv(gymnasium.Env):
             push = self._pushes[self.steps]
         if self._push_step is not None and self.physics_step_count == self._push_step:
             push = self._strong_push if push is None else push + self._strong_push
+            self.kicked = True
         if push is None:
             return None
         # Forces are given in the world frame; PyBullet's LINK_FRAME applies at the COM.
@@ -551,6 +553,7 @@ class A1TerrainEnv(gymnasium.Env):
             "steps": self.steps,
             "reward_parts": parts,
             "foot_friction": self.episode_friction,
+            "kicked": self.kicked,
         }
 
     # ----------------------------------------------------------------- pictures

@@ -128,7 +128,8 @@ class Pair:
 @dataclasses.dataclass(frozen=True)
 class DirectionResult:
     """Both rollouts of one direction: the env (index in ``Pair.envs``) and terrain seed they ran on, and per
-    sign (+, -) the optimised objective, the env reward, the distance walked and whether the robot fell."""
+    sign (+, -) the optimised objective, the env reward, the distance walked, whether the robot fell and whether
+    the strong push came."""
 
     env: int
     terrain_seed: int
@@ -136,6 +137,7 @@ class DirectionResult:
     reward: tuple
     distance: tuple
     fell: tuple
+    kicked: tuple = (False, False)
 
 
 @dataclasses.dataclass
@@ -248,7 +250,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         results = tuple(
             DirectionResult(env=int(env), terrain_seed=seed, objective=(plus.objective, minus.objective),
                             reward=(plus.reward, minus.reward), distance=(plus.distance, minus.distance),
-                            fell=(bool(plus.fell), bool(minus.fell)))
+                            fell=(bool(plus.fell), bool(minus.fell)), kicked=(bool(plus.kicked), bool(minus.kicked)))
             for env, seed, plus, minus in zip(assignments[index], terrain_seeds[index], mine[0::2], mine[1::2]))
         updates.append(
             PairUpdate(

@@ -695,9 +695,10 @@ def cmd_bench_env(args) -> int:
 
 # --------------------------------------------------------------------- parser
 def build_parser() -> argparse.ArgumentParser:
-    from terrains.test_set import TEST_SETS
+    from terrains.test_set import RUN_TEST_SETS, TEST_SETS
 
-    test_set_names = tuple(TEST_SETS)
+    test_set_names = tuple(TEST_SETS)  # the shipped ones, for the commands that take terrains
+    run_test_set_names = tuple(RUN_TEST_SETS)  # the ones runs are tested on, for the commands that read runs
     parser = argparse.ArgumentParser(prog="poet", description="Open-ended curriculum learning of legged locomotion.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -827,7 +828,7 @@ def build_parser() -> argparse.ArgumentParser:
                          help="x axis: charged env steps (default), the charged steps that went into ARS updates, "
                               "iteration or loop time")
     compare.add_argument("--metric", default="distance", help="reward, distance, success or falls")
-    compare.add_argument("--test-set", default="handmade", choices=test_set_names,
+    compare.add_argument("--test-set", default="handmade", choices=run_test_set_names,
                          help="the test set the curves are on (default handmade)")
     compare.add_argument("--reps", type=int, default=500, help="bootstrap replicates of the bands (default 500)")
     compare.add_argument("--per-terrain", action="store_true", help="one panel per test terrain")
@@ -844,7 +845,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 "improvement and performance profiles with 95%% stratified bootstrap intervals")
     stats.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
     stats.add_argument("--metric", default="distance", help="distance, success or falls (default distance)")
-    stats.add_argument("--test-set", choices=test_set_names,
+    stats.add_argument("--test-set", choices=run_test_set_names,
                        help="one test set (default: every one all the runs were tested on)")
     stats.add_argument("--at-steps", type=int, help="charged env steps to compare at: each run's last test at or "
                        "before them (default: the smallest budget among the runs)")

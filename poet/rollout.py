@@ -93,6 +93,7 @@ class EpisodeResult:
     steps: int
     reward_parts: dict
     foot_friction: float
+    kicked: bool = False  # the strong push came in this episode
     final_heading_deg: float = 0.0
     max_abs_heading_deg: float = 0.0
     heading_cost: float = 0.0
@@ -168,6 +169,7 @@ def run_episode(
         steps=int(info["steps"]),
         reward_parts=parts,
         foot_friction=float(info["foot_friction"]),
+        kicked=bool(info["kicked"]),
         final_heading_deg=math.degrees(info["heading_error"]),
         max_abs_heading_deg=math.degrees(max_heading),
         heading_cost=heading_cost,

@@ -88,6 +88,7 @@ class EpisodeOutcome:
     final_heading_deg: float = 0.0
     mean_yaw_rate: float = 0.0
     mean_yaw_rate_command: float = 0.0
+    kicked: bool = False  # the strong push came
 
 
 class RolloutWorker:
@@ -141,7 +142,8 @@ class RolloutWorker:
             stats.push_batch(result.observations)
         self._episode_seconds += time.perf_counter() - started
         return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats,
-                              result.final_heading_deg, result.mean_yaw_rate, result.mean_yaw_rate_command)
+                              result.final_heading_deg, result.mean_yaw_rate, result.mean_yaw_rate_command,
+                              result.kicked)
 
     def pid(self) -> int:
         return os.getpid()

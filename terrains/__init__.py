@@ -13,7 +13,7 @@ from terrains.generate import (
     validate_encoding,
 )
 from terrains.cache import TerrainCache
-from terrains.test_set import TEST_SETS, broad_test_set, default_test_set, draw_broad_test_set, load_encodings, named_test_set
+from terrains.test_set import RUN_TEST_SETS, TEST_SETS, broad_test_set, default_test_set, draw_broad_test_set, load_encodings, named_test_set
 
 FLAT = (0.0,) * ENCODING_SIZE
 
@@ -26,6 +26,7 @@ __all__ = [
     "ROWS",
     "TERRAIN_TYPES",
     "TerrainCache",
+    "RUN_TEST_SETS",
     "TEST_SETS",
     "broad_test_set",
     "default_test_set",

@@ -15,8 +15,12 @@ except ImportError:  # a source tree that was never installed
     RUNS_DIR = Path(__file__).resolve().parent.parent / "runs"
 DEFAULT_TEST_SET = RUNS_DIR / "test_set.json"
 BROAD_TEST_SET = RUNS_DIR / "test_set_broad.json"
-# The shipped test sets by the name comparisons use: the hand-made hard frontier and the broad draw.
-TEST_SETS = {"handmade": DEFAULT_TEST_SET, "broad": BROAD_TEST_SET}
+HARD_TEST_SET = RUNS_DIR / "test_set_hard.json"
+# The shipped test sets by the name comparisons use: the hand-made hard frontier and the broad draw, which
+# every run is tested on, and the hard set (results/hard_target: the hardest of many levels drawn from
+# runs/region_hard.json), which `poet evaluate` and `poet terrain render` take so far.
+RUN_TEST_SETS = {"handmade": DEFAULT_TEST_SET, "broad": BROAD_TEST_SET}
+TEST_SETS = {**RUN_TEST_SETS, "hard": HARD_TEST_SET}
 
 
 def read_json(path, what: str):

@@ -14,7 +14,7 @@ from terrains import ENCODING_NAMES
 from tests.conftest import ROOT, run_poet
 
 ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist", "random", "levels", "ramp",
-              "alp-gmm", "adr", "plr", "accel")
+              "alp-gmm", "adr", "plr", "accel", "sfl")
 # Short episodes and tiny populations; the criterion's bounds fit 30-step episodes (scores ~1-3), and so do
 # the levels' and the ramp's distances (a few cm in 0.5 s), so that they move in a tiny run.
 TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "children": 3, "ars_steps": 1,
@@ -25,7 +25,14 @@ TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "childre
 # The teachers' own sections: buffers, fits and queues small enough to replay, fit and decide within a tiny run
 # (apart from TINY, since a sweep refuses sections for algorithms it does not run).
 TINY_SECTIONS = {"plr": {"buffer_size": 3}, "accel": {"buffer_size": 3},
-                 "alp-gmm": {"fit_every": 4, "max_components": 3}, "adr": {"queue_length": 2}}
+                 "alp-gmm": {"fit_every": 4, "max_components": 3}, "adr": {"queue_length": 2},
+                 "sfl": {"refresh_every": 1, "keep": 2}}
+# Settings of issue 42 that change what a teacher does, each run and resumed like an algorithm.
+VARIANTS = {"random-on-the-hard-region": ("random", {"random": {"region": "hard"}}),
+            "sfl-scored-by-own-rollouts": ("sfl", {"sfl": {"refresh_every": 2, "keep": 2, "score_from": "rollouts",
+                                                           "candidates": 3, "scoring_steps": 1}}),
+            "plr-training-on-new-levels": ("plr", {"plr": {"buffer_size": 3, "new_levels_train": True}}),
+            "accel-training-on-new-levels": ("accel", {"accel": {"buffer_size": 3, "new_levels_train": True}})}
 
 
 @pytest.fixture
@@ -141,6 +148,12 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
         progress = rows(out / "progress.csv")
         assert {f"high_{name}" for name in ENCODING_NAMES} <= {row["name"] for row in progress}
         assert len(archive) == TINY["population"] * len(metrics)
+    elif algorithm == "sfl":  # a refill every iteration; the kept levels and this iteration's are the active ones
+        progress = rows(out / "progress.csv")
+        last_row = {row["name"]: float(row["value"]) for row in progress if row["iteration"] == progress[-1]["iteration"]}
+        assert last_row["refills"] == len(metrics) and 1 <= last_row["buffer_levels"] <= 2
+        assert 1 <= sum(row["status"] == "active" for row in archive) <= 2 + TINY["population"]
+        assert int(last["steps_evaluation"]) == 0  # scored from the training rollouts: no step spent on scoring
     else:
         assert len(archive) == (2 if algorithm == "close-poet" else 32)
     if algorithm in ("open-poet", "close-poet"):  # a row per active env at every transfer step
@@ -409,3 +422,46 @@ def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
         csv.writer(stream).writerows([TEST_COLUMNS, row(3, 0), row(3, 1), row(4, 0)])
     CurriculumRun._truncate(SimpleNamespace(out=tmp_path, log_names=[]), 4)
     assert [(r["iteration"], r["at_budget"]) for r in rows(tmp_path / "test.csv")] == [("3", "0"), ("3", "1"), ("4", "0")]
+
+
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, variant):
+    algorithm, section = VARIANTS[variant]
+    config = tmp_path / "variant.json"
+    config.write_text(json.dumps({**TINY, **section}))
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    done = run_poet("run", algorithm, "--out", str(whole), "--config", str(config), "--local", "--no-progress")
+    assert done.returncode == 0, done.stderr
+    command = [sys.executable, "-m", "poet", "run", algorithm, "--out", str(killed), "--config", str(config),
+               "--local", "--no-progress"]
+    kill_after_two_iterations(command, killed)
+    resumed = run_poet("run", algorithm, "--out", str(killed), "--local", "--no-progress", "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    assert run_outcome(killed) == run_outcome(whole)
+    if algorithm == "random":  # every terrain it trained on lies in the region
+        from poet.curricula.sources import load_region
+
+        region = load_region("hard")
+        archive = rows(whole / "archive.csv")
+        assert archive and all(region.contains([float(row[name]) for name in ENCODING_NAMES]) for row in archive)
+
+
+def test_bad_regions_and_sfl_options_are_one_line_and_write_nothing(tmp_path):
+    regions = {"outside": {"low": [0.0] * 8, "high": [1.5] + [1.0] * 7}, "crossed": {"low": [0.6] * 8, "high": [0.5] * 8},
+               "empty": {"low": [], "high": []}}
+    cases = []
+    for name, region in regions.items():
+        (tmp_path / f"{name}.json").write_text(json.dumps(region))
+        cases.append(("random", {"random": {"region": str(tmp_path / f"{name}.json")}},
+                      {"outside": "outside [0, 1]^8", "crossed": "lower bound is above", "empty": "is empty"}[name]))
+    cases += [("sfl", {"sfl": {"score_from": "rollouts", "keep": 9, "candidates": 4}}, "cannot exceed the candidates"),
+              ("sfl", {"sfl": {"buffer_probability": 2.0}}, "buffer_probability must be in [0, 1]"),
+              ("random", {"random": {"region": "nowhere"}}, "does not exist")]
+    out = tmp_path / "out"
+    for index, (algorithm, section, message) in enumerate(cases):
+        config = tmp_path / f"config_{index}.json"
+        config.write_text(json.dumps(section))
+        result = run_poet("run", algorithm, "--out", str(out), "--config", str(config), "--local")
+        lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+        assert result.returncode == 2 and len(lines) == 1 and message in lines[0], (section, result.stderr)
+        assert not out.exists()

@@ -64,7 +64,7 @@ def test_ars_reports_each_envs_share_of_the_update():
 
             from policies.normalizer import RunningStats
 
-            return [SimpleNamespace(objective=float(s.direction * s.sign + (s.direction % 2)), reward=0.0,
+            return [SimpleNamespace(objective=float(s.direction * s.sign + (s.direction % 2)), reward=0.0, kicked=False,
                                     distance=1.0, fell=False, steps=10, stats=RunningStats()) for s in specs]
 
     from policies.normalizer import RunningStats
@@ -88,3 +88,27 @@ def test_ars_reports_each_envs_share_of_the_update():
         assert update.env_update_norms[env] == pytest.approx(update_size(deltas[mine], plus[mine], minus[mine],
                                                                          scale=scale))
     assert all(n > 0 for n in update.env_update_norms)
+
+
+def test_kicked_rollouts_are_left_out_of_a_levels_numbers():
+    # Level 7: two unkicked rollouts (one success, one fall) and two kicked falls; level 9 only kicked ones.
+    rollouts = (Rollout(7, 1, 12.0, 10.0, 1.2, False, 0, 1), Rollout(7, 1, 4.0, 3.0, 0.3, True, 0, -1),
+                Rollout(7, 1, 1.0, 1.0, 0.2, True, 1, 1, kicked=True), Rollout(7, 1, 2.0, 2.0, 0.1, True, 1, -1, kicked=True),
+                Rollout(9, 2, 20.0, 18.0, 0.5, True, 2, 1, kicked=True))
+    numbers = level_numbers([StepResult(agent=None, rollouts=rollouts)])
+    assert numbers[7]["returns"] == [12.0, 4.0] and numbers[7]["episodes"] == 2 and numbers[7]["success"] == 0.5
+    assert 9 not in numbers  # nothing but kicks: nothing to read
+    # With the kicks counted, level 7's success would have been 1/4.
+    assert success_rate([1.2, 0.3, 0.2, 0.1], [False, True, True, True]) == 0.25
+
+
+def test_an_episode_knows_whether_the_strong_push_came(flat_env):
+    from poet.rollout import ZeroPolicy, run_episode
+
+    flat_env.configure(max_steps=60, push_force=None, push_time=None, strong_push_probability=0.0)
+    assert not run_episode(flat_env, ZeroPolicy(), seed=0).kicked
+    flat_env.configure(push_force=500.0, push_time=0.5)
+    assert run_episode(flat_env, ZeroPolicy(), seed=0).kicked
+    flat_env.configure(push_force=500.0, push_time=5.0)  # after the episode's 1 s end: never came
+    assert not run_episode(flat_env, ZeroPolicy(), seed=0).kicked
+    flat_env.configure(push_force=None, push_time=None, max_steps=420)

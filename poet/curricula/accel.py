@@ -42,7 +42,7 @@ class Accel(plr.PrioritisedLevelReplay):
     State = plr.State
 
     def _after_step(self, trainee: Trainee, rng) -> list:
-        if not trainee.learn:
+        if trainee.tag != "replay":
             return []
         mutation, children = self.settings.mutation(), []
         for parent in trainee.envs:
@@ -52,4 +52,4 @@ class Accel(plr.PrioritisedLevelReplay):
             child = dataclasses.replace(self.school.make_env(encoding, parent=parent.id), terrain_seeds=parent.terrain_seeds)
             self.school.archive.add(child)
             children.append(child)
-        return [[Trainee(self.state.generalist, children, learn=False)]]
+        return [[Trainee(self.state.generalist, children, learn=self.settings.new_levels_train, tag="new")]]

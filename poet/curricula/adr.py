@@ -141,7 +141,7 @@ class AutomaticDomainRandomisation(Teacher):
         for env_id, pinned in zip(state.current, state.pinned):
             if not pinned:
                 continue
-            mine = [r for step in results for r in step[0].rollouts if r.env_id == env_id]
+            mine = [r for step in results for r in step[0].rollouts if r.env_id == env_id and not r.kicked]
             queue = state.queues.get(pinned, [])
             queue.extend(success_rate([r.distance], [r.fell]) for r in mine)
             queue, moved = move_boundary(state.low, state.high, pinned, queue, queue_length=settings.queue_length,

@@ -29,10 +29,11 @@ def _register_builtin() -> None:
     from poet.curricula.plr import PrioritisedLevelReplay
     from poet.curricula.ramp import Ramp
     from poet.curricula.random_terrains import DomainRandomisation
+    from poet.curricula.sfl import SamplingForLearnability
     from poet.curricula.specialists import Specialists
 
     for cls in (Specialists, Generalist, OpenPoet, ClosePoet, OpenGeneralist, DomainRandomisation, TerrainLevels,
-                Ramp, AlpGmm, AutomaticDomainRandomisation, PrioritisedLevelReplay, Accel):
+                Ramp, AlpGmm, AutomaticDomainRandomisation, PrioritisedLevelReplay, Accel, SamplingForLearnability):
         register(cls)
 
 

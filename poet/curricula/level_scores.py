@@ -64,18 +64,24 @@ def check_level_score(name: str) -> None:
 
 def level_numbers(step_results) -> dict[int, dict]:
     """Per env id, over ``step_results`` (``StepResult``\\ s of one lesson, in order): ``returns`` (every
-    rollout's objective), ``success`` (their success rate) and ``update_norm`` (the mean over the steps of the
-    level's share of the update)."""
+    rollout's objective), ``success`` (their success rate), ``episodes`` (how many) and ``update_norm`` (the
+    mean over the steps of the level's share of the update).  Rollouts the strong push came in are left out:
+    a kick mostly decides whether the robot falls, and the score is to read the terrain.  A level all of whose
+    rollouts were kicked is left out, as one no direction reached."""
     out: dict[int, dict] = {}
     for result in step_results:
         for rollout in result.rollouts:
+            if rollout.kicked:
+                out.setdefault(rollout.env_id, {"returns": [], "distances": [], "fell": [], "norms": []})
+                continue
             level = out.setdefault(rollout.env_id, {"returns": [], "distances": [], "fell": [], "norms": []})
             level["returns"].append(rollout.objective)
             level["distances"].append(rollout.distance)
             level["fell"].append(rollout.fell)
         for env_id, norm in result.env_update_norms.items():
             out.setdefault(env_id, {"returns": [], "distances": [], "fell": [], "norms": []})["norms"].append(norm)
-    return {env_id: {"returns": level["returns"], "success": success_rate(level["distances"], level["fell"]),
+    return {env_id: {"returns": level["returns"], "episodes": len(level["returns"]),
+                     "success": success_rate(level["distances"], level["fell"]),
                      "update_norm": float(np.mean(level["norms"])) if level["norms"] else 0.0}
             for env_id, level in out.items() if level["returns"]}
 

@@ -12,7 +12,11 @@ probability ``replay_probability`` and otherwise an exploration step:
   (``RandomBox``), each with ``terrain_seeds_per_level`` terrain seeds (1,
   PLR's one terrain per level); the step's rollouts only score them (no
   update from them: robust PLR's point), and each enters the buffer if
-  there is room or it scores above the buffer's lowest.
+  there is room or it scores above the buffer's lowest.  With
+  ``new_levels_train`` the agent also learns from that step: an ES
+  learner's rollouts are perturbed policies' episodes, so the levels are
+  scored from the very rollouts it trains on and no step goes to scoring
+  alone (ACCEL's edited children likewise).
 
 A level's score is one of ``poet.curricula.level_scores`` (``level_score``),
 read from the ARS rollouts on it, which stand in for the critic PLR ranks
@@ -45,6 +49,7 @@ class Settings:
     random_type_probability: float = 0.5  # the box new levels come from: domain randomisation's
     new_level_height_scale: float = 1.0
     terrain_seeds_per_level: int = 1  # PLR's level is one terrain; more makes a level's score a mean over terrains
+    new_levels_train: bool = False  # robust PLR scores new levels without an update; True trains on them too
 
     def __post_init__(self):
         if self.population < 1:
@@ -96,7 +101,8 @@ class PrioritisedLevelReplay(Teacher):
                              staleness_coefficient=settings.staleness_coefficient)
         for index in chosen:
             state.levels[index].last_played = state.clock
-        return Trainee(state.generalist, [self.school.archive.env(state.levels[i].env_id) for i in chosen])
+        return Trainee(state.generalist, [self.school.archive.env(state.levels[i].env_id) for i in chosen],
+                       tag="replay")
 
     def _new_level(self, encoding, *, parent=None):
         env = self.school.make_env(encoding, parent=parent, terrain_seeds=self.settings.terrain_seeds_per_level)
@@ -106,7 +112,7 @@ class PrioritisedLevelReplay(Teacher):
     def _exploration_step(self, rng) -> Trainee:
         box = self.settings.box()
         envs = [self._new_level(box.draw(rng)) for _ in range(self.settings.population)]
-        return Trainee(self.state.generalist, envs, learn=False)
+        return Trainee(self.state.generalist, envs, learn=self.settings.new_levels_train, tag="new")
 
     def ask(self, rng):
         steps = []
@@ -129,7 +135,7 @@ class PrioritisedLevelReplay(Teacher):
         for step, (result,) in zip(lesson.steps, results):
             trainee = step[0]
             numbers = level_numbers([result])
-            if trainee.learn:
+            if trainee.tag == "replay":
                 state.replays += 1
                 for env_id, measured in numbers.items():
                     level = by_id.get(env_id)

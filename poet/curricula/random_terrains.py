@@ -4,7 +4,9 @@ Start: the pre-trained agent.  Each iteration: ``population`` terrains
 drawn afresh from the random box (``RandomBox``: each type present with
 probability ``random_type_probability``, its parameters uniform), then
 ``ars_steps`` batched ARS steps over them (each direction on one of them,
-rewards centred per terrain).  The drawn terrains go into the archive (so
+rewards centred per terrain).  With ``region`` (a shipped region's name,
+such as ``hard``, or a region file) the terrains are drawn uniformly from
+that box of the encoding space instead: domain randomisation on a target.  The drawn terrains go into the archive (so
 ``poet archive`` shows what it trained on) and are retired the next
 iteration.  Every curriculum's claim is its margin over this one at equal
 env steps.
@@ -15,7 +17,7 @@ from __future__ import annotations
 import dataclasses
 
 from poet.curricula.population import Agent
-from poet.curricula.sources import RandomBox
+from poet.curricula.sources import RandomBox, load_region
 from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
 
 
@@ -23,11 +25,15 @@ from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
 class Settings:
     population: int = 8  # terrains per iteration
     random_type_probability: float = 0.5
+    region: str = ""  # "" the whole box; else a region's name (runs/region_*.json) or file
 
     def __post_init__(self):
         if self.population < 1:
             raise ValueError("population must be at least 1")
-        RandomBox(self.random_type_probability)
+        self.box()
+
+    def box(self):
+        return load_region(self.region) if self.region else RandomBox(self.random_type_probability)
 
 
 @dataclasses.dataclass
@@ -45,7 +51,7 @@ class DomainRandomisation(Teacher):
         self.state = State(self.school.init_agent("generalist"))
 
     def ask(self, rng):
-        archive, box = self.school.archive, RandomBox(self.settings.random_type_probability)
+        archive, box = self.school.archive, self.settings.box()
         for env_id in archive.active_ids():
             archive.retire(env_id)
         envs = []

@@ -103,7 +103,7 @@ class School:
                 self.budget.add("optimisation" if trainee.learn else "evaluation", update.env_steps)
                 rollouts = tuple(
                     Rollout(trainee.envs[d.env].id, d.terrain_seed, float(d.objective[k]), float(d.reward[k]),
-                            float(d.distance[k]), bool(d.fell[k]), direction, sign)
+                            float(d.distance[k]), bool(d.fell[k]), direction, sign, bool(d.kicked[k]))
                     for direction, d in enumerate(update.directions) for k, sign in ((0, 1), (1, -1)))
                 norms: dict[int, float] = {}
                 for env, norm in zip(trainee.envs, update.env_update_norms):

@@ -100,3 +100,64 @@ class RandomBox:
         values = rng.random(ENCODING_SIZE)  # drawn for every entry, so one type's presence leaves the others' values
         values[0::2] *= self.height_scale
         return tuple(float(v) for v in np.where(present, values, 0.0))
+
+
+REGIONS = {"hard": RUNS_DIR / "region_hard.json"}  # shipped target regions by name
+
+
+@dataclasses.dataclass(frozen=True)
+class Region:
+    """A box of the encoding space, ``low`` <= e <= ``high`` entry by entry; draws are uniform in it.
+
+    Domain randomisation on a target region (``random``'s ``region``) is the
+    plain baseline that trains where it is tested.
+    """
+
+    low: tuple
+    high: tuple
+    name: str = ""
+
+    def __post_init__(self):
+        low, high = np.asarray(self.low, dtype=np.float64), np.asarray(self.high, dtype=np.float64)
+        label = f"region {self.name}" if self.name else "a region"
+        if low.size == 0 or high.size == 0:
+            raise ValueError(f"{label} is empty: it needs 'low' and 'high', {ENCODING_SIZE} numbers each")
+        if low.shape != (ENCODING_SIZE,) or high.shape != (ENCODING_SIZE,):
+            raise ValueError(f"{label} needs 'low' and 'high' of {ENCODING_SIZE} numbers each, got {low.size} and "
+                             f"{high.size}")
+        if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+            raise ValueError(f"{label}'s bounds must be finite numbers")
+        if np.any(low < 0.0) or np.any(high > 1.0):
+            raise ValueError(f"{label} lies outside [0, 1]^{ENCODING_SIZE}")
+        if np.any(low > high):
+            bad = int(np.flatnonzero(low > high)[0])
+            raise ValueError(f"{label}'s lower bound is above its upper one at entry {bad} ({low[bad]} > {high[bad]})")
+
+    def draw(self, rng: np.random.Generator) -> tuple:
+        low, high = np.asarray(self.low), np.asarray(self.high)
+        return tuple(float(v) for v in low + (high - low) * rng.random(ENCODING_SIZE))
+
+    def contains(self, encoding) -> bool:
+        encoding = np.asarray(encoding, dtype=np.float64)
+        return bool(np.all(encoding >= np.asarray(self.low)) and np.all(encoding <= np.asarray(self.high)))
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "low": list(self.low), "high": list(self.high)}
+
+
+def load_region(spec: str) -> Region:
+    """A region by shipped name (``REGIONS``) or from a JSON file ``{"low": [...], "high": [...]}``."""
+    from terrains.test_set import read_json
+
+    path = REGIONS.get(spec, spec)
+    document = read_json(path, "region file")
+    if not isinstance(document, dict):
+        raise ValueError(f"region file {path} must hold a JSON object")
+    unknown = set(document) - {"name", "low", "high", "description", "how"}
+    if unknown:
+        raise ValueError(f"region file {path} has unknown key(s) {sorted(unknown)}")
+    try:
+        return Region(tuple(float(v) for v in document.get("low", [])), tuple(float(v) for v in document.get("high", [])),
+                      str(document.get("name", spec)))
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"region file {path}: {error}") from None

@@ -40,12 +40,14 @@ class Trainee:
 
     ``learn=False``: a scoring step (robust PLR's "no exploratory updates"):
     the step's rollouts run and are reported, but the agent is left as it was
-    and the steps are charged to evaluation.
+    and the steps are charged to evaluation.  ``tag``: the teacher's own name
+    for the step (PLR's "replay" and "new"), handed back with the results.
     """
 
     agent: Agent
     envs: list[Environment]
     learn: bool = True
+    tag: str = ""
 
 
 @dataclasses.dataclass
@@ -64,7 +66,8 @@ class Lesson:
 class Rollout:
     """One training episode: the env (id) and terrain seed it ran on, the objective ARS optimised, the env
     reward, the distance walked (m) and whether the robot fell; ``direction`` and ``sign`` (+1, -1) say which
-    ARS probe it was (-1 and 0 for a learner without directions)."""
+    ARS probe it was (-1 and 0 for a learner without directions); ``kicked``, whether the strong push came,
+    which a level's score then leaves out (it would read the kick, not the terrain)."""
 
     env_id: int
     terrain_seed: int
@@ -74,6 +77,7 @@ class Rollout:
     fell: bool
     direction: int = -1
     sign: int = 0
+    kicked: bool = False
 
 
 @dataclasses.dataclass
