@@ -58,3 +58,17 @@ def run_tiny(folder, algorithm, *extra):
     result = run_poet("run", algorithm, "--out", str(out), "--config", str(config), "--local", "--no-progress", *extra)
     assert result.returncode == 0, result.stderr
     return out
+
+
+def ray_start(env, *args) -> None:
+    """``ray start ARGS`` with ``env`` (a loopback node of a test cluster); one retry, since a loaded machine
+    can make a node miss its registration deadline."""
+    import time
+
+    ray = [str(Path(sys.executable).parent / "ray")]
+    for _ in range(2):
+        done = subprocess.run(ray + ["start", *args], capture_output=True, text=True, env=env, timeout=180)
+        if done.returncode == 0:
+            return
+        time.sleep(5)
+    raise AssertionError(f"ray start {' '.join(args)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")

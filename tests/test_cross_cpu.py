@@ -15,14 +15,12 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from envs import libm, portable_math
-from tests.conftest import ROOT, run_poet
+from tests.conftest import ROOT, ray_start, run_poet
 from tests.test_curricula_runs import TINY, TINY_SECTIONS, run_outcome
 from tests.test_pretrain import TINY as TINY_PRETRAIN
 
@@ -227,16 +225,7 @@ def test_a_cluster_whose_nodes_pick_other_kernels_gives_the_run_of_one_process(t
     temp_dir = tempfile.mkdtemp(prefix="rayx", dir="/tmp")
     base = {k: v for k, v in os.environ.items() if k not in ("GLIBC_TUNABLES", libm.REEXEC_MARK)}
     base.update(RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="1")
-    ray = [str(Path(sys.executable).parent / "ray")]
     try:
-        def ray_start(env, *args):
-            for _ in range(2):
-                done = subprocess.run(ray + ["start", *args], capture_output=True, text=True, env=env, timeout=180)
-                if done.returncode == 0:
-                    return
-                time.sleep(5)
-            raise AssertionError(f"ray start failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
-
         ray_start(base, "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
                   "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}")
         ray_start({**base, **SELECTIONS["all-older"]}, f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3",

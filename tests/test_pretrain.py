@@ -12,7 +12,7 @@ import pytest
 from pathlib import Path
 
 from policies import load_policy
-from tests.conftest import ROOT, run_poet
+from tests.conftest import ROOT, ray_start, run_poet
 
 TINY = {
     "episode_steps": 60,
@@ -215,20 +215,10 @@ def test_cluster_on_loopback(tmp_path, tiny_config):
     # poet.workers sets RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0 in this process (a local Ray then stays on
     # 127.0.0.1); `ray start` of a second node refuses to run with it, so the cluster's nodes get 1.
     env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="1")
-    ray = [str(Path(sys.executable).parent / "ray")]
     try:
-        def ray_start(*args):
-            # A loaded machine can make a node miss its registration deadline: one retry.
-            for attempt in range(2):
-                done = subprocess.run(ray + ["start", *args], capture_output=True, text=True, env=env, timeout=180)
-                if done.returncode == 0:
-                    return
-                time.sleep(5)
-            raise AssertionError(f"ray start {' '.join(args)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
-
-        ray_start("--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
+        ray_start(env, "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
                   "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}")
-        ray_start(f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1")
+        ray_start(env, f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1")
         out = tmp_path / "cluster_run"
         result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--no-progress", "--config",
                           str(tiny_config), "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})

@@ -47,8 +47,8 @@ from poet.curricula.school import School, iteration_rng, lesson_numbers
 from poet.curricula.sources import DEFAULT_GRID, load_grid
 from poet.curricula.state import StateError, decode, encode
 from poet.rundir import (RunDirectoryError, append_csv, csv_header, read_checkpoint, read_run_json, require_new,
-                         warn_if_other_arithmetic,
-                         run_status, start_csv, truncate_csv, write_checkpoint, write_run_json)
+                         run_status, start_csv, truncate_csv, warn_if_other_arithmetic, write_checkpoint,
+                         write_run_json)
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
