@@ -745,7 +745,7 @@ def build_parser() -> argparse.ArgumentParser:
     run = commands.add_parser("run", help="run a curriculum (an outer loop of the thesis) from the pre-trained policy")
     run.add_argument("algorithm", nargs="?", help="a curriculum: specialists, generalist, open-poet, close-poet, "
                      "open-generalist; a baseline: random, levels, ramp; or a teacher: alp-gmm, adr, "
-                     "plr, accel (see --list)")
+                     "plr, accel, sfl (see --list)")
     run.add_argument("--out", help="run directory (never overwritten without --resume)")
     run.add_argument("--budget", default="quick", help="smoke, quick, medium, long or thesis (see --list)")
     run.add_argument("--config", help="JSON file overriding the budget's settings (docs/curricula.md)")

@@ -216,8 +216,11 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
 
     runs = ROOT / "runs"
     pretraining = sorted(runs.glob("pretrain_*.json")) + sorted((runs / "turning").glob("pretrain_*.json"))
-    terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json"}
-    curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files)
+    terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json",
+                     runs / "test_set_hard.json"}
+    regions = set(runs.glob("region_*.json"))
+    curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files - regions)
+    curricula += sorted(runs.glob("kick_ablation/*.json"))
     assert pretraining and curricula
     for path in pretraining:  # as `poet pretrain --config` reads it
         assert isinstance(load_config(PretrainConfig, path), PretrainConfig), path
@@ -225,5 +228,9 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
         for budget in ("quick", "long"):
             budget_config(budget, json.loads(path.read_text()))
     assert len(load_grid(runs / "grid.json")) == 32
-    for path in (runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json"):
+    for path in (runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json",
+                 runs / "test_set_hard.json"):
         assert load_encodings(path)
+    from poet.curricula.sources import load_region
+
+    assert regions and all(load_region(str(path)) for path in regions)

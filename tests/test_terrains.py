@@ -223,8 +223,8 @@ def test_the_broad_test_set_is_its_seeded_draw_and_held_out():
     encodings = {tuple(t["encoding"]) for t in shipped}
     assert not encodings & {tuple(map(float, c["encoding"])) for c in grid}
     assert not encodings & {tuple(t["encoding"]) for t in hand_made}
-    with pytest.raises(ValueError, match="unknown test set 'hard'"):
-        named_test_set("hard")
+    with pytest.raises(ValueError, match="unknown test set 'hardest'"):
+        named_test_set("hardest")
 
 
 def test_poet_terrain_sample_writes_a_loadable_set_and_never_overwrites(tmp_path):

@@ -17,23 +17,18 @@ from __future__ import annotations
 import dataclasses
 
 from poet.curricula.population import Agent
-from poet.curricula.sources import RandomBox, load_region
+from poet.curricula.sources import BoxSettings
 from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
 
 
 @dataclasses.dataclass
-class Settings:
+class Settings(BoxSettings):
     population: int = 8  # terrains per iteration
-    random_type_probability: float = 0.5
-    region: str = ""  # "" the whole box; else a region's name (runs/region_*.json) or file
 
     def __post_init__(self):
         if self.population < 1:
             raise ValueError("population must be at least 1")
-        self.box()
-
-    def box(self):
-        return load_region(self.region) if self.region else RandomBox(self.random_type_probability)
+        BoxSettings.__post_init__(self)
 
 
 @dataclasses.dataclass

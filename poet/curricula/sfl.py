@@ -30,14 +30,14 @@ import dataclasses
 
 from poet.curricula.level_scores import learnability, level_numbers
 from poet.curricula.population import Agent
-from poet.curricula.sources import RandomBox, load_region
+from poet.curricula.sources import BoxSettings
 from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
 
 SCORE_FROM = ("training", "rollouts")
 
 
 @dataclasses.dataclass
-class Settings:
+class Settings(BoxSettings):
     population: int = 8  # levels per ARS step
     buffer_probability: float = 0.5  # the mix: a slot's chance of a buffer level
     refresh_every: int = 4  # iterations between refills of the buffer
@@ -45,8 +45,6 @@ class Settings:
     score_from: str = "training"
     candidates: int = 32  # with score_from "rollouts": levels drawn and scored at each refill (the paper's N)
     scoring_steps: int = 2  # with score_from "rollouts": ARS steps that score them (no update)
-    random_type_probability: float = 0.5  # the box fresh levels come from: domain randomisation's
-    region: str = ""  # or a region's name or file (``random``'s), to draw fresh levels there
 
     def __post_init__(self):
         if self.population < 1:
@@ -63,10 +61,7 @@ class Settings:
             raise ValueError(f"keep ({self.keep}) cannot exceed the candidates drawn ({self.candidates})")
         if self.scoring_steps < 1:
             raise ValueError(f"scoring_steps must be at least 1, got {self.scoring_steps}")
-        self.box()
-
-    def box(self):
-        return load_region(self.region) if self.region else RandomBox(self.random_type_probability)
+        BoxSettings.__post_init__(self)
 
 
 @dataclasses.dataclass

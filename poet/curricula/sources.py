@@ -145,6 +145,21 @@ class Region:
         return {"name": self.name, "low": list(self.low), "high": list(self.high)}
 
 
+@dataclasses.dataclass
+class BoxSettings:
+    """Where a teacher's fresh levels come from: the random box, or a ``region`` (a shipped region's name or a
+    region file) when one is given.  Mixed into a teacher's ``Settings``."""
+
+    random_type_probability: float = 0.5  # the box: domain randomisation's
+    region: str = ""  # "" the whole box; else a region's name (runs/region_*.json) or file
+
+    def __post_init__(self):
+        self.box()
+
+    def box(self):
+        return load_region(self.region) if self.region else RandomBox(self.random_type_probability)
+
+
 def load_region(spec: str) -> Region:
     """A region by shipped name (``REGIONS``) or from a JSON file ``{"low": [...], "high": [...]}``."""
     from terrains.test_set import read_json
