@@ -106,12 +106,14 @@ class GRUPolicy:
         self.normalizer = normalizer
         self.params = np.ascontiguousarray(params, dtype=np.float64)
         self.compiled = compiled and _forward is not None
+        self.hidden = np.zeros(HIDDEN_SIZE)
+        if self.compiled:  # the C step reads the flat vector; the transposes below are the NumPy step's
+            return
         # Transposed weights for portable_math.matvec, which sums along the slow axis.
         self.gru_input_t = np.ascontiguousarray(weights["gru_input"].T)
         self.gru_hidden_gates_t = np.ascontiguousarray(weights["gru_hidden"][: 2 * HIDDEN_SIZE].T)
         self.gru_hidden_candidate_t = np.ascontiguousarray(weights["gru_hidden"][2 * HIDDEN_SIZE :].T)
         self.mlp_t = tuple(np.ascontiguousarray(weights[name].T) for name in ("mlp_0", "mlp_1", "mlp_2"))
-        self.hidden = np.zeros(HIDDEN_SIZE)
 
     def reset(self) -> None:
         self.hidden = np.zeros(HIDDEN_SIZE)
