@@ -314,11 +314,14 @@ def cmd_compare(args) -> int:
 
 def cmd_final_test(args) -> int:
     from poet.analysis import find_runs
-    from poet.final_test import FINAL_TEST, FinalTestSettings, final_test
+    from poet.final_test import FINAL_TEST, FinalTestSettings, final_test, taken_settings
     from poet.workers import make_pool
 
-    settings = FinalTestSettings(handmade_seeds=args.terrain_seeds, broad_seeds=args.broad_terrain_seeds,
-                                 episodes=args.episodes)
+    try:
+        settings = FinalTestSettings(handmade_seeds=args.terrain_seeds, broad_seeds=args.broad_terrain_seeds,
+                                     episodes=args.episodes, hard_seeds=args.hard_terrain_seeds)
+    except ValueError as error:
+        raise UserError(str(error)) from None
     runs = find_runs(args.dirs)
     ready = [run for run in runs if (run / "agents_at_budget").is_dir()]
     for run in runs:
@@ -329,10 +332,11 @@ def cmd_final_test(args) -> int:
     pool = None
     try:
         for run in ready:
-            if pool is None and not (run / FINAL_TEST).is_file():
+            if pool is None and taken_settings(run / FINAL_TEST) != settings:
                 pool = make_pool(workers=args.workers, address=args.address, local=args.local)
             result = final_test(run, pool, settings)
-            print(f"{run}: {'already scored' if result['skipped'] else 'scored'}, {result['episodes']} episodes: "
+            done = "already scored" if result["skipped"] else "extended by the hard set" if result["extended"] else "scored"
+            print(f"{run}: {done}, {result['episodes']} episodes: "
                   f"{result['distance']:.3f} m, success {result['success']:.2f}, {result['falls']} falls "
                   f"({run / FINAL_TEST})")
     finally:
@@ -709,7 +713,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("encoding", nargs="*", help="8 comma-separated values in [0,1]")
     render.add_argument("--seed", type=int, default=0, help="terrain seed for encodings given here")
     render.add_argument("--test-set", nargs="?", const="handmade", choices=test_set_names, metavar="NAME",
-                        help="also draw a shipped test set: handmade (the default) or broad")
+                        help="also draw a shipped test set: handmade (the default), broad or hard")
     render.add_argument("--encodings", help="a JSON file of terrains to draw")
     render.add_argument("--out", required=True, help="PNG file to write")
     render.set_defaults(handler=cmd_terrain_render)
@@ -783,7 +787,7 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--encoding", help="8 comma-separated values in [0,1] (default flat)")
     evaluate.add_argument("--encodings", help="a JSON file of terrains")
     evaluate.add_argument("--test-set", nargs="?", const="handmade", choices=test_set_names, metavar="NAME",
-                          help="a shipped held-out test set: handmade (the default) or broad")
+                          help="a shipped held-out test set: handmade (the default), broad or hard")
     evaluate.add_argument("--episodes", type=int, default=10, help="episodes per terrain")
     evaluate.add_argument("--seed", type=int, default=0, help="first episode seed (and terrain seed for --encoding)")
     evaluate.add_argument("--pushes", action="store_true", help="random N(0, 30 N) pushes at every action")
@@ -845,8 +849,9 @@ def build_parser() -> argparse.ArgumentParser:
                                 "improvement and performance profiles with 95%% stratified bootstrap intervals")
     stats.add_argument("dirs", nargs="+", metavar="DIR", help="run or sweep directories, or folders of runs")
     stats.add_argument("--metric", default="distance", help="distance, success or falls (default distance)")
-    stats.add_argument("--test-set", choices=run_test_set_names,
-                       help="one test set (default: every one all the runs were tested on)")
+    stats.add_argument("--test-set", choices=tuple(TEST_SETS),
+                       help="one test set (default: every one all the runs were tested on); hard only with --final "
+                       "(the runs do not test on it while they train; poet final-test does)")
     stats.add_argument("--at-steps", type=int, help="charged env steps to compare at: each run's last test at or "
                        "before them (default: the smallest budget among the runs)")
     stats.add_argument("--reference", help="the algorithm the others are compared with (default random)")
@@ -872,6 +877,8 @@ def build_parser() -> argparse.ArgumentParser:
     final.add_argument("--terrain-seeds", type=int, default=8, help="terrain seeds per hand-made terrain (default 8)")
     final.add_argument("--broad-terrain-seeds", type=int, default=2,
                        help="terrain seeds per broad terrain (default 2)")
+    final.add_argument("--hard-terrain-seeds", type=int, default=3,
+                       help="terrain seeds per terrain of the hard set (default 3; 0 leaves the hard set out)")
     final.add_argument("--episodes", type=int, default=2, help="episodes per terrain seed (default 2)")
     final.add_argument("--workers", type=int, help="rollout workers (default: one per core)")
     final.add_argument("--address", help="join a Ray cluster at HOST:PORT")

@@ -36,7 +36,18 @@ COMPARE_METRICS = {
     "falls": ("fell", False, "fall rate"),
 }
 DEFAULT_REFERENCE = "random"
-TEST_SET_KEYS = {"handmade": "test_set", "broad": "broad_test_set"}  # where run.json lists each test set
+# Where run.json lists each test set a run is tested on; the hard set is the package's, scored by poet final-test.
+TEST_SET_KEYS = {"handmade": "test_set", "broad": "broad_test_set"}
+
+
+def listed_terrains(run: dict, test_set: str):
+    """The terrains of ``test_set`` the run lists in its run.json, the package's hard set for ``hard``; None
+    where neither says (then the names in the run's test rows stand for them)."""
+    if test_set in TEST_SET_KEYS:
+        return run["info"].get(TEST_SET_KEYS[test_set])
+    from terrains.test_set import named_test_set
+
+    return named_test_set(test_set)
 IQM_REPS = 10_000  # rliable's default is 50000; 10000 moves a bound by about 0.005 m here, at a fifth of the time
 IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per terrain
 
@@ -108,16 +119,17 @@ def scores_at(run: dict, *, test_set: str, at_steps: int):
 def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
     """CompareError unless every run was tested on the same ``test_set``, started from the same init policy
     (unless ``across_inits``) and has a budget that reaches ``at_steps`` (and, if unfinished, has got there)."""
-    key = TEST_SET_KEYS[test_set]
     first = None
     for run in runs:
         info = run["info"]
-        terrains = info.get(key)
+        terrains = listed_terrains(run, test_set) if test_set in TEST_SET_KEYS else None
         if terrains is None:
             names = sorted(set(run["test"].loc[run["test"]["test_set"] == test_set, "terrain"]))
             terrains = names or None
         if terrains is None:
-            raise CompareError(f"{run['path']} has no test on the {test_set} test set")
+            hint = "" if test_set in TEST_SET_KEYS else " (runs are not tested on it while they train: compare " \
+                "with --final after poet final-test)"
+            raise CompareError(f"{run['path']} has no test on the {test_set} test set{hint}")
         mark = {"test": _fingerprint(terrains), "init": _fingerprint(info.get("init_policy", {}).get("metadata")),
                 "init_path": Path(str(info.get("init_policy", {}).get("path", "?"))).name}
         if first is None:
@@ -144,7 +156,7 @@ def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
     unknown = sorted(set(types) - set(TERRAIN_TYPES))
     if unknown or not types:
         raise CompareError(f"unknown terrain type(s) {unknown}; choose from {', '.join(TERRAIN_TYPES)}")
-    terrains = runs[0]["info"].get(TEST_SET_KEYS[test_set]) or []
+    terrains = listed_terrains(runs[0], test_set) or []
     names = {t["name"] for t in terrains if set(present_types(t["encoding"])) <= set(types)
              and present_types(t["encoding"])}
     if not names:
@@ -259,7 +271,8 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
 
 def available_test_sets(runs: list[dict]) -> list[str]:
     """The test sets every run was tested on, hand-made first."""
-    return [name for name in ("handmade", "broad") if all((run["test"]["test_set"] == name).any() for run in runs)]
+    return [name for name in ("handmade", "broad", "hard") if all((run["test"]["test_set"] == name).any()
+                                                                  for run in runs)]
 
 
 def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, reference: str | None = None,

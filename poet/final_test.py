@@ -5,14 +5,18 @@ A run's budget test scores ``agents_at_budget/`` on each hand-made terrain's
 ``test_episodes`` episodes each (48 and 120 episodes at ``medium``); one
 terrain seed's height map can move a mean by a tenth of a metre, so the
 final agents of a comparison are scored again here on ``handmade_seeds``
-terrain seeds per hand-made terrain and ``broad_seeds`` per broad terrain,
-``episodes`` each, by the run's own test function (``HeldOutTests.run``,
+terrain seeds per hand-made terrain, ``broad_seeds`` per broad terrain and
+``hard_seeds`` per terrain of the hard set (``runs/test_set_hard.json``, the
+package's, which no run is tested on while it trains), ``episodes`` each,
+by the run's own test function (``HeldOutTests.run``,
 with the run's seed, config and test sets from its ``run.json``).  The
 rows (``TEST_COLUMNS``, at the budget test's iteration and env steps) go
 to ``final_test.csv``, written whole or not at all; ``poet compare
 --final`` reads them instead of ``test.csv``.  The defaults, 8 x 2 on the
-12 hand-made terrains and 2 x 2 on the 60 broad ones, give 192 and 240
-distinct episodes per agent.
+12 hand-made terrains, 2 x 2 on the 60 broad ones and 3 x 2 on the 24 hard
+ones, give 192, 240 and 144 distinct episodes per agent.  A file taken
+before the hard set existed (no ``hard`` rows, otherwise the same settings)
+is extended by the hard set's rows, not scored again.
 """
 
 from __future__ import annotations
@@ -38,11 +42,13 @@ class FinalTestSettings:
     handmade_seeds: int = 8  # terrain seeds per hand-made terrain
     broad_seeds: int = 2  # terrain seeds per broad terrain
     episodes: int = 2  # episodes per terrain seed
+    hard_seeds: int = 3  # terrain seeds per terrain of the hard set; 0 leaves it out
 
     def __post_init__(self):
         for key, value in dataclasses.asdict(self).items():
-            if int(value) < 1:
-                raise ValueError(f"{key.replace('_', '-')} must be at least 1, got {value}")
+            least = 0 if key == "hard_seeds" else 1
+            if int(value) < least:
+                raise ValueError(f"{key.replace('_', '-')} must be at least {least}, got {value}")
 
 
 def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
@@ -72,7 +78,7 @@ def settings_of(rows) -> FinalTestSettings:
     KeyError if they do not say."""
     seeds = rows.groupby(["test_set", "terrain"])["terrain_seed"].nunique().groupby("test_set").max()
     return FinalTestSettings(handmade_seeds=int(seeds.get("handmade", 0)), broad_seeds=int(seeds.get("broad", 0)),
-                             episodes=int(rows["episode"].max()) + 1)
+                             episodes=int(rows["episode"].max()) + 1, hard_seeds=int(seeds.get("hard", 0)))
 
 
 def taken_settings(path) -> FinalTestSettings | None:
@@ -90,21 +96,26 @@ def taken_settings(path) -> FinalTestSettings | None:
 
 def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings()) -> dict:
     """Score ``run_dir``'s agents at its budget into ``final_test.csv``; skipped when one with ``settings`` is
-    there already.  Returns ``{"run", "skipped", "episodes", "distance", "falls", "success"}`` (the last three
-    over every episode of the file, all agents, both sets)."""
+    there already, extended by the hard set when one lacks only that.  Returns ``{"run", "skipped", "episodes",
+    "distance", "falls", "success"}`` (the last three over every episode of the file, all agents, all sets)."""
+    import shutil
+
     import pandas as pd
 
     from poet.analysis import success
     from poet.config import ConfigError
     from poet.curricula.run_config import resolve
+    from terrains.test_set import named_test_set
 
     run_dir = Path(run_dir)
     out = run_dir / FINAL_TEST
     taken = taken_settings(out)
-    if taken is not None and taken != settings:
+    extend = (taken is not None and taken != settings and taken.hard_seeds == 0
+              and dataclasses.replace(taken, hard_seeds=settings.hard_seeds) == settings)
+    if taken is not None and taken != settings and not extend:
         raise FinalTestError(f"{out} was taken with {dataclasses.asdict(taken)}, not {dataclasses.asdict(settings)}; "
                              "delete it to score the run again with these")
-    if taken is None:
+    if taken is None or extend:
         info = read_run_json(run_dir, required=("seed", "budget", "config", "test_set", "broad_test_set"))
         agents, iteration, env_steps = agents_at_budget(run_dir)
         try:
@@ -113,11 +124,17 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
             raise FinalTestError(f"{run_dir}/run.json: {error}") from None
         config = dataclasses.replace(config, test_episodes=settings.episodes)
         temporary = run_dir / f".{FINAL_TEST}.tmp"
-        start_csv(temporary, TEST_COLUMNS)
+        hard = [("hard", terrain, settings.hard_seeds) for terrain in named_test_set("hard")] \
+            if settings.hard_seeds else []
+        if extend:
+            shutil.copyfile(out, temporary)
+            terrains = hard
+        else:
+            start_csv(temporary, TEST_COLUMNS)
+            terrains = ([("handmade", terrain, settings.handmade_seeds) for terrain in info["test_set"]]
+                        + [("broad", terrain, settings.broad_seeds) for terrain in info["broad_test_set"]] + hard)
         tests = HeldOutTests(config=config, seed=int(info["seed"]), handmade=info["test_set"],
                              broad=info["broad_test_set"], path=temporary)
-        terrains = ([("handmade", terrain, settings.handmade_seeds) for terrain in info["test_set"]]
-                    + [("broad", terrain, settings.broad_seeds) for terrain in info["broad_test_set"]])
         try:
             tests.run(pool, agents, iteration=iteration, env_steps=env_steps, at_budget=True, terrains=terrains)
         except BaseException:
@@ -125,6 +142,6 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
             raise
         os.replace(temporary, out)
     rows = pd.read_csv(out)
-    return {"run": run_dir, "skipped": taken is not None, "episodes": len(rows),
+    return {"run": run_dir, "skipped": taken == settings, "extended": extend, "episodes": len(rows),
             "distance": float(rows["distance_m"].mean()), "falls": int(rows["fell"].sum()),
             "success": float(success(rows["distance_m"], rows["fell"]).mean())}

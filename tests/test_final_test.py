@@ -20,7 +20,7 @@ def tiny_run(tmp_path_factory):
 
 def test_the_final_test_extends_the_budget_test_with_the_same_episodes(tiny_run):
     result = run_poet("final-test", str(tiny_run), "--terrain-seeds", "3", "--broad-terrain-seeds", "2",
-                      "--episodes", "1", "--local")
+                      "--hard-terrain-seeds", "0", "--episodes", "1", "--local")
     assert result.returncode == 0, result.stderr
     assert "scored" in result.stdout and "poet compare" in result.stdout
     final = rows(tiny_run / "final_test.csv")
@@ -39,7 +39,7 @@ def test_the_final_test_extends_the_budget_test_with_the_same_episodes(tiny_run)
     # A second call with the same settings leaves the file alone.
     before = (tiny_run / "final_test.csv").read_bytes()
     result = run_poet("final-test", str(tiny_run), "--terrain-seeds", "3", "--broad-terrain-seeds", "2",
-                      "--episodes", "1", "--local")
+                      "--hard-terrain-seeds", "0", "--episodes", "1", "--local")
     assert result.returncode == 0 and "already scored" in result.stdout
     # Other settings: one line, exit 2, the file unchanged.
     result = run_poet("final-test", str(tiny_run), "--terrain-seeds", "4", "--episodes", "1", "--local")
@@ -61,6 +61,41 @@ def test_the_final_test_extends_the_budget_test_with_the_same_episodes(tiny_run)
     assert float(rows(table)[0]["iqm"]) == pytest.approx(expected, abs=1e-9)
 
 
+def test_a_final_test_without_the_hard_set_is_extended_by_it(tmp_path, tiny_run):
+    from terrains.test_set import named_test_set
+
+    run = tmp_path / "run"
+    run.mkdir()
+    for item in tiny_run.iterdir():  # a copy, so that the other tests see the tiny run as it was
+        if item.is_file() and item.name != "final_test.csv":
+            (run / item.name).write_bytes(item.read_bytes())
+    (run / "agents_at_budget").mkdir()
+    for item in (tiny_run / "agents_at_budget").iterdir():
+        (run / "agents_at_budget" / item.name).write_bytes(item.read_bytes())
+    common = ("--terrain-seeds", "1", "--broad-terrain-seeds", "1", "--episodes", "1", "--local")
+    assert run_poet("final-test", str(run), *common, "--hard-terrain-seeds", "0").returncode == 0
+    before = rows(run / "final_test.csv")
+    assert {r["test_set"] for r in before} == {"handmade", "broad"}
+    # Without --final the hard set is nowhere: the runs are not tested on it while they train.
+    result = run_poet("compare", str(run), "--test-set", "hard", "--reps", "50")
+    assert result.returncode == 2 and "--final" in result.stderr
+    result = run_poet("final-test", str(run), *common, "--hard-terrain-seeds", "2")
+    assert result.returncode == 0, result.stderr
+    assert "extended by the hard set" in result.stdout
+    after = rows(run / "final_test.csv")
+    assert after[: len(before)] == before  # the rows already there, unchanged
+    hard = named_test_set("hard")
+    assert {(r["test_set"], r["terrain"], r["terrain_seed"]) for r in after[len(before):]} == {
+        ("hard", t["name"], str(t["seed"] + k)) for t in hard for k in range(2)}
+    assert {r["env_steps"] for r in after} == {before[0]["env_steps"]}
+    result = run_poet("compare", str(run), "--final", "--reps", "50")  # every set the runs share, hard too
+    assert result.returncode == 0, result.stderr
+    assert "hard test set" in result.stdout and f"{len(hard)} terrains" in result.stdout
+    # Only a missing hard set is added: other settings still ask for the file to be deleted.
+    result = run_poet("final-test", str(run), *common[:3], "2", *common[4:], "--hard-terrain-seeds", "2")
+    assert result.returncode == 2 and "delete it" in result.stderr
+
+
 def test_runs_that_cannot_be_scored_are_refused_in_one_line(tmp_path, tiny_run):
     # No agents at the budget: not run yet.
     young = tmp_path / "young"
@@ -80,6 +115,8 @@ def test_runs_that_cannot_be_scored_are_refused_in_one_line(tmp_path, tiny_run):
     # Bad settings.
     result = run_poet("final-test", str(tiny_run), "--episodes", "0", "--local")
     assert result.returncode == 2 and "episodes must be at least 1" in result.stderr
+    result = run_poet("final-test", str(tiny_run), "--hard-terrain-seeds", "-1", "--local")
+    assert result.returncode == 2 and "hard-seeds must be at least 0" in result.stderr
     # compare --final on runs whose final tests differ (1 and 2 episodes per terrain seed), and on a run
     # without one.
     test = rows(tiny_run / "test.csv")
@@ -114,7 +151,7 @@ def test_the_settings_are_read_back_off_the_file(tmp_path):
             for seed in seeds:
                 for episode in range(2):
                     writer.writerow([3, 100, "g", terrain, seed, episode, 1.0, 1.0, 0, 0.0, test_set, 1])
-    assert taken_settings(path) == FinalTestSettings(handmade_seeds=3, broad_seeds=1, episodes=2)
+    assert taken_settings(path) == FinalTestSettings(handmade_seeds=3, broad_seeds=1, episodes=2, hard_seeds=0)
     path.write_text("garbage\n\x00")
     with pytest.raises(ValueError, match="delete it"):
         taken_settings(path)
