@@ -189,13 +189,23 @@ def cmd_status(args) -> int:
     elif (where / RUN_FILE).is_file():
         info = read_config_object(where / RUN_FILE, "run file")
         rows = [{"algorithm": info.get("algorithm", "?"), "seed": info.get("seed"), **run_progress(where)}]
+    elif where.is_dir() and (found := sorted(path.parent for path in where.rglob(RUN_FILE))):
+        # A folder of runs (an experiment's lanes): each run named by the folder above it, so that two variants
+        # of one algorithm stay apart.
+        rows = []
+        for run in found:
+            info = read_config_object(run / RUN_FILE, "run file")
+            name = str(run.parent.relative_to(where)) if run.parent != where else info.get("algorithm", "?")
+            rows.append({"algorithm": name, "seed": info.get("seed"), **run_progress(run)})
     else:
-        raise UserError(f"{where} is neither a sweep directory ({SWEEP_FILE}) nor a run directory ({RUN_FILE})")
-    print(f"{'algorithm':<17}{'seed':>5}  {'status':<12}{'iterations':>11}{'charged':>12}{'budget':>12}"
+        raise UserError(f"{where} is neither a sweep directory ({SWEEP_FILE}), a run directory ({RUN_FILE}) nor "
+                        "a folder of runs")
+    width = max([17] + [len(str(row["algorithm"])) + 2 for row in rows])
+    print(f"{'algorithm':<{width}}{'seed':>5}  {'status':<12}{'iterations':>11}{'charged':>12}{'budget':>12}"
           f"{'loop_min':>10}{'last_test_m':>13}{'train_%':>9}")
     for row in rows:
         budget = f"{row['budget']:,}" if row["budget"] else "-"
-        print(f"{row['algorithm']:<17}{row['seed']!s:>5}  {row['status']:<12}{row['iterations']:>11}"
+        print(f"{row['algorithm']:<{width}}{row['seed']!s:>5}  {row['status']:<12}{row['iterations']:>11}"
               f"{row['charged']:>12,}{budget:>12}{row['loop_s'] / 60:>10.1f}{row['last_test_m']:>13.2f}"
               f"{100 * row['train_share']:>9.1f}")
     counts = {status: sum(r["status"] == status for r in rows) for status in ("finished", "in progress", "pending")}

@@ -195,7 +195,15 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
     one = run_poet("status", str(out / "levels/seed_0"))
     assert one.returncode == 0 and "all 1 run(s) finished" in one.stdout and "5.5" in one.stdout
     assert {path: path.read_bytes() for path in out.rglob("*") if path.is_file()} == files
-    for bad, message in [(tmp_path, "neither a sweep directory"), (out / "random", "neither a sweep directory")]:
+    # A folder of runs that is no sweep (an experiment's lanes): every run under it, named by its folder.
+    lanes = run_poet("status", str(tmp_path))
+    assert lanes.returncode == 0, lanes.stderr
+    assert "sweep/random         1  in progress" in lanes.stdout and "sweep/levels         0  finished" in lanes.stdout
+    assert "2 of 3 finished, 1 in progress, 0 pending" in lanes.stdout  # a folder knows no planned run
+    seeds = run_poet("status", str(out / "random"))
+    assert seeds.returncode == 0 and "random               0  finished" in seeds.stdout
+    (tmp_path / "empty").mkdir()
+    for bad, message in [(tmp_path / "empty", "neither a sweep directory"), (tmp_path / "nowhere", "neither")]:
         result = run_poet("status", str(bad))
         assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
     (out / "sweep.json").write_text("{")
