@@ -365,7 +365,8 @@ def _print_comparison(table, terrains: int, *, final: bool = False) -> None:
     print(f"{first['test_set']} test set, {first['metric']}{lower}, at {int(first['at_steps'])} charged env steps "
           f"({source}), {terrains} terrains"
           f"{'' if first['types'] == 'all' else ' of ' + first['types'] + ' alone'}; IQM over runs x terrains and "
-          f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals")
+          f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals; updates: the share "
+          "of charged env steps that went into ARS updates")
     width = max(len(str(a)) for a in table["algorithm"]) + 2
     one_run = set(table.loc[table["runs"] == 1, "algorithm"])
     for row in table.itertuples():
@@ -377,8 +378,9 @@ def _print_comparison(table, terrains: int, *, final: bool = False) -> None:
                   else f"  P(better) {row.improvement:.2f}" + (" (one run: no interval)" if alone else
                                                                 f" [{row.improvement_low:.2f}, {row.improvement_high:.2f}]"))
         interval = "(one run: no interval)" if row.runs == 1 else f"[{row.iqm_low:.3f}, {row.iqm_high:.3f}]"
+        updates = "" if math.isnan(row.update_share) else f"  updates {100 * row.update_share:.0f}%"
         print(f"  {row.algorithm:<{width}}{row.runs} run{'s' if row.runs != 1 else ' '} at {steps:<12} "
-              f"IQM {row.iqm:.3f} {interval}  mean {row.mean:.3f}{better}")
+              f"IQM {row.iqm:.3f} {interval}  mean {row.mean:.3f}{better}{updates}")
 
 
 def _print_per_terrain(place) -> None:

@@ -186,6 +186,23 @@ def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: in
     return matrices, common, steps
 
 
+def update_shares(runs: list[dict], *, at_steps: int) -> dict:
+    """``{label: mean over its runs of the share of charged env steps that went into ARS updates}``, at each
+    run's last iteration at or before ``at_steps`` (``metrics.csv``'s ``steps_optimisation`` over
+    ``env_steps``): what a teacher spends on learning, against choosing levels (scoring, criteria, transfers).
+    NaN for a label whose runs' metrics lack the column."""
+    shares = {}
+    for run in runs:
+        metrics = run["metrics"]
+        if metrics.empty or "steps_optimisation" not in metrics:
+            shares.setdefault(run["label"], []).append(float("nan"))
+            continue
+        upto = metrics[metrics["env_steps"] <= at_steps]
+        last = (upto if not upto.empty else metrics).iloc[-1]
+        shares.setdefault(run["label"], []).append(float(last["steps_optimisation"]) / max(float(last["env_steps"]), 1.0))
+    return {label: float(np.mean(values)) for label, values in shares.items()}
+
+
 def _signed(matrices: dict, higher_is_better: bool) -> dict:
     return matrices if higher_is_better else {k: -v for k, v in matrices.items()}
 
@@ -282,7 +299,8 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
     DataFrame, one row per algorithm, and the matrices.
 
     Columns: algorithm, runs, terrains, env_steps_min, env_steps_max, iqm, iqm_low, iqm_high, mean,
-    reference, improvement, improvement_low, improvement_high (empty for the reference itself).
+    update_share (``update_shares``), reference, improvement, improvement_low, improvement_high (empty for
+    the reference itself).
     """
     import pandas as pd
 
@@ -299,12 +317,14 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
     higher = COMPARE_METRICS[metric][1]
     iqm = interval_estimates(matrices, reps=reps, seed=seed)
     better = improvement(matrices, reference, higher_is_better=higher, reps=improvement_reps, seed=seed)
+    shares = update_shares(runs, at_steps=at_steps)
     rows = []
     for label in labels:
         row = {"algorithm": label, "runs": len(matrices[label]), "terrains": len(terrains),
                "env_steps_min": min(steps[label]), "env_steps_max": max(steps[label]),
                "iqm": iqm[label][0], "iqm_low": iqm[label][1], "iqm_high": iqm[label][2],
-               "mean": float(matrices[label].mean()), "reference": reference}
+               "mean": float(matrices[label].mean()), "update_share": shares.get(label, float("nan")),
+               "reference": reference}
         if label in better:
             row.update(improvement=better[label][0], improvement_low=better[label][1],
                        improvement_high=better[label][2])

@@ -220,3 +220,21 @@ def test_one_run_per_algorithm_prints_points_not_intervals(sweep):
     lines = [line for line in result.stdout.splitlines() if line.startswith("  ")]
     assert len(lines) == 2 and all("IQM" in line and "(one run: no interval)" in line for line in lines)
     assert "P(better) 1.00 (one run: no interval)" in lines[0] and "[" not in lines[0]
+
+
+def test_each_algorithm_reports_its_share_of_charged_steps_in_updates(sweep, tmp_path):
+    # random's runs spent 60 and 80 of 100 charged steps in updates by 100 steps (then more past them),
+    # good's metrics do not say: NaN, and no "updates" in the printout for it.
+    for seed, spent in ((0, 60), (1, 80), (2, 80)):
+        (sweep / "random" / f"seed_{seed}" / "metrics.csv").write_text(
+            "iteration,wall_time_s,env_steps,steps_optimisation\n"
+            f"0,10.0,50,30\n1,20.0,100,{spent}\n2,30.0,150,150\n")
+    runs, at_steps = load_comparison([sweep / "good", sweep / "random"], at_steps=100)
+    table, _, _ = compare(runs, metric="distance", test_set="handmade", at_steps=at_steps, reps=50,
+                          improvement_reps=50)
+    shares = dict(zip(table["algorithm"], table["update_share"]))
+    assert shares["random"] == pytest.approx((0.6 + 0.8 + 0.8) / 3) and np.isnan(shares["good"])
+    result = run_poet("compare", str(sweep / "good"), str(sweep / "random"), "--reps", "50", "--at-steps", "100")
+    assert result.returncode == 0, result.stderr
+    line = {row.split()[0]: row for row in result.stdout.splitlines() if row.startswith("  ")}
+    assert line["random"].endswith("updates 73%") and "updates" not in line["good"]
