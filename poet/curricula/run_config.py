@@ -52,13 +52,15 @@ class CurriculumConfig:
     # terrain seed, so on plain stairs (one map whatever the seed) the second seed's episodes are copies; the
     # runs committed before issue 20 were tested so.
     test_episode_seeds: str = "per_terrain_seed"
-    # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, kicks, friction,
-    # fall penalty, progress, tilt).
+    # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, friction, fall
+    # penalty, progress, tilt), less its 4000 N kick: the policy comes with kick recovery, continuing to kick
+    # did not keep more of it (results/kick_ablation), and a kicked rollout tells a teacher nothing about the
+    # terrain.
     reward: str = "thesis"
     random_pushes: bool = True
     push_std: float = 30.0
     randomize_friction: bool = True
-    strong_push_probability: float = 0.5
+    strong_push_probability: float = 0.0
     strong_push_force: float = 4000.0
     start_yaw_range: float = 0.0
     # The heading loop (envs.commands) in training and in every evaluation, holding the heading along +x;
