@@ -65,6 +65,28 @@ def run_outcome(run_dir) -> dict:
             "state": json.dumps(state, sort_keys=True), "arrays": arrays, "agents": agents}
 
 
+def fingerprint(run_dir) -> str:
+    """One hash of everything a run produced except wall-clock times (``run_outcome``)."""
+    import hashlib
+
+    outcome = run_outcome(run_dir)
+    digest = hashlib.sha256()
+    for key in sorted(outcome):
+        value = outcome[key]
+        if key in ("arrays", "agents"):
+            for name in sorted(value):
+                digest.update(name.encode() + hashlib.sha256(value[name]).digest())
+        else:
+            digest.update(key.encode() + json.dumps(value, sort_keys=True).encode())
+    return digest.hexdigest()
+
+
+# The fingerprints of each algorithm's tiny run at seed 3, as the code made them before the package was
+# rearranged (issue 43): a rearrangement that changes nothing leaves them as they are.  tests/make_fingerprints.py
+# writes them anew, on purpose only, when a change is meant to change what runs produce.
+FINGERPRINTS = ROOT / "tests" / "data" / "run_fingerprints.json"
+
+
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config, algorithm):
     out = tmp_path / algorithm
@@ -176,6 +198,7 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
 
     _, _, metadata = load_policy(out / "agents" / f"{agents[0]}.npz")
     assert metadata["trained_by"] == f"poet run {algorithm}" and metadata["init_policy"]["metadata"]["kind"]
+    assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())[algorithm], "the run files changed"
 
 
 def kill_after_two_iterations(command, out) -> None:
