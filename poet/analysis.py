@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.curricula.heldout import answers
-from poet.curricula.level_scores import SUCCESS_DISTANCE_M  # a test episode's success, as the teachers'
+from poet.curricula.engine.heldout import answers
+from poet.curricula.parts.level_scores import SUCCESS_DISTANCE_M  # a test episode's success, as the teachers'
 
 X_AXES = {"env_steps": "env steps (charged)", "update_steps": "env steps in ARS updates",
           "iteration": "iteration", "wall_time": "wall time (s)"}
@@ -99,7 +99,9 @@ def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
 def _settings(config: dict, algorithm) -> dict:
     """A stored config as one flat dict: the engine's keys and the run's own section's keys side by side (as
     runs from before the sections stored them), other algorithms' sections left out."""
-    from poet.curricula.algorithms import TEACHERS
+    from poet.curricula.interface.registry import teachers
+
+    TEACHERS = teachers()
 
     config = config or {}
     own = config.get(algorithm, {}) if isinstance(config.get(algorithm), dict) else {}
@@ -140,7 +142,7 @@ def label_runs(runs: list[dict]) -> list[str]:
 def _budget_preset(name, algorithm) -> dict:
     """The flat config of budget ``name`` for ``algorithm``, or {} for a name this version does not know."""
     from poet.config import to_dict
-    from poet.curricula.run_config import BUDGETS, resolve, stored_config
+    from poet.curricula.engine.run_config import BUDGETS, resolve, stored_config
 
     if name not in BUDGETS:
         return {}
@@ -353,6 +355,7 @@ def archive_by_type(archive, *, status: str | None = None):
     an env for many iterations, domain randomisation draws new ones every iteration.
     """
     import pandas as pd
+
     from terrains import ENCODING_NAMES, TERRAIN_TYPES
 
     archive = _with_status(archive, status)

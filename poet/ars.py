@@ -30,7 +30,7 @@ import dataclasses
 import numpy as np
 
 from envs import portable_math
-from poet.curricula.level_scores import update_size
+from poet.curricula.parts.level_scores import update_size
 from poet.rollout import NO_SHAPING, Shaping
 from poet.workers import EpisodeSpec, PolicyBatch, perturbation
 
@@ -153,7 +153,7 @@ class PairUpdate:
     directions: tuple = ()  # DirectionResult per direction, in direction order
     update_norm: float = 0.0  # |new params - params|: the size of the step the directions made
     # Per env (index in ``Pair.envs``): the size of the step its directions alone would make, all of them, kept
-    # or not, at the step's scale (``poet.curricula.level_scores.update_size``).
+    # or not, at the step's scale (``poet.curricula.parts.level_scores.update_size``).
     env_update_norms: tuple = ()
 
 

@@ -357,12 +357,12 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
     """
     import tempfile
 
-    from poet.curricula.archive import Archive
-    from poet.curricula.budget import Budget
-    from poet.curricula.engine import CurriculumRun
-    from poet.curricula.open_poet import OpenPoet, State
-    from poet.curricula.population import Member, Population
-    from poet.curricula.sources import load_grid
+    from poet.curricula.engine.budget import Budget
+    from poet.curricula.engine.loop import CurriculumRun
+    from poet.curricula.parts.archive import Archive
+    from poet.curricula.parts.population import Member, Population
+    from poet.curricula.parts.sources import load_grid
+    from poet.curricula.teachers.open_poet import OpenPoet, State
     from poet.workers import make_pool
 
     cells = [c for c in load_grid() if c["level"] in (3, 4)][:pairs]
@@ -387,6 +387,7 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
                 school.iteration = iteration
                 lesson = teacher.ask(run.rng(iteration))
                 report = teacher.tell(lesson, school.train(lesson))
+                school.archive.release_unadded()
                 elapsed = time.perf_counter() - start
                 row = {"envs_admitted": len(school.archive) - archived, "agents_replaced": report.agents_replaced}
                 measured.append((elapsed, pool.timings(), budget.charged - before, row))
@@ -421,10 +422,10 @@ def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = Non
     """
     import tempfile
 
-    from poet.curricula.engine import CurriculumRun
-    from poet.curricula.specialists import Specialists
-    from poet.curricula.environment import Environment
-    from poet.curricula.scoring import score_agents
+    from poet.curricula.engine.loop import CurriculumRun
+    from poet.curricula.engine.scoring import score_agents
+    from poet.curricula.parts.environment import Environment
+    from poet.curricula.teachers.specialists import Specialists
     from poet.workers import make_pool
 
     with tempfile.TemporaryDirectory() as folder:

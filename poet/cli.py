@@ -128,18 +128,26 @@ def cmd_pretrain(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from poet.curricula.algorithms import ALGORITHMS, DESCRIPTIONS
-    from poet.curricula.engine import CurriculumRun
-    from poet.curricula.run_config import (BUDGETS, MEASURED_ELSEWHERE, MEASURED_MINUTES, STARTUP_MINUTES,
-                                           budget_config, seconds_per_million_steps)
+    from poet.curricula.engine.loop import CurriculumRun
+    from poet.curricula.engine.run_config import (
+        BUDGETS,
+        MEASURED_ELSEWHERE,
+        MEASURED_MINUTES,
+        STARTUP_MINUTES,
+        budget_config,
+        seconds_per_million_steps,
+    )
+    from poet.curricula.interface.registry import broken, teacher, teachers
 
     if args.list:
         print("algorithms:")
-        for name in ALGORITHMS:
-            print(f"  {name:<17}{DESCRIPTIONS[name]}")
-            own = dataclasses.asdict(ALGORITHMS[name].Settings())
+        for name, cls in teachers().items():
+            print(f"  {name:<17}{cls.description}")
+            own = dataclasses.asdict(cls.Settings())
             if own:  # its config section's keys and defaults (docs/adding-a-curriculum.md)
                 print(f"  {'':<17}settings: " + ", ".join(f"{key}={value!r}" for key, value in own.items()))
+        for why in broken().values():
+            print(f"poet: {why}", file=sys.stderr)
         print("budgets (charged env steps; minutes on both workers of the benchmarks' machine, where `poet bench env` "
               "gives about 1,900 env steps/s: scale by your own; docs/curricula.md):")
         for name in BUDGETS:
@@ -153,8 +161,7 @@ def cmd_run(args) -> int:
         return 0
     if args.algorithm is None or args.out is None:
         raise UserError("give ALGORITHM and --out (or --list)")
-    if args.algorithm not in ALGORITHMS:
-        raise UserError(f"unknown algorithm {args.algorithm!r}; choose from {', '.join(ALGORITHMS)}")
+    algorithm = teacher(args.algorithm)
     overrides = None
     if args.config:
         overrides = read_config_object(args.config, "config file")
@@ -166,7 +173,7 @@ def cmd_run(args) -> int:
         overrides = {**(overrides or {}), "ramp_target": args.target}
     from poet.workers import make_pool
 
-    run = CurriculumRun(ALGORITHMS[args.algorithm], args.out, budget=args.budget, config_overrides=overrides,
+    run = CurriculumRun(algorithm, args.out, budget=args.budget, config_overrides=overrides,
                         seed=args.seed, init_policy=args.init, resume=args.resume)
     pool = make_pool(workers=args.workers, address=args.address, local=args.local)
     try:
@@ -282,8 +289,14 @@ def cmd_compare(args) -> int:
     import numpy as np
     import pandas as pd
 
-    from poet.compare import (COMPARE_METRICS, available_test_sets, compare, load_comparison, per_terrain,
-                              performance_profiles)
+    from poet.compare import (
+        COMPARE_METRICS,
+        available_test_sets,
+        compare,
+        load_comparison,
+        per_terrain,
+        performance_profiles,
+    )
     from poet.plots import plot_comparison
 
     if args.reps < 1:
@@ -424,7 +437,7 @@ def _archive_options_conflict(args) -> str | None:
 
 def cmd_archive(args) -> int:
     from poet.analysis import archive_table, lineage
-    from poet.curricula.environment import Environment
+    from poet.curricula.parts.environment import Environment
     from poet.plots import plot_archive_gallery
     from terrains import ENCODING_NAMES
 
@@ -497,9 +510,8 @@ def cmd_render(args) -> int:
 
 
 def cmd_robustness(args) -> int:
+    from poet.robustness import DEFAULT_LEVELS, check_levels, plot_test, policy_labels, run_suite, summarise, write_rows
     from policies.files import load_policy
-    from poet.robustness import (DEFAULT_LEVELS, check_levels, plot_test, policy_labels, run_suite, summarise,
-                                 write_rows)
 
     tests = [t.strip() for t in args.tests.split(",") if t.strip()]
     levels = {}

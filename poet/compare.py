@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from poet.analysis import AnalysisError, label_runs, read_run
-from poet.curricula.heldout import answers
+from poet.curricula.engine.heldout import answers
 
 # (column of ``answers``, True when higher is better, label)
 COMPARE_METRICS = {

@@ -25,8 +25,8 @@ import dataclasses
 import os
 from pathlib import Path
 
-from poet.curricula.heldout import TEST_COLUMNS, HeldOutTests
-from poet.curricula.population import Agent
+from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
+from poet.curricula.parts.population import Agent
 from poet.rundir import RunDirectoryError, read_run_json, start_csv
 
 FINAL_TEST = "final_test.csv"
@@ -104,7 +104,7 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
 
     from poet.analysis import success
     from poet.config import ConfigError
-    from poet.curricula.run_config import resolve
+    from poet.curricula.engine.run_config import resolve
     from terrains.test_set import named_test_set
 
     run_dir = Path(run_dir)

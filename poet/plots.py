@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 METRICS_NEEDED = {"iteration", "wall_time_s", "env_steps", "eval_distance_m", "eval_reward", "mean_rollout_reward"}
 
 

@@ -29,9 +29,18 @@ from envs.commands import HEADING_GAIN, check_command_settings
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
 from poet.rollout import Shaping
+from poet.rundir import (
+    RunDirectoryError,
+    read_checkpoint,
+    read_run_json,
+    require_new,
+    start_csv,
+    truncate_csv,
+    warn_if_other_arithmetic,
+    write_checkpoint,
+    write_run_json,
+)
 from poet.workers import EpisodeSpec, PolicyBatch
-from poet.rundir import (RunDirectoryError, read_checkpoint, read_run_json, require_new, start_csv, truncate_csv,
-                         warn_if_other_arithmetic, write_checkpoint, write_run_json)
 from policies.files import load_policy, save_policy
 from policies.network import NUM_PARAMETERS
 from policies.normalizer import RunningStats

@@ -162,7 +162,7 @@ def run_status(run_dir: Path) -> dict:
     A run without a checkpoint whose ``metrics.csv`` reaches its budget is finished (a finished run's
     checkpoint may leave the tree); without one and short of it, it was killed before its first checkpoint.
     """
-    from poet.curricula.budget import Budget
+    from poet.curricula.engine.budget import Budget
 
     run_dir = Path(run_dir)
     if not (run_dir / "run.json").is_file():
@@ -185,7 +185,7 @@ def run_progress(run_dir: Path) -> dict:
     the charged steps that went into ARS updates (the last row's ``steps_optimisation`` over its charged
     ``steps_*`` columns, ``budget.CHARGED``; the rest went to the minimal criterion, evaluations and transfers;
     NaN without those columns)."""
-    from poet.curricula.budget import CHARGED
+    from poet.curricula.engine.budget import CHARGED
 
     run_dir = Path(run_dir)
     out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan"),

@@ -55,8 +55,9 @@ def parse_seeds(text: str) -> list[int]:
 
 def split_config(config: dict, algorithms: list[str]) -> dict[str, dict]:
     """Each algorithm's overrides: the config's common keys with its own section merged on top."""
-    from poet.curricula.algorithms import ALGORITHMS
+    from poet.curricula.interface.registry import teachers
 
+    ALGORITHMS = teachers()
     if not isinstance(config, dict):
         raise SweepError("a sweep config must be a JSON object")
     sections = {key: value for key, value in config.items() if key in ALGORITHMS}
@@ -94,9 +95,10 @@ class Sweep:
 
     def __init__(self, out, *, algorithms: list[str], seeds: list[int], budget: str = "quick",
                  config: dict | None = None, resume: bool = False):
-        from poet.curricula.algorithms import ALGORITHMS
-        from poet.curricula.run_config import budget_config
+        from poet.curricula.engine.run_config import budget_config
+        from poet.curricula.interface.registry import teachers
 
+        ALGORITHMS = teachers()
         self.out = Path(out)
         unknown = [name for name in algorithms if name not in ALGORITHMS]
         if unknown or not algorithms:
@@ -152,8 +154,8 @@ class Sweep:
         """Every unfinished run, one after another, on ``pool``; returns the final status rows."""
         from tqdm import tqdm
 
-        from poet.curricula.algorithms import ALGORITHMS
-        from poet.curricula.engine import CurriculumRun
+        from poet.curricula.engine.loop import CurriculumRun
+        from poet.curricula.interface.registry import teacher
 
         self.start()
         statuses = self.status()
@@ -164,7 +166,7 @@ class Sweep:
                 continue  # never touched again
             bar.set_postfix_str(f"{run.algorithm} seed {run.seed}")
             started = status["status"] != "pending"
-            curriculum = CurriculumRun(ALGORITHMS[run.algorithm], run.path, budget=self.budget,
+            curriculum = CurriculumRun(teacher(run.algorithm), run.path, budget=self.budget,
                                        config_overrides=None if started else self.overrides[run.algorithm],
                                        seed=None if started else run.seed, resume=started)
             curriculum.run(pool, progress=progress, bar_position=1)

@@ -1,3 +1,4 @@
+import contextlib
 import os
 import subprocess
 import sys
@@ -72,3 +73,43 @@ def ray_start(env, *args) -> None:
             return
         time.sleep(5)
     raise AssertionError(f"ray start {' '.join(args)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
+
+
+@contextlib.contextmanager
+def loopback_cluster(port: str, *, second_node: bool = False):
+    """A Ray cluster on loopback addresses only: a head on 127.0.0.2 (and a second node on 127.0.0.3), one CPU
+    each; yields the head's address and kills what it started."""
+    import shutil
+    import tempfile
+
+    temp_dir = tempfile.mkdtemp(prefix="rayt", dir="/tmp")  # short: Ray's socket paths have a length limit
+    # poet.workers sets RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0 in this process (a local Ray then stays on
+    # 127.0.0.1); `ray start` of a second node refuses to run with it, so the cluster's nodes get 1.
+    env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="1")
+    try:
+        ray_start(env, "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
+                  "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}")
+        if second_node:
+            ray_start(env, f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1")
+        yield f"127.0.0.2:{port}"
+    finally:
+        kill_processes_mentioning(temp_dir)
+        shutil.rmtree(temp_dir, ignore_errors=True)
+
+
+def kill_processes_mentioning(text: str) -> None:
+    """SIGKILL every process of this user whose command line contains ``text`` (a test cluster's temp dir)."""
+    import signal
+
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            command = (entry / "cmdline").read_bytes().decode(errors="replace")
+        except OSError:
+            continue
+        if text in command:
+            try:
+                os.kill(int(entry.name), signal.SIGKILL)
+            except OSError:
+                pass

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from poet.curricula.adr import draw_terrain, move_boundary, open_boundaries
+from poet.curricula.teachers.adr import draw_terrain, move_boundary, open_boundaries
 
 RULE = {"queue_length": 4, "step": 0.05, "widen_above": 0.75, "narrow_below": 0.25}
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from poet.curricula.alp_gmm import Mixture, absolute_learning_progress, draw_from_mixture, fit_mixture
+from poet.curricula.teachers.alp_gmm import Mixture, absolute_learning_progress, draw_from_mixture, fit_mixture
 
 
 def test_alp_is_the_return_change_against_the_nearest_earlier_task():

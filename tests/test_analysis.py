@@ -6,8 +6,18 @@ import json
 import numpy as np
 import pytest
 
-from poet.analysis import (AnalysisError, aggregate, archive_by_type, archive_table, compare_table, find_runs,
-                           label_runs, lineage, read_archive, read_run)
+from poet.analysis import (
+    AnalysisError,
+    aggregate,
+    archive_by_type,
+    archive_table,
+    compare_table,
+    find_runs,
+    label_runs,
+    lineage,
+    read_archive,
+    read_run,
+)
 from tests.conftest import ROOT, run_poet, run_tiny
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
@@ -17,7 +27,7 @@ TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "e
 def write_run(path, *, algorithm, seed, tests, finished=True, config=None, budget_name="tiny", updates=None):
     """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]};
     ``updates``: metrics.csv's ``steps_optimisation`` column, one value per row (no such column without it)."""
-    from poet.curricula.budget import Budget
+    from poet.curricula.engine.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": budget_name,
@@ -201,6 +211,7 @@ def test_archive_table_sorts_filters_and_traces_lineage(open_poet_run):
 
 def test_the_archive_by_type_counts_entries_and_averages_each_types_height():
     import pandas as pd
+
     from terrains import ENCODING_NAMES
 
     encodings = [[0] * 8, [0.4, 0.5, 0, 0, 0, 0, 0.2, 0.5], [0, 0, 0, 0, 0, 0, 0.6, 0.5],
@@ -321,7 +332,7 @@ def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_
 
 def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_path):
     from poet.config import to_dict
-    from poet.curricula.run_config import budget_config
+    from poet.curricula.engine.run_config import budget_config
 
     tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}}
     for name, budget, overrides in [("q", "quick", {}), ("l", "long", {}), ("l5", "long", {"ars_steps": 5})]:
@@ -338,7 +349,7 @@ def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_
 
 def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
     from poet.analysis import read_run
-    from poet.curricula.heldout import answers
+    from poet.curricula.engine.heldout import answers
 
     # a: lucky on terrain seed 1, nothing on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
     write_run(tmp_path / "run", algorithm="pop", seed=0, tests={

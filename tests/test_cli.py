@@ -15,7 +15,7 @@ def test_help_on_every_subcommand():
 
 
 def test_run_help_names_every_algorithm():
-    from poet.curricula.algorithms import ALGORITHMS
+    from poet.curricula.interface.registry import BUILTIN as ALGORITHMS
 
     result = run_poet("run", "--help", env={"COLUMNS": "400"})  # wide, so argparse wraps no name
     assert result.returncode == 0, result.stderr
@@ -195,8 +195,8 @@ def test_old_layout_policy_is_refused_by_every_command_and_migrates(tmp_path):
 
 
 def test_evaluate_gives_every_terrain_seed_its_own_episodes():
-    from policies import PRETRAINED_FLAT
     from poet.evaluate import evaluate_policy_file
+    from policies import PRETRAINED_FLAT
 
     # Plain stairs have no randomness: their two "terrain seeds" are one height map, so reusing the episode
     # seeds would run the same episode twice and count its fall twice.
@@ -209,8 +209,8 @@ def test_evaluate_gives_every_terrain_seed_its_own_episodes():
 
 def test_every_shipped_config_in_runs_loads_as_what_it_is():
     from poet.config import load_config
-    from poet.curricula.run_config import budget_config
-    from poet.curricula.sources import load_grid
+    from poet.curricula.engine.run_config import budget_config
+    from poet.curricula.parts.sources import load_grid
     from poet.pretrain import PretrainConfig
     from terrains import load_encodings
 
@@ -231,6 +231,6 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
     for path in (runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json",
                  runs / "test_set_hard.json"):
         assert load_encodings(path)
-    from poet.curricula.sources import load_region
+    from poet.curricula.parts.sources import load_region
 
     assert regions and all(load_region(str(path)) for path in regions)

@@ -7,8 +7,14 @@ import numpy as np
 import pytest
 from scipy.stats import trim_mean
 
-from poet.compare import (CompareError, compare, improvement, interval_estimates, load_comparison,
-                          probability_of_improvement)
+from poet.compare import (
+    CompareError,
+    compare,
+    improvement,
+    interval_estimates,
+    load_comparison,
+    probability_of_improvement,
+)
 from tests.conftest import run_poet
 
 TERRAINS = [{"name": "t1", "encoding": [0.0] * 8, "seed": 1}, {"name": "t2", "encoding": [0.1] * 8, "seed": 2}]
@@ -17,7 +23,7 @@ INIT = {"path": "policies/pretrained/a1_flat.npz", "metadata": {"kind": "snapsho
 
 def write_run(path, *, algorithm, seed, tests, budget=100, init=None, test_set=None):
     """A finished run directory: ``tests`` maps env steps to {terrain: [(distance, fell), ...]} (one agent)."""
-    from poet.curricula.budget import Budget
+    from poet.curricula.engine.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({

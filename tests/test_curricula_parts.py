@@ -7,18 +7,18 @@ import pytest
 
 from poet.ars import center_per_env
 from poet.config import ConfigError, to_dict
-from poet.curricula.archive import Archive
-from poet.curricula.budget import Budget
-from poet.curricula.criterion import MinimalCriterion
-from poet.curricula.run_config import BUDGETS, budget_config, resolve
-from poet.curricula.environment import Environment
-from poet.curricula.grid_sampling import cell_probabilities, sample_start_and_destination
-from poet.curricula.novelty import novelties, novelty
-from poet.curricula.open_ended import OpenEndedSettings, admit_child
-from poet.curricula.population import Agent, Member, Population
-from poet.curricula.scoring import ScoreTable
-from poet.curricula.sources import Mutation, dominant_type, load_grid
-from poet.curricula.transfers import choose_transfers
+from poet.curricula.engine.budget import Budget
+from poet.curricula.engine.run_config import BUDGETS, budget_config, resolve
+from poet.curricula.engine.scoring import ScoreTable
+from poet.curricula.parts.archive import Archive
+from poet.curricula.parts.criterion import MinimalCriterion
+from poet.curricula.parts.environment import Environment
+from poet.curricula.parts.grid_sampling import cell_probabilities, sample_start_and_destination
+from poet.curricula.parts.novelty import novelties, novelty
+from poet.curricula.parts.open_ended import OpenEndedSettings, admit_child
+from poet.curricula.parts.population import Agent, Member, Population
+from poet.curricula.parts.sources import Mutation, dominant_type, load_grid
+from poet.curricula.parts.transfers import choose_transfers
 from policies.normalizer import RunningStats
 
 
@@ -182,7 +182,7 @@ def test_budget_configs_and_unknown_keys():
 
 
 def test_levels_promote_demote_and_stay_inside_the_ladder():
-    from poet.curricula.progression import next_level
+    from poet.curricula.parts.progression import next_level
 
     rules = dict(top=8, promote_m=1.3, demote_m=0.6)
     assert next_level(3, distance=1.5, fell=0.0, **rules) == 4  # far enough, no fall: up
@@ -196,7 +196,7 @@ def test_levels_promote_demote_and_stay_inside_the_ladder():
 
 
 def test_ramp_moves_along_the_line_on_success_only():
-    from poet.curricula.progression import ramp_advance, ramp_encoding
+    from poet.curricula.parts.progression import ramp_advance, ramp_encoding
 
     target = (0.0, 0.0, 1.0, 0.5, 0.0, 0.0, 0.0, 0.0)
     assert ramp_encoding(target, 0.0) == (0.0,) * 8 and ramp_encoding(target, 1.0) == target
@@ -209,7 +209,7 @@ def test_ramp_moves_along_the_line_on_success_only():
 
 
 def test_random_box_is_seeded_and_draws_each_type_half_the_time():
-    from poet.curricula.sources import RandomBox
+    from poet.curricula.parts.sources import RandomBox
 
     box = RandomBox(0.5)
     draws = np.array([box.draw(np.random.default_rng([7, i])) for i in range(2000)])
@@ -275,7 +275,7 @@ def test_criterion_with_one_distinct_agent_needs_no_second_set():
 
 
 def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_seeds():
-    from poet.curricula.heldout import test_summary
+    from poet.curricula.engine.heldout import test_summary
 
     # (iteration, env_steps, agent, terrain, terrain_seed, episode, reward, distance_m, fell, final_heading_deg,
     # test_set, at_budget); a: lucky on seed 1 and fell on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
@@ -292,7 +292,7 @@ def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_see
 
 
 def test_a_copy_of_an_episode_on_the_next_terrain_seed_is_not_held_out():
-    from poet.curricula.heldout import test_summary
+    from poet.curricula.engine.heldout import test_summary
 
     # Plain stairs: the map is the same on every terrain seed and the test reuses episode seeds, so each
     # episode comes twice. a: 3.0 m on episode 0, a fall at 0.0 m on episode 1 (mean 1.5); b: 1.0 m always.
@@ -326,7 +326,7 @@ def test_the_medium_budget_is_the_long_settings_at_4_million_steps():
 
 
 def test_a_budget_is_estimated_at_the_rate_measured_at_its_own_iteration_scale():
-    from poet.curricula.run_config import MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, seconds_per_million_steps
+    from poet.curricula.engine.run_config import MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, seconds_per_million_steps
 
     long_rates = [60 * minutes / 20 for (_, budget), minutes in MEASURED_MINUTES.items() if budget == "long"]
     quick_rates = [60 * minutes / 1.3 for (_, budget), minutes in MEASURED_MINUTES.items() if budget == "quick"]

@@ -201,9 +201,13 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())[algorithm], "the run files changed"
 
 
-def kill_after_two_iterations(command, out) -> None:
-    """Start ``command`` (a run into ``out``) and SIGKILL it once ``metrics.csv`` has two rows."""
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def kill_after_two_iterations(command, out, env=None) -> None:
+    """Start ``command`` (a run into ``out``; ``env`` added to the environment) and SIGKILL it once
+    ``metrics.csv`` has two rows."""
+    import os
+
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               env={**os.environ, **(env or {})})
     deadline = time.time() + 120
     while time.time() < deadline and process.poll() is None:
         if (out / "metrics.csv").exists() and len(rows(out / "metrics.csv")) >= 2:
@@ -292,7 +296,7 @@ def test_list_names_every_algorithm_and_budget():
     for name in (*ALGORITHMS, "smoke", "quick", "medium", "long", "thesis"):
         assert name in result.stdout
     # A time measured on another machine says which, on its budget's line.
-    from poet.curricula.run_config import MEASURED_ELSEWHERE
+    from poet.curricula.engine.run_config import MEASURED_ELSEWHERE
 
     lines = result.stdout.splitlines()
     for (algorithm, budget), (minutes, machine) in MEASURED_ELSEWHERE.items():
@@ -426,8 +430,8 @@ def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
 def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
     from types import SimpleNamespace
 
-    from poet.curricula.engine import METRICS_COLUMNS, CurriculumRun
-    from poet.curricula.heldout import TEST_COLUMNS
+    from poet.curricula.engine.heldout import TEST_COLUMNS
+    from poet.curricula.engine.loop import METRICS_COLUMNS, CurriculumRun
 
     # The checkpoint is at iteration 3; iteration 4 crossed the budget and had written the budget test of
     # iteration 3 (at_budget 1) and its own rows when it was killed: both go, iteration 3's own test stays.
@@ -462,7 +466,7 @@ def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, varia
     assert resumed.returncode == 0, resumed.stderr
     assert run_outcome(killed) == run_outcome(whole)
     if algorithm == "random":  # every terrain it trained on lies in the region
-        from poet.curricula.sources import load_region
+        from poet.curricula.parts.sources import load_region
 
         region = load_region("hard")
         archive = rows(whole / "archive.csv")

@@ -4,7 +4,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
-from envs import A1TerrainEnv, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, PROPRIOCEPTIVE_SIZE
+from envs import OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, PROPRIOCEPTIVE_SIZE, A1TerrainEnv
 from envs.a1 import EPISODE_STEPS
 from envs.commands import HEADING_GAIN
 from envs.rewards import THESIS_WEIGHTS

@@ -36,7 +36,7 @@ def test_the_choice_is_reproducible_and_scored_on_other_seeds(tmp_path):
 
 
 def test_the_shipped_hard_set_lies_in_the_region_and_loads_by_name():
-    from poet.curricula.sources import load_region
+    from poet.curricula.parts.sources import load_region
     from terrains import named_test_set
 
     region, hard = load_region("hard"), named_test_set("hard")

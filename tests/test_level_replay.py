@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from poet.curricula.level_replay import Level, admit, draw_replay, replay_distribution
+from poet.curricula.parts.level_replay import Level, admit, draw_replay, replay_distribution
 
 
 def test_the_replay_distribution_mixes_rank_and_staleness():

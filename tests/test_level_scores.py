@@ -3,9 +3,16 @@
 import numpy as np
 import pytest
 
-from poet.curricula import level_scores
-from poet.curricula.level_scores import learnability, level_numbers, regret, score_level, success_rate, update_size
-from poet.curricula.teacher import Rollout, StepResult
+from poet.curricula.interface.teacher import Rollout, StepResult
+from poet.curricula.parts import level_scores
+from poet.curricula.parts.level_scores import (
+    learnability,
+    level_numbers,
+    regret,
+    score_level,
+    success_rate,
+    update_size,
+)
 
 
 def test_learnability_is_p_times_one_minus_p_of_the_success_rate():
@@ -67,8 +74,8 @@ def test_ars_reports_each_envs_share_of_the_update():
             return [SimpleNamespace(objective=float(s.direction * s.sign + (s.direction % 2)), reward=0.0, kicked=False,
                                     distance=1.0, fell=False, steps=10, stats=RunningStats()) for s in specs]
 
-    from policies.normalizer import RunningStats
     from policies.network import NUM_PARAMETERS
+    from policies.normalizer import RunningStats
 
     config = ARSConfig(directions=4, top_directions=2, step_size=0.1, noise=0.01)
     pair = Pair(np.zeros(NUM_PARAMETERS), RunningStats(), envs=(((0.0,) * 8, (1,)), ((0.1,) * 8, (2,))))

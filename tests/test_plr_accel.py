@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from poet.curricula.accel import Accel
-from poet.curricula.accel import Settings as AccelSettings
-from poet.curricula.archive import Archive
-from poet.curricula.budget import Budget
-from poet.curricula.plr import PrioritisedLevelReplay, Settings
-from poet.curricula.population import Agent
-from poet.curricula.run_config import budget_config
-from poet.curricula.school import School
-from poet.curricula.teacher import Rollout, StepResult
+from poet.curricula.engine.budget import Budget
+from poet.curricula.engine.run_config import budget_config
+from poet.curricula.engine.school import School
+from poet.curricula.interface.teacher import Rollout, StepResult
+from poet.curricula.parts.archive import Archive
+from poet.curricula.parts.population import Agent
+from poet.curricula.teachers.accel import Accel
+from poet.curricula.teachers.accel import Settings as AccelSettings
+from poet.curricula.teachers.plr import PrioritisedLevelReplay, Settings
 from policies.normalizer import RunningStats
 
 

@@ -211,8 +211,8 @@ def test_policy_before_steering_is_the_old_one_migrated_exactly():
 
 def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
     from envs import A1TerrainEnv
-    from policies import PRETRAINED_FLAT, PRETRAINED_FLAT_NO_STEERING, GRUPolicy, Normalizer, load_policy
     from poet.rollout import run_episode
+    from policies import PRETRAINED_FLAT, PRETRAINED_FLAT_NO_STEERING, GRUPolicy, Normalizer, load_policy
 
     params, stats, metadata = load_policy(PRETRAINED_FLAT)
     assert metadata["observation_version"] == "a1-pmtg-obs-v3"
@@ -240,8 +240,8 @@ def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
 
 def test_shipped_open_generalist_comes_from_the_flagship_run_and_walks_on_stairs():
     from envs import A1TerrainEnv
-    from policies import PRETRAINED_FLAT_NO_STEERING, PRETRAINED_OPEN_GENERALIST, GRUPolicy, Normalizer, load_policy
     from poet.rollout import run_episode
+    from policies import PRETRAINED_FLAT_NO_STEERING, PRETRAINED_OPEN_GENERALIST, GRUPolicy, Normalizer, load_policy
     from terrains.test_set import default_test_set
 
     params, stats, metadata = load_policy(PRETRAINED_OPEN_GENERALIST)

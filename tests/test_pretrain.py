@@ -1,7 +1,6 @@
 import csv
 import hashlib
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -9,10 +8,9 @@ import time
 
 import numpy as np
 import pytest
-from pathlib import Path
 
 from policies import load_policy
-from tests.conftest import ROOT, ray_start, run_poet
+from tests.conftest import ROOT, loopback_cluster, run_poet
 
 TINY = {
     "episode_steps": 60,
@@ -190,42 +188,11 @@ def test_pretrain_through_ray(tmp_path, tiny_config):
     assert len(metrics_rows(out)) == 1
 
 
-def kill_processes_mentioning(text: str) -> None:
-    """End the Ray processes of this test's cluster only (``ray stop`` would end every Ray on the machine)."""
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            command = (entry / "cmdline").read_bytes().decode(errors="replace")
-        except OSError:
-            continue
-        if text in command:
-            try:
-                os.kill(int(entry.name), signal.SIGKILL)
-            except OSError:
-                pass
-
-
 def test_cluster_on_loopback(tmp_path, tiny_config):
     """A head on 127.0.0.2, a second node on 127.0.0.3, and ``poet pretrain --address``; loopback only."""
-    import tempfile
-
-    port = "6391"
-    temp_dir = tempfile.mkdtemp(prefix="rayt", dir="/tmp")  # short: Ray's socket paths have a length limit
-    # poet.workers sets RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0 in this process (a local Ray then stays on
-    # 127.0.0.1); `ray start` of a second node refuses to run with it, so the cluster's nodes get 1.
-    env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="1")
-    try:
-        ray_start(env, "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1",
-                  "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp_dir}")
-        ray_start(env, f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1")
+    with loopback_cluster("6391", second_node=True) as address:
         out = tmp_path / "cluster_run"
         result = run_poet("pretrain", "--out", str(out), "--iterations", "1", "--no-progress", "--config",
-                          str(tiny_config), "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})
+                          str(tiny_config), "--address", address, env={"RAY_AUTH_MODE": "disabled"})
         assert result.returncode == 0, result.stderr
         assert len(metrics_rows(out)) == 1
-    finally:
-        kill_processes_mentioning(temp_dir)
-        import shutil
-
-        shutil.rmtree(temp_dir, ignore_errors=True)

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from poet.curricula.sources import REGIONS, Region, load_region
+from poet.curricula.parts.sources import REGIONS, Region, load_region
 
 
 def test_draws_lie_inside_the_bounds_and_cover_them():

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from envs.observation import OBSERVATION_SLICES
 from envs.commands import HEADING_GAIN
+from envs.observation import OBSERVATION_SLICES
 from poet.rollout import TRACKING_SKIP_STEPS, Shaping, ZeroPolicy, run_episode
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from poet.curricula.sfl import Settings, mix, top_levels
+from poet.curricula.teachers.sfl import Settings, mix, top_levels
 
 
 def test_the_buffer_keeps_the_levels_of_highest_learnability_first_on_ties():

@@ -9,8 +9,16 @@ import time
 import numpy as np
 import pytest
 
-from poet.sweep import (Sweep, SweepError, loop_time_left_s, parse_seeds, run_status, side_by_side, split_config,
-                        sweep_progress)
+from poet.sweep import (
+    Sweep,
+    SweepError,
+    loop_time_left_s,
+    parse_seeds,
+    run_status,
+    side_by_side,
+    split_config,
+    sweep_progress,
+)
 from tests.conftest import ROOT, run_poet
 from tests.test_curricula_runs import TINY, run_outcome
 
@@ -144,7 +152,7 @@ def write_progress_run(path, *, algorithm, seed, rows, budget=1000, checkpoint_c
     charging 100 steps per row to the minimal criterion and the rest to ARS updates (its free test steps left
     out), a hand-made test of distances 1 and 2 m at the last row (and 5 m on the broad set, which the status
     leaves out)."""
-    from poet.curricula.budget import Budget
+    from poet.curricula.engine.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed,

@@ -8,9 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from poet.curricula.population import Agent
-from poet.curricula.state import StateError, decode, encode
-from poet.curricula.teacher import Lesson, Report, Teacher
+from poet.curricula.engine.state import StateError, decode, encode
+from poet.curricula.interface.teacher import Lesson, Report, Teacher
+from poet.curricula.parts.population import Agent
 from policies.normalizer import RunningStats
 from tests.conftest import ROOT, run_poet
 from tests.test_curricula_runs import TINY, kill_after_two_iterations, rows, run_outcome
@@ -19,7 +19,7 @@ TOY = [sys.executable, "-c", "import sys, tests.toy_teacher; from poet.cli impor
 
 
 def test_a_class_that_is_not_a_whole_teacher_is_refused_at_registration():
-    from poet.curricula.algorithms import register
+    from poet.curricula.interface.registry import register
 
     class NoTell(Teacher):
         name = "no-tell"
@@ -41,7 +41,7 @@ def test_a_class_that_is_not_a_whole_teacher_is_refused_at_registration():
         def ask(self, rng):
             pass
 
-    with pytest.raises(ValueError, match="not a poet.curricula.teacher.Teacher subclass .it lacks start, tell, agents"):
+    with pytest.raises(ValueError, match="not a poet.curricula.interface.teacher.Teacher subclass .it lacks start, tell, agents"):
         register(Loose)
 
     class Nameless(NoTell):
@@ -126,7 +126,7 @@ def test_an_unknown_key_in_an_algorithm_section_is_one_line_and_writes_nothing(t
 
 
 def test_a_section_sets_its_own_algorithm_and_a_top_level_key_every_algorithm_that_has_it():
-    from poet.curricula.run_config import resolve
+    from poet.curricula.engine.run_config import resolve
 
     _, settings = resolve("quick", {"children": 3, "open-poet": {"children": 5}, "levels": {"levels_demote_m": 0.1}})
     assert settings["open-generalist"].children == 3 and settings["open-poet"].children == 5
@@ -138,9 +138,9 @@ def test_a_section_sets_its_own_algorithm_and_a_top_level_key_every_algorithm_th
 def test_the_gymnasium_wrapper_draws_terrains_from_a_teacher_and_tells_it_each_lesson():
     import tests.toy_teacher  # noqa: F401 - registers always-flat
     from envs import A1TerrainEnv
-    from poet.curricula.gym_wrapper import TeacherEnv
-    from poet.curricula.random_terrains import DomainRandomisation, Settings
-    from poet.curricula.run_config import budget_config
+    from poet.curricula.engine.gym_wrapper import TeacherEnv
+    from poet.curricula.engine.run_config import budget_config
+    from poet.curricula.teachers.random import DomainRandomisation, Settings
 
     config = budget_config("quick", {"ars_steps": 1})
     env = TeacherEnv(A1TerrainEnv(max_steps=5), DomainRandomisation, settings=Settings(population=3), config=config,
@@ -165,7 +165,7 @@ def test_the_gymnasium_wrapper_draws_terrains_from_a_teacher_and_tells_it_each_l
         assert np.allclose(env.env.encoding, archive.env(5).encoding) and archive.active_ids() == [3, 4, 5]
     finally:
         env.close()
-    from poet.curricula.open_generalist import OpenGeneralist
+    from poet.curricula.teachers.open_generalist import OpenGeneralist
 
     inner = A1TerrainEnv(max_steps=5)
     try:
@@ -177,9 +177,9 @@ def test_the_gymnasium_wrapper_draws_terrains_from_a_teacher_and_tells_it_each_l
 
 def test_the_gymnasium_wrapper_marks_plrs_scoring_episodes_and_replays_its_buffer():
     from envs import A1TerrainEnv
-    from poet.curricula.gym_wrapper import TeacherEnv
-    from poet.curricula.plr import PrioritisedLevelReplay, Settings
-    from poet.curricula.run_config import budget_config
+    from poet.curricula.engine.gym_wrapper import TeacherEnv
+    from poet.curricula.engine.run_config import budget_config
+    from poet.curricula.teachers.plr import PrioritisedLevelReplay, Settings
 
     config = budget_config("quick", {"ars_steps": 1})
     env = TeacherEnv(A1TerrainEnv(max_steps=5), PrioritisedLevelReplay, config=config, seed=2,

@@ -2,9 +2,9 @@
 
 import dataclasses
 
-from poet.curricula.algorithms import register
-from poet.curricula.population import Agent
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.interface.registry import register
+from poet.curricula.interface.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.parts.population import Agent
 from terrains import FLAT
 
 

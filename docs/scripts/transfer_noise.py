@@ -2,7 +2,7 @@
 
     python docs/scripts/transfer_noise.py POLICY_A POLICY_B [--draws 10] [--episodes N] [--json FILE]
 
-A transfer (poet/curricula/transfers.py) scores every agent on an env's
+A transfer (poet/curricula/parts/transfers.py) scores every agent on an env's
 ``eval_episodes`` (2) fixed episodes, the same for every agent, and moves the
 env to the challenger only if its mean objective beats the incumbent's by
 ``transfer_margin``. Here the two agents meet 8 grid cells (levels 3 and 6
@@ -23,12 +23,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import numpy as np  # noqa: E402
 
 from policies import load_policy  # noqa: E402
-from poet.curricula.budget import PURPOSES  # noqa: E402
-from poet.curricula.environment import Environment  # noqa: E402
-from poet.curricula.population import Agent  # noqa: E402
-from poet.curricula.run_config import CurriculumConfig  # noqa: E402
-from poet.curricula.scoring import score_agents  # noqa: E402
-from poet.curricula.sources import load_grid  # noqa: E402
+from poet.curricula.engine.budget import PURPOSES  # noqa: E402
+from poet.curricula.parts.environment import Environment  # noqa: E402
+from poet.curricula.parts.population import Agent  # noqa: E402
+from poet.curricula.engine.run_config import CurriculumConfig  # noqa: E402
+from poet.curricula.engine.scoring import score_agents  # noqa: E402
+from poet.curricula.parts.sources import load_grid  # noqa: E402
 from poet.workers import LocalPool  # noqa: E402
 
 parser = argparse.ArgumentParser()

@@ -14,11 +14,11 @@ A run is a loop of iterations.  In each, the engine
 
 The teacher keeps what it needs in ``self.state``, an instance of its
 ``State`` dataclass, which the checkpoint saves and restores exactly
-(``poet.curricula.state``); its options are an instance of its
+(``poet.curricula.engine.state``); its options are an instance of its
 ``Settings`` dataclass, read from its own config section.  Whatever it
 needs to decide (score agents, make envs, the archive of every env the run
 trained on, the grid) comes through the ``School`` it is built with
-(``poet.curricula.school``).  ``docs/adding-a-curriculum.md`` writes the
+(``poet.curricula.engine.school``).  ``docs/adding-a-curriculum.md`` writes the
 smallest one out.
 """
 
@@ -30,8 +30,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from poet.curricula.environment import Environment
-from poet.curricula.population import Agent
+from poet.curricula.parts.environment import Environment
+from poet.curricula.parts.population import Agent
 
 
 @dataclasses.dataclass
@@ -85,7 +85,7 @@ class StepResult:
     """What one trainee's ARS step did: its rollouts (2 per direction: +, -), the size of the update it made
     to the parameters (or would have made, for a scoring step), the env steps it took, ``agent``, a copy of
     the agent after the step, and ``env_update_norms``, per env id the size of the update its directions alone
-    make (``poet.curricula.level_scores.update_size``)."""
+    make (``poet.curricula.parts.level_scores.update_size``)."""
 
     agent: Agent
     rollouts: tuple
@@ -131,10 +131,8 @@ class Teacher(abc.ABC):
     ``start``, ``ask``, ``tell`` and ``agents``; ``register`` checks that they do.
 
     ``uses_grid``: it reads the hand-made grid (``school.grid``).
-    ``scores_agents``: it scores agents itself (``school.score``), so it
-    needs this toolkit's learner and cannot drive another one through the
-    gymnasium wrapper (``poet.curricula.gym_wrapper``).
     ``logs``: its own CSV logs beside ``progress.csv``, name -> columns.
+    A teacher that scores agents itself subclasses ``ScoresAgents`` instead.
     """
 
     name: ClassVar[str] = ""
@@ -142,7 +140,6 @@ class Teacher(abc.ABC):
     Settings: ClassVar[type] = NoSettings
     State: ClassVar[type] = type(None)
     uses_grid: ClassVar[bool] = False
-    scores_agents: ClassVar[bool] = False
     logs: ClassVar[dict] = {}
 
     def __init__(self, school, settings=None):
@@ -171,6 +168,13 @@ class Teacher(abc.ABC):
         return self.school.archive.active_ids()
 
 
+class ScoresAgents(Teacher, abc.ABC):
+    """A teacher that scores agents itself, on fixed evaluation episodes (``school.score``,
+    ``school.score_pairs``): the minimal criterion, transfers, grid cells, a ladder's promotions.  It needs this
+    toolkit's learner, so the gymnasium wrapper (``poet.curricula.engine.gym_wrapper``) refuses it, and the
+    school refuses to score for a teacher that is not one."""
+
+
 REQUIRED = ("start", "ask", "tell", "agents")
 
 
@@ -179,7 +183,7 @@ def check_teacher(cls) -> None:
     label = getattr(cls, "__name__", repr(cls))
     if not isinstance(cls, type) or not issubclass(cls, Teacher):
         missing = [m for m in REQUIRED if not callable(getattr(cls, m, None))]
-        raise ValueError(f"{label} is not a poet.curricula.teacher.Teacher subclass"
+        raise ValueError(f"{label} is not a poet.curricula.interface.teacher.Teacher subclass"
                          + (f" (it lacks {', '.join(missing)})" if missing else ""))
     missing = sorted(getattr(cls, "__abstractmethods__", ()))
     if missing:

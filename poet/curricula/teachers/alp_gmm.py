@@ -12,7 +12,7 @@ mean ARS objective of its rollouts in the iteration; its ALP is |return -
 return of the nearest earlier task| (``absolute_learning_progress``; 0
 while there are at most 5 earlier tasks, as the reference code).  Every
 ``fit_every`` tasks, mixtures of ``min_components``..``max_components``
-components (full covariance, ``poet.curricula.gaussian_mixture``: EM in an
+components (full covariance, ``poet.curricula.parts.gaussian_mixture``: EM in an
 order of operations no CPU changes) are fitted on the last ``fit_every``
 (task, ALP) points and the one with the lowest AIC is kept.  Defaults are the
 paper's and its reference code's (20% random tasks, AIC, 2 to 9
@@ -26,11 +26,11 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula import gaussian_mixture
-from poet.curricula.level_scores import level_numbers
-from poet.curricula.population import Agent
-from poet.curricula.sources import RandomBox
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.interface.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.parts import gaussian_mixture
+from poet.curricula.parts.level_scores import level_numbers
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.sources import RandomBox
 from terrains import ENCODING_SIZE
 
 EARLIER_TASKS_BEFORE_ALP = 5  # the reference code computes ALP once it has more than 5 earlier tasks

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.curricula.environment import Environment
-from poet.curricula.sources import dominant_type
+from poet.curricula.parts.environment import Environment
+from poet.curricula.parts.sources import dominant_type
 from terrains import ENCODING_NAMES
 
 ARCHIVE_COLUMNS = ("env_id", "name", *ENCODING_NAMES, "dominant_type", "parent", "created", "novelty",
@@ -41,6 +41,7 @@ class Archive:
 
     def __init__(self, entries=()):
         self.entries: dict[int, ArchiveEntry] = {}
+        self._unadded: set[int] = set()  # ids given by new_id to envs not added yet
         for entry in entries:
             self.entries[entry.env.id] = entry
 
@@ -54,6 +55,7 @@ class Archive:
         if env.id in self.entries:
             raise ValueError(f"env {env.id} is already in the archive")
         self.entries[env.id] = ArchiveEntry(env, float(novelty), float(criterion_score))
+        self._unadded.discard(env.id)
 
     def env(self, env_id: int) -> Environment:
         return self.entries[env_id].env
@@ -72,8 +74,21 @@ class Archive:
     def active_ids(self) -> list[int]:
         return [i for i, e in self.entries.items() if e.status == "active"]
 
-    def next_id(self) -> int:
-        return max(self.entries, default=-1) + 1
+    def new_id(self) -> int:
+        """The id of a new env: above every archived env and every env given an id and not added yet, so
+        that envs made before one is added differ."""
+        env_id = max([*self.entries, *self._unadded], default=-1) + 1
+        self._unadded.add(env_id)
+        return env_id
+
+    def release(self, env_id: int) -> None:
+        """Give back the id of an env that will not be added (a rejected child), for the next new env."""
+        self._unadded.discard(env_id)
+
+    def release_unadded(self) -> None:
+        """Give back every id of an env not added: the engine calls it between iterations, so the ids an
+        iteration gives depend only on the archive, as they do when a run resumes from its checkpoint."""
+        self._unadded.clear()
 
     def to_json(self) -> list:
         return [e.to_json() for e in self.entries.values()]

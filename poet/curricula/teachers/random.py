@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.population import Agent
-from poet.curricula.sources import BoxSettings
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.interface.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.sources import BoxSettings
 
 
 @dataclasses.dataclass

@@ -18,7 +18,7 @@ import typing
 
 import numpy as np
 
-from poet.curricula.population import Agent
+from poet.curricula.parts.population import Agent
 from policies.normalizer import RunningStats
 
 

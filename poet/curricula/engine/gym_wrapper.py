@@ -23,11 +23,11 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
-from poet.curricula.archive import Archive
-from poet.curricula.budget import Budget
-from poet.curricula.population import Agent
-from poet.curricula.school import School, iteration_rng
-from poet.curricula.teacher import Rollout, StepResult
+from poet.curricula.engine.budget import Budget
+from poet.curricula.engine.school import School, iteration_rng
+from poet.curricula.interface.teacher import Rollout, ScoresAgents, StepResult
+from poet.curricula.parts.archive import Archive
+from poet.curricula.parts.population import Agent
 
 
 class TeacherEnv(gymnasium.Wrapper):
@@ -44,16 +44,16 @@ class TeacherEnv(gymnasium.Wrapper):
         from policies.network import NUM_PARAMETERS
         from policies.normalizer import RunningStats
 
-        if teacher.scores_agents:
+        if issubclass(teacher, ScoresAgents):
             raise ValueError(f"teacher {teacher.name!r} scores agents itself, so it needs poet's ARS learner "
                              "(poet run); the gymnasium wrapper takes teachers that only read episodes")
         if config is None:
-            from poet.curricula.run_config import budget_config
+            from poet.curricula.engine.run_config import budget_config
 
             config = budget_config("quick")
         grid = []
         if teacher.uses_grid:
-            from poet.curricula.sources import DEFAULT_GRID, load_grid
+            from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
 
             grid = load_grid(config.grid_file or DEFAULT_GRID)
         placeholder = Agent("learner", np.zeros(NUM_PARAMETERS), RunningStats(), origin="the learner outside")
@@ -61,6 +61,7 @@ class TeacherEnv(gymnasium.Wrapper):
                              init_agent=placeholder, grid=grid)
         self.teacher = teacher(self.school, settings)
         self.teacher.start()
+        self.school.archive.release_unadded()
         self.iteration = 0
         self._lesson, self._queue, self._episodes = None, [], None
         self._current, self._return, self._visits = None, 0.0, {}
@@ -98,6 +99,7 @@ class TeacherEnv(gymnasium.Wrapper):
                 results = [[StepResult(trainee.agent.copy(), tuple(self._episodes[k][i]))
                             for i, trainee in enumerate(step)] for k, step in enumerate(self._lesson.steps)]
                 self.teacher.tell(self._lesson, results)
+                self.school.archive.release_unadded()
                 self.iteration += 1
         return observation, reward, terminated, truncated, {**info, "teacher_env_id": env.id,
                                                              "teacher_iteration": self.iteration,

@@ -8,7 +8,7 @@ buffer's (drawn uniformly, without repeats) with probability
 (``RandomBox``, or the config's ``region``); the agent trains on them in
 ``ars_steps`` batched ARS steps.  Every ``refresh_every`` iterations the
 buffer is refilled with the ``keep`` levels of highest learnability p (1 -
-p) (``poet.curricula.level_scores``; p the success rate of a level's
+p) (``poet.curricula.parts.level_scores``; p the success rate of a level's
 rollouts, kicked ones left out) among the candidates scored since the last
 refill and the buffer's own levels.  The candidates are, with
 ``score_from = "training"``, the fresh levels the agent trained on, scored
@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.level_scores import learnability, level_numbers
-from poet.curricula.population import Agent
-from poet.curricula.sources import BoxSettings
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.interface.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.parts.level_scores import learnability, level_numbers
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.sources import BoxSettings
 
 SCORE_FROM = ("training", "rollouts")
 

@@ -12,10 +12,10 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.open_poet import pair_lesson
-from poet.curricula.population import Member, Population
-from poet.curricula.teacher import Report, Teacher
-from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, transfers_due
+from poet.curricula.interface.teacher import Report, ScoresAgents
+from poet.curricula.parts.population import Member, Population
+from poet.curricula.parts.transfers import TRANSFER_COLUMNS, TransferSettings, transfers_due
+from poet.curricula.teachers.open_poet import pair_lesson
 
 
 @dataclasses.dataclass
@@ -33,13 +33,12 @@ class State:
     pairs: Population
 
 
-class ClosePoet(Teacher):
+class ClosePoet(ScoresAgents):
     name = "close-poet"
     description = "Alg. 4: POET's pairs and transfers on the fixed grid"
     Settings = Settings
     State = State
     uses_grid = True
-    scores_agents = True
     logs = {"transfers": TRANSFER_COLUMNS}
 
     def start(self) -> None:

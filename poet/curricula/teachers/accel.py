@@ -1,6 +1,6 @@
 """ACCEL (Parker-Holder et al. 2022, "Evolving Curricula with Regret-Based Environment Design"), for ARS.
 
-Robust PLR (``poet.curricula.plr``) whose replayed levels are edited: after
+Robust PLR (``poet.curricula.teachers.plr``) whose replayed levels are edited: after
 each replay step, every level it trained on is edited ``edits`` times by
 the toolkit's mutation (``Mutation``: each entry moves with
 ``mutation_probability`` by U(-``mutation_scale``, ``mutation_scale``)), the
@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula import plr
-from poet.curricula.sources import MutationSettings
-from poet.curricula.teacher import Trainee
+from poet.curricula.interface.teacher import Trainee
+from poet.curricula.parts.sources import MutationSettings
+from poet.curricula.teachers import plr
 
 
 @dataclasses.dataclass

@@ -12,10 +12,10 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.criterion import MinimalCriterion
-from poet.curricula.environment import Environment
-from poet.curricula.novelty import novelties
-from poet.curricula.sources import MutationSettings
+from poet.curricula.parts.criterion import MinimalCriterion
+from poet.curricula.parts.environment import Environment
+from poet.curricula.parts.novelty import novelties
+from poet.curricula.parts.sources import MutationSettings
 
 
 @dataclasses.dataclass
@@ -56,9 +56,8 @@ def admit_child(school, rng: np.random.Generator, agents: list, parents: list[in
     archive = school.archive
     parents = sorted(set(parents))
     encodings = [archive.env(i).encoding for i in parents]
-    first_id = archive.next_id()
-    children = [school.make_env(encoding, parent=parents[p], id=first_id + k)
-                for k, (p, encoding) in enumerate(settings.mutation().children(encodings, settings.children, rng))]
+    children = [school.make_env(encoding, parent=parents[p])
+                for p, encoding in settings.mutation().children(encodings, settings.children, rng)]
     table = school.score(agents, children, purpose="criterion")
     best_scores, best_agents = table.score.max(axis=0), table.score.argmax(axis=0)
     if len({agent.fingerprint() for agent in agents}) > 1:
@@ -69,10 +68,15 @@ def admit_child(school, rng: np.random.Generator, agents: list, parents: list[in
     passing = np.flatnonzero(settings.criterion().filter(best_scores))
     seen = Admission(int(len(passing)), [round(float(s), 3) for s in best_scores])
     if len(passing) == 0:
+        for rejected in children:
+            archive.release(rejected.id)
         return None, -1, seen
     novelty = novelties([children[i].encoding for i in passing], archive.encodings(), k=settings.novelty_k)
     chosen = int(passing[int(np.argmax(novelty))])  # argmax: the first of equals, so ties are deterministic
     child = children[chosen]
+    for rejected in children:
+        if rejected is not child:
+            archive.release(rejected.id)
     archive.add(child, novelty=float(novelty.max()), criterion_score=float(best_scores[chosen]))
     archive.record_best(child.id, agents[int(best_agents[chosen])].name, float(best_scores[chosen]))
     return child, int(best_agents[chosen]), seen

@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.population import Agent
-from poet.curricula.progression import next_level
-from poet.curricula.stepping import check_generalist_step, generalist_lesson
-from poet.curricula.teacher import Report, Teacher
+from poet.curricula.interface.teacher import Report, ScoresAgents
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.progression import next_level
+from poet.curricula.parts.stepping import check_generalist_step, generalist_lesson
 
 
 @dataclasses.dataclass
@@ -52,13 +52,12 @@ def ladders(grid) -> dict[str, list[int]]:
     return out
 
 
-class TerrainLevels(Teacher):
+class TerrainLevels(ScoresAgents):
     name = "levels"
     description = "baseline: one agent, four ladders of terrain levels, promoted and demoted"
     Settings = Settings
     State = State
     uses_grid = True
-    scores_agents = True
 
     def start(self) -> None:
         cells = []

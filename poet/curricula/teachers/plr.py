@@ -1,7 +1,7 @@
 """Robust prioritised level replay (Jiang et al. 2021, "Replay-Guided Adversarial Environment Design"), for ARS.
 
 Start: the pre-trained agent and an empty buffer of levels
-(``poet.curricula.level_replay``).  Each of an iteration's ``ars_steps``
+(``poet.curricula.parts.level_replay``).  Each of an iteration's ``ars_steps``
 ARS steps is, once the buffer is ``minimum_fill`` full, a replay step with
 probability ``replay_probability`` and otherwise an exploration step:
 
@@ -18,7 +18,7 @@ probability ``replay_probability`` and otherwise an exploration step:
   scored from the very rollouts it trains on and no step goes to scoring
   alone (ACCEL's edited children likewise).
 
-A level's score is one of ``poet.curricula.level_scores`` (``level_score``),
+A level's score is one of ``poet.curricula.parts.level_scores`` (``level_score``),
 read from the ARS rollouts on it, which stand in for the critic PLR ranks
 levels with.  Defaults are the reference code's BipedalWalker ones
 (facebookresearch/dcd: replay 0.5, temperature 0.1, staleness 0.5, fill
@@ -30,11 +30,11 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.level_replay import Level, admit, draw_replay
-from poet.curricula.level_scores import check_level_score, level_numbers, score_level
-from poet.curricula.population import Agent
-from poet.curricula.sources import RandomBox
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.interface.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.parts.level_replay import Level, admit, draw_replay
+from poet.curricula.parts.level_scores import check_level_score, level_numbers, score_level
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.sources import RandomBox
 
 
 @dataclasses.dataclass

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
-from poet.curricula.population import Member, Population
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
-from poet.curricula.transfers import TRANSFER_COLUMNS, TransferSettings, transfers_due
+from poet.curricula.interface.teacher import Lesson, Report, ScoresAgents, Trainee
+from poet.curricula.parts.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
+from poet.curricula.parts.population import Member, Population
+from poet.curricula.parts.transfers import TRANSFER_COLUMNS, TransferSettings, transfers_due
 from terrains import FLAT
 
 
@@ -39,12 +39,11 @@ def pair_lesson(school, pairs: Population) -> Lesson:
     return Lesson.repeated(trainees, school.config.ars_steps)
 
 
-class OpenPoet(Teacher):
+class OpenPoet(ScoresAgents):
     name = "open-poet"
     description = "Alg. 3: POET, envs and agents coevolve (mutation, minimal criterion, novelty, transfers)"
     Settings = Settings
     State = State
-    scores_agents = True
     logs = {"transfers": TRANSFER_COLUMNS}
 
     def _agent_name(self) -> str:

@@ -173,7 +173,9 @@ MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
 def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfig, dict]:
     """(the engine's config, every teacher's settings by algorithm name) of budget ``budget`` with
     ``overrides`` on top; ConfigError (one line) for an unknown budget, key or section, or a bad value."""
-    from poet.curricula.algorithms import TEACHERS
+    from poet.curricula.interface.registry import teachers
+
+    TEACHERS = teachers()
 
     if budget not in BUDGETS:
         raise ConfigError(f"unknown budget {budget!r}; choose from {sorted(BUDGETS)}")

@@ -7,7 +7,7 @@ teacher makes envs, copies the init agent and scores agents through it;
 the engine runs lessons through ``School.train`` (ARS, ``poet.ars``).
 
 Every random choice a teacher makes comes from the iteration's ``rng``
-(``poet.curricula.engine``); evaluation episodes have fixed seeds
+(``poet.curricula.engine.loop``); evaluation episodes have fixed seeds
 (``Environment.evaluation_episodes``), so scores are a pure function of
 the agents and envs.
 """
@@ -17,12 +17,12 @@ from __future__ import annotations
 import numpy as np
 
 from poet.ars import Pair, ars_iteration
-from poet.curricula.archive import Archive
-from poet.curricula.budget import PURPOSES, Budget
-from poet.curricula.environment import Environment
-from poet.curricula.population import Agent
-from poet.curricula.scoring import EpisodeJob, ScoreTable, run_jobs, score_agents
-from poet.curricula.teacher import Lesson, Rollout, StepResult
+from poet.curricula.engine.budget import PURPOSES, Budget
+from poet.curricula.engine.scoring import EpisodeJob, ScoreTable, run_jobs, score_agents
+from poet.curricula.interface.teacher import Lesson, Rollout, StepResult
+from poet.curricula.parts.archive import Archive
+from poet.curricula.parts.environment import Environment
+from poet.curricula.parts.population import Agent
 
 
 def iteration_rng(seed: int, iteration: int, purpose: int = 0) -> np.random.Generator:
@@ -33,11 +33,12 @@ def iteration_rng(seed: int, iteration: int, purpose: int = 0) -> np.random.Gene
 
 class School:
     """One run's services to its teacher.  ``iteration`` is the engine's current iteration; ``ars_step`` the
-    number of ARS steps taken (it seeds the next step's directions)."""
+    number of ARS steps taken (it seeds the next step's directions).  ``scoring``: whether the teacher scores
+    agents itself (a ``ScoresAgents`` teacher); ``score`` refuses to otherwise."""
 
     def __init__(self, *, config, seed: int, pool, budget: Budget, archive: Archive, init_agent: Agent | None,
-                 grid: list[dict] = ()):
-        self.config, self.seed, self.pool = config, int(seed), pool
+                 grid: list[dict] = (), scoring: bool = False):
+        self.config, self.seed, self.pool, self.scoring = config, int(seed), pool, bool(scoring)
         self.budget, self.archive, self.grid = budget, archive, list(grid)
         self._init_agent = init_agent
         self.iteration = 0
@@ -51,11 +52,10 @@ class School:
         """A copy of the init policy named ``name``."""
         return self._init_agent.copy(name=name)
 
-    def make_env(self, encoding, *, parent: int | None = None, name: str = "", id: int | None = None,
-                 terrain_seeds: int = 0) -> Environment:
-        """An env with the archive's next id (or ``id``) and ``terrain_seeds`` terrain seeds (0 = the config's
-        ``terrain_seeds_per_env``) drawn from (run seed, id); not added."""
-        return Environment.make(self.archive.next_id() if id is None else id, encoding, run_seed=self.seed,
+    def make_env(self, encoding, *, parent: int | None = None, name: str = "", terrain_seeds: int = 0) -> Environment:
+        """An env with a new id from the archive (``Archive.new_id``) and ``terrain_seeds`` terrain seeds (0 =
+        the config's ``terrain_seeds_per_env``) drawn from (run seed, id); not added."""
+        return Environment.make(self.archive.new_id(), encoding, run_seed=self.seed,
                                 parent=parent, created=self.iteration, name=name,
                                 seeds_per_env=terrain_seeds or self.config.terrain_seeds_per_env)
 
@@ -63,6 +63,7 @@ class School:
     def score(self, agents: list[Agent], envs: list[Environment], *, purpose: str, episodes: int = 0) -> ScoreTable:
         """Every agent on every env, ``episodes`` fixed episodes each (0 = ``eval_episodes``), in one batch;
         the steps are charged to ``purpose`` (evaluation, criterion or transfer)."""
+        self._check_scoring()
         code = PURPOSES.index(purpose)
         table = score_agents(self.pool, agents, envs, episodes=episodes or self.config.eval_episodes,
                              run_seed=self.seed, purpose=code, settings=self.evaluation_settings,
@@ -76,6 +77,7 @@ class School:
 
         ``fresh``: on a second set of fixed episodes, not the ones ``score`` uses for ``purpose``.
         """
+        self._check_scoring()
         code = PURPOSES.index(purpose) + (len(PURPOSES) if fresh else 0)
         jobs = [EpisodeJob(i, env.encoding, terrain_seed, seed)
                 for i, env in enumerate(envs)
@@ -83,6 +85,11 @@ class School:
         outcomes, steps = run_jobs(self.pool, agents, jobs, settings=self.evaluation_settings, shaping=self.shaping)
         self.budget.add(purpose, steps)
         return np.array([o.objective for o in outcomes]).reshape(len(envs), -1).mean(axis=1)
+
+    def _check_scoring(self) -> None:
+        if not self.scoring:
+            raise TypeError("this teacher scores agents but is not a ScoresAgents teacher "
+                            "(poet.curricula.interface.teacher.ScoresAgents)")
 
     # ------------------------------------------------------------ training
     def train(self, lesson: Lesson) -> list[list[StepResult]]:

@@ -1,4 +1,4 @@
-"""The curriculum loop: a teacher (``poet.curricula.teacher``) and the ARS learner, until the budget is spent.
+"""The curriculum loop: a teacher (``poet.curricula.interface.teacher``) and the ARS learner, until the budget is spent.
 
 Each iteration: the teacher's lesson (``ask``), ARS runs it
 (``School.train``), the teacher is told (``tell``), then the test set when
@@ -38,17 +38,29 @@ from pathlib import Path
 import numpy as np
 
 from poet.config import ConfigError
-from poet.curricula.archive import Archive
-from poet.curricula.budget import PURPOSES, Budget
-from poet.curricula.heldout import TEST_COLUMNS, HeldOutTests
-from poet.curricula.population import Agent
-from poet.curricula.run_config import resolve, stored_config
-from poet.curricula.school import School, iteration_rng, lesson_numbers
-from poet.curricula.sources import DEFAULT_GRID, load_grid
-from poet.curricula.state import StateError, decode, encode
-from poet.rundir import (RunDirectoryError, append_csv, csv_header, read_checkpoint, read_run_json, require_new,
-                         run_status, start_csv, truncate_csv, warn_if_other_arithmetic, write_checkpoint,
-                         write_run_json)
+from poet.curricula.engine.budget import PURPOSES, Budget
+from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
+from poet.curricula.engine.run_config import resolve, stored_config
+from poet.curricula.engine.school import School, iteration_rng, lesson_numbers
+from poet.curricula.engine.state import StateError, decode, encode
+from poet.curricula.interface.teacher import ScoresAgents
+from poet.curricula.parts.archive import Archive
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
+from poet.rundir import (
+    RunDirectoryError,
+    append_csv,
+    csv_header,
+    read_checkpoint,
+    read_run_json,
+    require_new,
+    run_status,
+    start_csv,
+    truncate_csv,
+    warn_if_other_arithmetic,
+    write_checkpoint,
+    write_run_json,
+)
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
@@ -147,7 +159,7 @@ class CurriculumRun:
 
     def school(self, pool, budget: Budget, archive: Archive) -> School:
         return School(config=self.config, seed=self.seed, pool=pool, budget=budget, archive=archive,
-                      init_agent=self._init_agent, grid=self.grid)
+                      init_agent=self._init_agent, grid=self.grid, scoring=issubclass(self.algorithm, ScoresAgents))
 
     def rng(self, iteration: int, purpose: int = 0) -> np.random.Generator:
         """The generator of an iteration's random choices (``school.iteration_rng``)."""
@@ -170,6 +182,7 @@ class CurriculumRun:
             school = self.school(pool, state.budget, Archive())
             teacher = self.algorithm(school, self.settings)
             teacher.start()
+            school.archive.release_unadded()
             self._test(pool, state, teacher.agents())
             self._save(state, school, teacher)
         started = time.perf_counter() - state.wall_time
@@ -185,6 +198,7 @@ class CurriculumRun:
             lesson = teacher.ask(self.rng(state.iteration))
             results = school.train(lesson)
             report = teacher.tell(lesson, results)
+            school.archive.release_unadded()
             state.iteration += 1
             state.wall_time = time.perf_counter() - started
             if state.budget.exhausted:

@@ -25,9 +25,9 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.level_scores import success_rate
-from poet.curricula.population import Agent
-from poet.curricula.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.interface.teacher import Lesson, Report, Teacher, Trainee
+from poet.curricula.parts.level_scores import success_rate
+from poet.curricula.parts.population import Agent
 from terrains import ENCODING_NAMES, ENCODING_SIZE
 
 

@@ -9,7 +9,7 @@ same steps per iteration.
 
 from __future__ import annotations
 
-from poet.curricula.teacher import Lesson, Trainee
+from poet.curricula.interface.teacher import Lesson, Trainee
 
 GENERALIST_STEPS = ("sequential", "batched")
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import csv
 
-from poet.curricula.environment import derived_seed
-from poet.curricula.scoring import EpisodeJob, run_jobs
+from poet.curricula.engine.scoring import EpisodeJob, run_jobs
+from poet.curricula.parts.environment import derived_seed
 
 TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m",
                 "fell", "final_heading_deg", "test_set", "at_budget")

@@ -15,10 +15,16 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.grid_sampling import (GridScores, SamplingSettings, best_of_exploration, exploration_lesson,
-                                          grid_start, sample_start_and_destination)
-from poet.curricula.population import Agent
-from poet.curricula.teacher import Report, Teacher
+from poet.curricula.interface.teacher import Report, ScoresAgents
+from poet.curricula.parts.grid_sampling import (
+    GridScores,
+    SamplingSettings,
+    best_of_exploration,
+    exploration_lesson,
+    grid_start,
+    sample_start_and_destination,
+)
+from poet.curricula.parts.population import Agent
 
 
 @dataclasses.dataclass
@@ -39,13 +45,12 @@ class State:
     samples: list[list[int]] = dataclasses.field(default_factory=list)  # this iteration's (start, destination)
 
 
-class Specialists(Teacher):
+class Specialists(ScoresAgents):
     name = "specialists"
     description = "Alg. 1: one agent per grid cell, MAP-Elites style"
     Settings = Settings
     State = State
     uses_grid = True
-    scores_agents = True
 
     def start(self) -> None:
         cells, agents, scores = grid_start(self.school, with_agents=True)

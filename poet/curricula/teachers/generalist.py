@@ -12,12 +12,17 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.grid_sampling import (GridScores, SamplingSettings, best_of_exploration, exploration_lesson,
-                                          grid_start, sample_start_and_destination)
-from poet.curricula.population import Agent
-from poet.curricula.specialists import cell_progress
-from poet.curricula.teacher import Report, Teacher
-
+from poet.curricula.interface.teacher import Report, ScoresAgents
+from poet.curricula.parts.grid_sampling import (
+    GridScores,
+    SamplingSettings,
+    best_of_exploration,
+    exploration_lesson,
+    grid_start,
+    sample_start_and_destination,
+)
+from poet.curricula.parts.population import Agent
+from poet.curricula.teachers.specialists import cell_progress
 
 Settings = SamplingSettings
 
@@ -30,13 +35,12 @@ class State:
     destination: int = 0  # this iteration's cell
 
 
-class Generalist(Teacher):
+class Generalist(ScoresAgents):
     name = "generalist"
     description = "Alg. 2: one agent trained on sampled grid cells"
     Settings = Settings
     State = State
     uses_grid = True
-    scores_agents = True
 
     def start(self) -> None:
         cells, _, scores = grid_start(self.school, with_agents=False)

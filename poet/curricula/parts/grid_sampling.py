@@ -12,8 +12,8 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.population import Agent
-from poet.curricula.teacher import Lesson, Trainee
+from poet.curricula.interface.teacher import Lesson, Trainee
+from poet.curricula.parts.population import Agent
 
 SAMPLING_MODES = ("uniform", "weighted")
 
@@ -86,6 +86,7 @@ def grid_start(school, *, with_agents: bool) -> tuple[list[int], list, GridScore
     flat = school.make_env((0.0,) * 8)
     table = school.score([school.init_agent("init")], envs + [flat], purpose="evaluation")
     scores = GridScores([float(s) for s in table.score[0, :-1]], float(table.score[0, -1]))
+    school.archive.release(flat.id)  # scored, not trained on
     for index, env in enumerate(envs):
         school.archive.record_best(env.id, "init", scores.cells[index])
     return [env.id for env in envs], agents, scores

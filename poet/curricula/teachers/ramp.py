@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.curricula.population import Agent
-from poet.curricula.progression import ramp_advance, ramp_encoding
-from poet.curricula.sources import dominant_type
-from poet.curricula.stepping import check_generalist_step, generalist_lesson
-from poet.curricula.teacher import Report, Teacher
+from poet.curricula.interface.teacher import Report, ScoresAgents
+from poet.curricula.parts.population import Agent
+from poet.curricula.parts.progression import ramp_advance, ramp_encoding
+from poet.curricula.parts.sources import dominant_type
+from poet.curricula.parts.stepping import check_generalist_step, generalist_lesson
 from terrains import FLAT, validate_encoding
 
 
@@ -74,13 +74,12 @@ def _line_name(target) -> str:
     return f"ramp_{dominant_type(target)}"
 
 
-class Ramp(Teacher):
+class Ramp(ScoresAgents):
     name = "ramp"
     description = "baseline: one agent, from flat ground towards target terrains, a step on each success"
     Settings = Settings
     State = State
     uses_grid = True  # the default targets are the grid's hardest cells
-    scores_agents = True
 
     def start(self) -> None:
         lines = targets(self.settings, self.school.grid)

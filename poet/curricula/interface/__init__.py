@@ -1,0 +1,1 @@
+"""The teacher interface (``teacher``) and the registry of teachers by name (``registry``)."""
