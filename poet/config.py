@@ -60,3 +60,20 @@ def load_config(cls, path) -> object:
     except ValueError as error:
         raise ConfigError(str(error)) from None
     return from_dict(cls, data, where=f"config {path.name}")
+
+
+def read_config_file(path, what: str = "config file") -> dict:
+    """The JSON object in the file ``path``; ConfigError (one line, naming it as ``what``) if it is missing, is
+    not JSON or holds something else."""
+    import json
+
+    path = Path(path)
+    try:
+        document = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{what} {path} does not exist") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ConfigError(f"{what} {path} is not valid JSON: {error}".splitlines()[0]) from None
+    if not isinstance(document, dict):
+        raise ConfigError(f"{what} {path} must hold a JSON object")
+    return document

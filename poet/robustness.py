@@ -176,7 +176,7 @@ def summarise(rows: list[dict]):
 
 def plot_test(summary, test: str, out_png) -> Path:
     """Survival (top) and mean distance (bottom) against the level, one line per policy (per type for roughness)."""
-    from poet.plots import _pyplot, _save
+    from poet.analysis.plots import _pyplot, _save
 
     plt = _pyplot()
     rows = summary[summary["test"] == test]

@@ -1,7 +1,6 @@
 """ALP-GMM's rules on hand-made numbers."""
 
 import numpy as np
-import pytest
 
 from poet.curricula.teachers.alp_gmm import Mixture, absolute_learning_progress, draw_from_mixture, fit_mixture
 

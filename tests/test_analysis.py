@@ -6,18 +6,9 @@ import json
 import numpy as np
 import pytest
 
-from poet.analysis import (
-    AnalysisError,
-    aggregate,
-    archive_by_type,
-    archive_table,
-    compare_table,
-    find_runs,
-    label_runs,
-    lineage,
-    read_archive,
-    read_run,
-)
+from poet.analysis.archives import archive_by_type, archive_table, lineage, read_archive
+from poet.analysis.curves import aggregate, compare_table
+from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
 from tests.conftest import ROOT, run_poet, run_tiny
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
@@ -118,7 +109,7 @@ def test_curves_against_the_steps_that_went_into_updates(tmp_path):
 
 
 def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):
-    from poet.plots import _all_seeds_and_tail
+    from poet.analysis.plots import _all_seeds_and_tail
 
     runs = find_runs([two_algorithms / name for name in ("pop0", "pop1")])
     table, _ = compare_table(runs, metric="distance", x="env_steps")
@@ -130,7 +121,7 @@ def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):
 
 
 def test_a_log_x_axis_keeps_the_start_in_view(two_algorithms, tmp_path):
-    from poet.plots import _log_x, _pyplot
+    from poet.analysis.plots import _log_x, _pyplot
 
     table, summaries = compare_table(find_runs([two_algorithms / "pop0"]), metric="distance", x="env_steps")
     figure, axis = _pyplot().subplots()
@@ -177,7 +168,7 @@ def test_bad_directories_are_one_line(tmp_path, two_algorithms):
         (["plot", "compare", str(tmp_path / "empty"), "--out", str(tmp_path / "x.png")], "neither a run"),
         (["plot", "compare", str(empty_run), "--out", str(tmp_path / "x.png")], "no test-set row yet"),
         (["plot", "compare", str(two_algorithms / "gen0"), "--metric", "speed", "--out", str(tmp_path / "x.png")],
-         "unknown metric"),
+         "argument --metric: invalid choice: 'speed'"),
         (["archive", str(tmp_path / "empty")], "not a run directory"),
     ]:
         result = run_poet(*args)
@@ -282,8 +273,8 @@ def test_archive_commands(open_poet_run, tmp_path):
     spread = tmp_path / "spread.png"
     result = run_poet("plot", "archive", str(open_poet_run), "--out", str(spread))
     assert result.returncode == 0 and spread.stat().st_size > 20_000, result.stderr
-    for args, message in [(["--lineage", "999"], "not in the archive"), (["--sort", "age"], "unknown sort key"),
-                          (["--status", "asleep"], "unknown status"),
+    for args, message in [(["--lineage", "999"], "not in the archive"), (["--sort", "age"], "invalid choice: 'age'"),
+                          (["--status", "asleep"], "invalid choice: 'asleep'"),
                           (["--by-type", "--lineage", "0"], "--lineage and --by-type are different views"),
                           (["--by-type", "--sort", "score"], "--sort has no effect with --by-type"),
                           (["--lineage", "0", "--csv", str(tmp_path / "x.csv")], "--csv has no effect with --lineage"),
@@ -348,7 +339,7 @@ def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_
 
 
 def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
-    from poet.analysis import read_run
+    from poet.analysis.runs import read_run
     from poet.curricula.engine.heldout import answers
 
     # a: lucky on terrain seed 1, nothing on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).

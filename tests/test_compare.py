@@ -1,4 +1,4 @@
-"""poet.compare and ``poet compare``: exact numbers on run directories written by hand."""
+"""poet.analysis.comparisons and ``poet compare``: exact numbers on run directories written by hand."""
 
 import csv
 import json
@@ -7,14 +7,8 @@ import numpy as np
 import pytest
 from scipy.stats import trim_mean
 
-from poet.compare import (
-    CompareError,
-    compare,
-    improvement,
-    interval_estimates,
-    load_comparison,
-    probability_of_improvement,
-)
+from poet.analysis.comparisons import CompareError, compare, improvement, interval_estimates, load_comparison
+from poet.analysis.statistics import probability_of_improvement
 from tests.conftest import run_poet
 
 TERRAINS = [{"name": "t1", "encoding": [0.0] * 8, "seed": 1}, {"name": "t2", "encoding": [0.1] * 8, "seed": 2}]
@@ -106,7 +100,7 @@ def test_the_vectorised_probability_of_improvement_is_rlaibles():
 def test_the_iqm_per_point_is_rliables_at_each_point():
     from rliable import metrics
 
-    from poet.compare import iqm_per_point
+    from poet.analysis.statistics import iqm_per_point
 
     scores = np.random.default_rng(5).random((3, 7, 11))
     np.testing.assert_allclose(iqm_per_point(scores), [metrics.aggregate_iqm(scores[..., p]) for p in range(11)])
@@ -126,7 +120,7 @@ def test_each_run_is_scored_by_its_last_test_at_or_before_the_steps(sweep):
 
 
 def test_success_counts_episodes_that_stand_and_walk_the_distance(tmp_path):
-    from poet.analysis import SUCCESS_DISTANCE_M
+    from poet.analysis.metrics import SUCCESS_DISTANCE_M
 
     d = SUCCESS_DISTANCE_M
     write_run(tmp_path / "a" / "seed_0", algorithm="a", seed=0, tests={
@@ -163,7 +157,7 @@ def test_runs_that_cannot_be_compared_are_refused_in_one_line(sweep, tmp_path):
         ([good, str(tmp_path / "odd_set")], "different handmade test sets"),
         ([good, str(tmp_path / "odd_init")], "different init policies"),
         ([good, "--at-steps", "150"], "does not reach --at-steps 150"),
-        ([good, "--metric", "speed"], "unknown metric"),
+        ([good, "--metric", "speed"], "argument --metric: invalid choice: 'speed'"),
         ([good, "--reference", "nobody"], "unknown reference"),
     ]:
         result = run_poet("compare", *args, "--reps", "100", "--csv", str(tmp_path / "x.csv"))

@@ -110,7 +110,8 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
     last_test = [row for row in test if row["iteration"] == test[-1]["iteration"]]
     assert agents and {row["agent"] for row in last_test} == set(agents)  # the last test: the agents left
     # The score the run wrote is the one the comparison plots compute from test.csv.
-    from poet.analysis import read_run, test_curve
+    from poet.analysis.curves import test_curve
+    from poet.analysis.runs import read_run
 
     run_data = read_run(out)
     final = test_curve(run_data, within_budget=False).iloc[-1]["value"]
@@ -261,7 +262,7 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):
         (["run", "plr", "--out", str(out), "--config", str(teacher_configs["replay"])], "replay_probability must be"),
         (["run", "alp-gmm", "--out", str(out), "--config", str(teacher_configs["option"])], "unknown key(s) ['components']"),
         (["run", "open-poets", "--out", str(out)], "unknown algorithm"),
-        (["run", "open-poet", "--out", str(out), "--budget", "huge"], "unknown budget"),
+        (["run", "open-poet", "--out", str(out), "--budget", "huge"], "argument --budget: invalid choice: 'huge'"),
         (["run", "open-poet", "--out", str(out), "--config", str(unknown)], "populaton"),
         (["run", "open-poet", "--out", str(out), "--config", str(bad_type)], "population"),
         (["run", "open-poet", "--out", str(out), "--init", str(not_policy)], "not a readable .npz"),

@@ -1,5 +1,4 @@
 import numpy as np
-import pybullet
 import pytest
 from gymnasium.utils.env_checker import check_env
 

@@ -27,7 +27,7 @@ def test_learnability_is_p_times_one_minus_p_of_the_success_rate():
 
 
 def test_the_success_distance_is_the_test_sets():
-    from poet.analysis import SUCCESS_DISTANCE_M
+    from poet.analysis.metrics import SUCCESS_DISTANCE_M
 
     assert level_scores.SUCCESS_DISTANCE_M == SUCCESS_DISTANCE_M
 

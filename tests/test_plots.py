@@ -1,7 +1,7 @@
 import pandas as pd
 import pytest
 
-from poet.plots import chain_metrics, plot_pretrain_curve
+from poet.analysis.plots import chain_metrics, plot_pretrain_curve
 
 
 def write_metrics(path, rows, time_per_row, steps_per_row):
@@ -41,7 +41,7 @@ def test_comparison_figure_shows_zero_width_intervals_inside_the_axes(tmp_path, 
     # axis edge, where the bars' sticky edges would hide them.
     import numpy as np
 
-    import poet.plots as plots
+    import poet.analysis.plots as plots
 
     saved = []
     monkeypatch.setattr(plots, "_save", lambda figure, out: saved.append(figure) or out)

@@ -59,6 +59,7 @@ def measure(args):
 
 if __name__ == "__main__":
     import pandas as pd
+
     from policies.files import load_policy, save_policy
     source, out, csv = sys.argv[1], sys.argv[2], sys.argv[3]
     scales = json.loads(sys.argv[4]) if len(sys.argv) > 4 else [1.0, 1.2, 1.4, 1.6, 1.8]

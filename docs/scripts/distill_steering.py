@@ -20,12 +20,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import steering_primitive as search
 from steering_primitive import primitive
 
+
 def collect(args):
     c, seed = args
     from envs import A1TerrainEnv
+    from poet.rollout import run_episode
     from policies.network import GRUPolicy
     from policies.normalizer import Normalizer
-    from poet.rollout import run_episode
     env = A1TerrainEnv(heading_gain=2.0, randomize_friction=True, random_pushes=True, start_yaw_range=0.5,
                        turn_probability=0.5, loop_probability=0.25, max_turn_rate=0.6)
     base = GRUPolicy(search._params, Normalizer(search._stats))
@@ -52,8 +53,8 @@ if __name__ == '__main__':
         res = pool.map(collect, [(c, 50000 + i) for i in range(episodes)])
     search.init()
     data = np.concatenate([r for r, f in res]); print('samples', len(data), 'teacher falls', sum(f for r, f in res), flush=True)
-    from policies.network import unflatten, NUM_PARAMETERS
-    from policies.files import save_policy, load_policy
+    from policies.files import load_policy, save_policy
+    from policies.network import unflatten
     params0 = search._params.copy()
     views = unflatten(params0.copy())
     W0 = [views['mlp_0'].copy(), views['mlp_1'].copy(), views['mlp_2'].copy()]

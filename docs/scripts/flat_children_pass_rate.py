@@ -15,10 +15,10 @@ import numpy as np
 
 from poet.curricula.engine.budget import PURPOSES
 from poet.curricula.engine.loop import CurriculumRun
-from poet.curricula.teachers.open_generalist import OpenGeneralist
-from poet.curricula.parts.environment import Environment
 from poet.curricula.engine.scoring import score_agents
+from poet.curricula.parts.environment import Environment
 from poet.curricula.parts.sources import Mutation
+from poet.curricula.teachers.open_generalist import OpenGeneralist
 from poet.workers import LocalPool
 
 CHILDREN = 24

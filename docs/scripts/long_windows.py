@@ -4,7 +4,7 @@
 
 For each run, each window [k*W, (k+1)*W) of charged env steps: the number of
 tests in it, their mean distance (m) and mean falls (of the test's episodes), as scored by
-`poet.analysis.answers` (the same score as `metrics.csv` and `poet plot compare`).
+`poet.curricula.engine.heldout.answers` (the same score as `metrics.csv` and `poet plot compare`).
 """
 import argparse
 

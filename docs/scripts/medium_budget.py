@@ -17,7 +17,8 @@ LEAD_M, WINDOW = 0.5, 1_000_000
 
 
 def curve(path):
-    from poet.analysis import read_run, test_curve
+    from poet.analysis.curves import test_curve
+    from poet.analysis.runs import read_run
 
     table = test_curve(read_run(path), within_budget=False)
     return table["env_steps"].to_numpy(), table["value"].to_numpy()

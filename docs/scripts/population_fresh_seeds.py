@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.analysis import read_run
+from poet.analysis.runs import read_run
 from poet.evaluate import evaluate_policy_file
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

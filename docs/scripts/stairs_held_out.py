@@ -15,7 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-from poet.analysis import read_run
+from poet.analysis.runs import read_run
 from poet.curricula.engine.heldout import answers
 from poet.evaluate import evaluate_policy_file
 from terrains import default_test_set

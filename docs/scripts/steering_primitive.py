@@ -21,6 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 from multiprocessing import Pool
+
 SIDE = np.array([1., -1., 1., -1.]); FRONT = np.array([1., 1., -1., -1.])
 _env = _base = None
 def init():

@@ -9,7 +9,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import numpy as np  # noqa: E402
 
-from poet.analysis import find_runs, label_runs, read_run, test_curve  # noqa: E402
+from poet.analysis.curves import test_curve  # noqa: E402
+from poet.analysis.runs import find_runs, label_runs, read_run  # noqa: E402
 
 runs = [read_run(path) for path in find_runs(sys.argv[1:])]
 runs = [run for run in runs if not run["metrics"].empty]  # started, no iteration finished yet: skipped

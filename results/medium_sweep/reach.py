@@ -17,7 +17,8 @@ import sys
 
 import pandas as pd
 
-from poet.analysis import compare_table, find_runs, label_runs, read_run, test_curve
+from poet.analysis.curves import compare_table, test_curve
+from poet.analysis.runs import find_runs, label_runs, read_run
 
 WINDOW = 1_000_000
 TARGET_AT = 5_000_000

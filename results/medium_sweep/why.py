@@ -11,7 +11,7 @@ entries), the same over the entries made in the run's first and last ``STRETCH``
 distance between the encodings made in that iteration: how alike the levels of one ARS iteration are; for
 ``plr`` and ``accel`` these are the new levels they scored, not the replayed ones they trained on), and the
 final agents' mean distance, success and falls per test set (``final_test.csv``; success as
-``poet compare`` counts it, ``poet.analysis.success``).
+``poet compare`` counts it, ``poet.analysis.metrics.success``).
 
 usage: python results/medium_sweep/why.py OUT.csv DIR [DIR ...]  (runs, sweeps or folders of runs)
 """
@@ -24,7 +24,8 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.distance import pdist
 
-from poet.analysis import archive_by_type, find_runs, read_archive, read_run
+from poet.analysis.archives import archive_by_type, read_archive
+from poet.analysis.runs import find_runs, read_run
 from terrains import ENCODING_NAMES
 
 STRETCH = 10  # iterations at each end of a run for dominant_height_first / _last

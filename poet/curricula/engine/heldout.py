@@ -21,7 +21,7 @@ TEST_COLUMNS = ("iteration", "env_steps", "agent", "terrain", "terrain_seed", "e
 def test_summary(rows, *, iteration: int, episodes_per_terrain: int) -> dict:
     """The run's test score from one test's ``test.csv`` rows (``TEST_COLUMNS`` order).
 
-    The same answer as ``poet plot compare`` (``poet.analysis.answers``): one
+    The same answer as ``poet plot compare`` (``poet.curricula.engine.heldout.answers``): one
     agent answers for itself; a population answers each test episode with the
     agent best on the episodes sharing neither its terrain seed nor its
     episode index, so that the number a run prints is not the best of many

@@ -6,7 +6,7 @@ direction, so every level it touches gets a handful of perturbed episodes
 for free.  From them:
 
 * ``learnability``: p (1 - p), with p the level's success rate (no fall and
-  at least ``poet.analysis.SUCCESS_DISTANCE_M``), highest at p = 1/2: a
+  at least ``poet.analysis.metrics.SUCCESS_DISTANCE_M``), highest at p = 1/2: a
   level the agent sometimes masters (Rutherford et al. 2024, "sampling for
   learnability");
 * ``regret``: the best return ever seen on the level minus its mean return
@@ -24,8 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from envs import portable_math
+from poet.analysis.metrics import SUCCESS_DISTANCE_M  # noqa: F401 (the threshold, named in the docs)
+from poet.analysis.metrics import success as episode_success  # the one success rule, the test sets' too
 
-SUCCESS_DISTANCE_M = 1.0  # poet.analysis.SUCCESS_DISTANCE_M, the test set's success (a test checks they agree)
 LEVEL_SCORES = ("learnability", "regret", "update_norm")
 
 
@@ -34,7 +35,7 @@ def success_rate(distances, fell) -> float:
     distances, fell = np.asarray(distances, dtype=np.float64), np.asarray(fell, dtype=bool)
     if distances.size == 0:
         raise ValueError("a success rate needs at least one episode")
-    return float(np.mean(~fell & (distances >= SUCCESS_DISTANCE_M)))
+    return float(np.mean(episode_success(distances, fell)))
 
 
 def learnability(success: float) -> float:

@@ -1,11 +1,13 @@
-"""Plots of run outputs."""
+"""Plots of run outputs: pre-training curves, comparison curves and figures, archive pictures.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-METRICS_NEEDED = {"iteration", "wall_time_s", "env_steps", "eval_distance_m", "eval_reward", "mean_rollout_reward"}
+from poet.analysis.metrics import COMPARE_METRICS, METRICS, X_AXES
 
+METRICS_NEEDED = {"iteration", "wall_time_s", "env_steps", "eval_distance_m", "eval_reward", "mean_rollout_reward"}
 
 def read_metrics(spec: str):
     """A ``metrics.csv`` as a DataFrame; ``PATH:N`` keeps only its first N iterations."""
@@ -26,6 +28,7 @@ def read_metrics(spec: str):
             raise ValueError(f"metrics file {path} has {len(frame)} iterations, cannot keep {keep}")
         frame = frame.iloc[:keep]
     return frame
+
 
 
 def chain_metrics(specs):
@@ -50,6 +53,7 @@ def chain_metrics(specs):
     return pd.concat(frames, ignore_index=True)
 
 
+
 def plot_pretrain_curve(metrics_csv, out_png, *, window: int = 10) -> Path:
     """Evaluation distance and reward against wall time and env steps, from one ``metrics.csv`` or a chain.
 
@@ -57,6 +61,7 @@ def plot_pretrain_curve(metrics_csv, out_png, *, window: int = 10) -> Path:
     """
     specs = [str(metrics_csv)] if isinstance(metrics_csv, (str, Path)) else [str(s) for s in metrics_csv]
     return plot_metrics_frame(chain_metrics(specs), out_png, window=window)
+
 
 
 def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
@@ -100,6 +105,7 @@ def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
     return out_png
 
 
+
 def _pyplot():
     import matplotlib
 
@@ -107,6 +113,7 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
 
 
 def _save(figure, out_png) -> Path:
@@ -117,11 +124,13 @@ def _save(figure, out_png) -> Path:
     return out_png
 
 
+
 def _in_progress_note(summaries, algorithm: str) -> str:
     own = [s for s in summaries if s["algorithm"] == algorithm]
     running = sum(not s["finished"] for s in own)
     return f"{algorithm} ({len(own)} seed{'s' if len(own) != 1 else ''}" + (
         f", {running} in progress)" if running else ")")
+
 
 
 def _all_seeds_and_tail(rows):
@@ -135,6 +144,7 @@ def _all_seeds_and_tail(rows):
     return rows.iloc[: last + 1], rows.iloc[last:]
 
 
+
 def _draw_iqm_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2):
     """The IQM and its 95% interval where all seeds count, and the fewer-seed tail dotted. True if it drew a tail."""
     full, tail = _all_seeds_and_tail(rows)
@@ -145,10 +155,12 @@ def _draw_iqm_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2
     return len(tail) > 1
 
 
+
 def _notes(tails, summaries) -> list[str]:
     """What the title must say about how the curves were drawn."""
     return (["dotted: beyond a seed's end, fewer seeds"] if any(tails) else []) + (
         ["runs in progress drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
+
 
 
 def _log_x(axes, table, x: str) -> None:
@@ -162,14 +174,13 @@ def _log_x(axes, table, x: str) -> None:
             axis.set_xscale("symlog", linthresh=shortest / 10)
 
 
+
 def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
                  excluded=(), test_set: str = "handmade", past_budget: bool = False) -> Path:
     """Each algorithm's test curve: the IQM over seeds and terrains, shaded its 95% stratified bootstrap interval.
 
     ``excluded``: the test terrains left out of the mean, named in the title.
     """
-    from poet.analysis import METRICS, X_AXES
-
     plt = _pyplot()
     figure, axis = plt.subplots(figsize=(7.5, 4.5))
     tails = [_draw_iqm_and_band(axis, rows, x=x, label=_in_progress_note(summaries, algorithm))
@@ -191,11 +202,10 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
     return _save(figure, out_png)
 
 
+
 def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
                              test_set: str = "handmade", past_budget: bool = False) -> Path:
     """One panel per test terrain, each algorithm's IQM curve over seeds (and its 95% interval) in it."""
-    from poet.analysis import METRICS, X_AXES
-
     plt = _pyplot()
     terrains = list(dict.fromkeys(table["terrain"]))
     cols = 4
@@ -228,17 +238,16 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, 
     return _save(figure, out_png)
 
 
+
 def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
     """``poet compare``'s figures with rliable's plots: the IQM and the probability of improvement per test set
     (``out_png``), and the performance profiles (``*_profile.png``).
 
-    ``figures``: (test set, the table of ``poet.compare.compare``, its performance profiles, taus) per test set.
+    ``figures``: (test set, the table of ``poet.analysis.comparisons.compare``, its performance profiles, taus) per test set.
     """
     import numpy as np
     from matplotlib.lines import Line2D
     from rliable import plot_utils
-
-    from poet.compare import COMPARE_METRICS
 
     plt = _pyplot()
     label = COMPARE_METRICS[metric][2]
@@ -295,6 +304,7 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
     return paths
 
 
+
 def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
     """Top views of archive envs (``rows``: dicts with env_id, name, the encoding columns), in a grid."""
     from terrains import CELL_SIZE, COLS, ENCODING_NAMES, ROWS, heightfield
@@ -316,6 +326,7 @@ def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
         axis.axis("off")
     figure.tight_layout()
     return _save(figure, out_png)
+
 
 
 def plot_archive_spread(archive, out_png) -> Path:

@@ -25,16 +25,17 @@ import dataclasses
 import os
 from pathlib import Path
 
+from poet.analysis.metrics import success
+from poet.analysis.runs import FINAL_TEST
 from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
 from poet.curricula.parts.population import Agent
 from poet.rundir import RunDirectoryError, read_run_json, start_csv
 
-FINAL_TEST = "final_test.csv"
 AGENTS_AT_BUDGET = "agents_at_budget"
-
 
 class FinalTestError(RunDirectoryError):
     """A run that cannot be scored, or whose final test was taken with other settings; one line."""
+
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,6 +50,7 @@ class FinalTestSettings:
             least = 0 if key == "hard_seeds" else 1
             if int(value) < least:
                 raise ValueError(f"{key.replace('_', '-')} must be at least {least}, got {value}")
+
 
 
 def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
@@ -73,12 +75,14 @@ def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
     return agents, iteration, env_steps
 
 
+
 def settings_of(rows) -> FinalTestSettings:
     """The settings a final test's rows (a DataFrame with ``TEST_COLUMNS``) were taken with; ValueError or
     KeyError if they do not say."""
     seeds = rows.groupby(["test_set", "terrain"])["terrain_seed"].nunique().groupby("test_set").max()
     return FinalTestSettings(handmade_seeds=int(seeds.get("handmade", 0)), broad_seeds=int(seeds.get("broad", 0)),
                              episodes=int(rows["episode"].max()) + 1, hard_seeds=int(seeds.get("hard", 0)))
+
 
 
 def taken_settings(path) -> FinalTestSettings | None:
@@ -94,6 +98,7 @@ def taken_settings(path) -> FinalTestSettings | None:
         raise FinalTestError(f"{path} is unreadable ({error}); delete it to score the run again") from None
 
 
+
 def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings()) -> dict:
     """Score ``run_dir``'s agents at its budget into ``final_test.csv``; skipped when one with ``settings`` is
     there already, extended by the hard set when one lacks only that.  Returns ``{"run", "skipped", "episodes",
@@ -102,7 +107,6 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
 
     import pandas as pd
 
-    from poet.analysis import success
     from poet.config import ConfigError
     from poet.curricula.engine.run_config import resolve
     from terrains.test_set import named_test_set

@@ -1,6 +1,6 @@
 """Comparisons of algorithms at equal charged env steps, with interval estimates (Agarwal et al. 2021).
 
-A run's score on one test terrain is its answer there (``poet.analysis.answers``:
+A run's score on one test terrain is its answer there (``poet.curricula.engine.heldout.answers``:
 a generalist's own episodes, a population's agent chosen on held-out terrain
 seeds), averaged over the terrain's episodes, at the last test taken at or
 before ``at_steps`` charged env steps.  An algorithm's scores form a matrix
@@ -26,79 +26,30 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.analysis import AnalysisError, label_runs, read_run
+from poet.analysis.final_tests import settings_of
+from poet.analysis.metrics import COMPARE_METRICS
+from poet.analysis.runs import (
+    FINAL_TEST,
+    TEST_SET_KEYS,
+    AnalysisError,
+    find_runs,
+    label_runs,
+    listed_terrains,
+    read_run,
+)
+from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, probability_of_improvement
 from poet.curricula.engine.heldout import answers
 
-# (column of ``answers``, True when higher is better, label)
-COMPARE_METRICS = {
-    "distance": ("distance_m", True, "test distance (m in 7 s)"),
-    "success": ("success", True, "success rate"),
-    "falls": ("fell", False, "fall rate"),
-}
 DEFAULT_REFERENCE = "random"
-# Where run.json lists each test set a run is tested on; the hard set is the package's, scored by poet final-test.
-TEST_SET_KEYS = {"handmade": "test_set", "broad": "broad_test_set"}
-
-
-def listed_terrains(run: dict, test_set: str):
-    """The terrains of ``test_set`` the run lists in its run.json, the package's hard set for ``hard``; None
-    where neither says (then the names in the run's test rows stand for them)."""
-    if test_set in TEST_SET_KEYS:
-        return run["info"].get(TEST_SET_KEYS[test_set])
-    from terrains.test_set import named_test_set
-
-    return named_test_set(test_set)
-IQM_REPS = 10_000  # rliable's default is 50000; 10000 moves a bound by about 0.005 m here, at a fifth of the time
-IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per terrain
-
-
-def bootstrap(score_dict: dict, func, *, reps: int, seed: int):
-    """``rliable.library.get_interval_estimates`` (95% percentile intervals, runs resampled within each
-    terrain), seeded.
-
-    rliable 1.2.0's stratified bootstraps draw their indices from NumPy's
-    global generator whatever ``random_state`` says, so the global generator
-    is seeded for the call and put back as it was after it.
-    """
-    import warnings
-
-    from rliable import library as rly
-
-    saved = np.random.get_state()
-    np.random.seed(seed)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", FutureWarning)  # arch: RandomState is deprecated
-            return rly.get_interval_estimates(score_dict, func, reps=reps, random_state=np.random.RandomState(seed))
-    finally:
-        np.random.set_state(saved)
-
-
-def probability_of_improvement(scores_x, scores_y) -> float:
-    """P(X > Y) + P(X = Y) / 2 over pairs of runs, averaged over terrains: rliable's
-    ``metrics.probability_of_improvement`` (the Mann-Whitney U over runs per terrain), vectorised, since the
-    bootstrap calls it thousands of times.  ``scores_x`` (runs_x, terrains), ``scores_y`` (runs_y, terrains)."""
-    x, y = np.asarray(scores_x)[:, None, :], np.asarray(scores_y)[None, :, :]
-    return float(np.mean((x > y) + 0.5 * (x == y)))
-
-
-def iqm_per_point(scores):
-    """The IQM of (runs, terrains, points) scores at each point: an array (points,).
-
-    rliable's ``metrics.aggregate_iqm`` of ``scores[..., point]`` for every
-    point, in one call (the bootstrap calls it once per replicate)."""
-    from scipy.stats import trim_mean
-
-    scores = np.asarray(scores)
-    return trim_mean(scores.reshape(-1, scores.shape[-1]), proportiontocut=0.25, axis=0)
-
 
 class CompareError(AnalysisError):
     """Runs that cannot be compared; the message is one line."""
 
 
+
 def _fingerprint(document) -> str:
     return hashlib.sha256(json.dumps(document, sort_keys=True).encode()).hexdigest()[:12]
+
 
 
 def scores_at(run: dict, *, test_set: str, at_steps: int):
@@ -114,6 +65,7 @@ def scores_at(run: dict, *, test_set: str, at_steps: int):
     chosen = test[test["iteration"] == iteration]
     table = answers(chosen)
     return table[["terrain", "distance_m", "fell", "success"]], int(chosen["env_steps"].iloc[0])
+
 
 
 def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
@@ -148,6 +100,7 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_i
             raise CompareError(f"{run['path']} is still running and has reached {reached} of {at_steps} env steps")
 
 
+
 def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
     """The names of the ``test_set`` terrains (as the first run's ``run.json`` lists them) made of ``types``
     alone: one or more of them and no other type (``terrains.present_types``)."""
@@ -162,6 +115,7 @@ def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
     if not names:
         raise CompareError(f"no terrain of the {test_set} test set is made of {'+'.join(types)} alone")
     return names
+
 
 
 def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: int, keep: set | None = None):
@@ -186,6 +140,7 @@ def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: in
     return matrices, common, steps
 
 
+
 def update_shares(runs: list[dict], *, at_steps: int) -> dict:
     """``{label: mean over its runs of the share of charged env steps that went into ARS updates}``, at each
     run's last iteration at or before ``at_steps`` (``metrics.csv``'s ``steps_optimisation`` over
@@ -203,8 +158,10 @@ def update_shares(runs: list[dict], *, at_steps: int) -> dict:
     return {label: float(np.mean(values)) for label, values in shares.items()}
 
 
+
 def _signed(matrices: dict, higher_is_better: bool) -> dict:
     return matrices if higher_is_better else {k: -v for k, v in matrices.items()}
+
 
 
 def interval_estimates(matrices: dict, *, reps: int = IQM_REPS, seed: int = 0) -> dict:
@@ -214,6 +171,7 @@ def interval_estimates(matrices: dict, *, reps: int = IQM_REPS, seed: int = 0) -
 
     points, intervals = bootstrap(matrices, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps, seed=seed)
     return {k: (float(points[k][0]), float(intervals[k][0][0]), float(intervals[k][1][0])) for k in matrices}
+
 
 
 def improvement(matrices: dict, reference: str, *, higher_is_better: bool = True, reps: int = IMPROVEMENT_REPS,
@@ -228,6 +186,7 @@ def improvement(matrices: dict, reference: str, *, higher_is_better: bool = True
     return {k: (float(points[k]), *(float(v) for v in np.ravel(intervals[k]))) for k in pairs}
 
 
+
 def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, seed: int = 0) -> dict:
     """``{label: (share above each tau, low, high)}`` over (run, terrain) scores, each an array (len(taus),)."""
     taus = np.asarray(taus, dtype=np.float64)
@@ -237,6 +196,7 @@ def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, 
 
     points, intervals = bootstrap(matrices, share_above, reps=reps, seed=seed)
     return {k: (points[k], intervals[k][0], intervals[k][1]) for k in matrices}
+
 
 
 def per_terrain(matrices: dict, terrains: list[str], reference: str, *, higher_is_better: bool = True):
@@ -257,18 +217,14 @@ def per_terrain(matrices: dict, terrains: list[str], reference: str, *, higher_i
     return pd.DataFrame(rows)
 
 
+
 def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False, final: bool = False):
     """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
     (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
     run's init policy file, so that one algorithm from two inits compares as two.  ``final``: each run is
-    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.final_test``)."""
-    from poet.analysis import find_runs
-    from poet.final_test import FINAL_TEST
-
+    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.analysis.final_tests``)."""
     runs = [read_run(path, test_file=FINAL_TEST if final else "test.csv") for path in find_runs(paths)]
     if final:
-        from poet.final_test import settings_of
-
         first = settings_of(runs[0]["test"])
         for run in runs[1:]:
             other = settings_of(run["test"])
@@ -286,10 +242,12 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
     return runs, at_steps
 
 
+
 def available_test_sets(runs: list[dict]) -> list[str]:
     """The test sets every run was tested on, hand-made first."""
     return [name for name in ("handmade", "broad", "hard") if all((run["test"]["test_set"] == name).any()
                                                                   for run in runs)]
+
 
 
 def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, reference: str | None = None,
@@ -335,8 +293,3 @@ def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, refe
     table.insert(2, "at_steps", at_steps)
     table.insert(3, "types", "+".join(types) if types else "all")
     return table, matrices, terrains
-
-
-__all__ = ["COMPARE_METRICS", "CompareError", "compare", "improvement", "interval_estimates", "load_comparison",
-           "per_terrain", "probability_of_improvement",
-           "performance_profiles", "score_matrices", "scores_at"]

@@ -1,0 +1,58 @@
+"""The ``poet`` command line: one module per command group, each with its parsers beside its handlers
+(``add_parsers``), the flags several commands share in ``common``."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from poet.cli import archive, bench, compare, episodes, policy, pretrain, robustness, runs, terrain
+from poet.cli.common import OneLineParser, UserError
+
+# Bad input (a file, a flag, a config, a run directory) is printed as one line with exit status 2.  The
+# toolkit's own error classes all derive from ValueError, and so do the checks of envs, terrains and policies
+# (an encoding's length or range, a policy's shape), which do not have classes of their own yet, so ValueError
+# is what is caught.
+INPUT_ERRORS = (UserError, ValueError)
+
+
+def build_parser() -> OneLineParser:
+    parser = OneLineParser(prog="poet", description="Open-ended curriculum learning of legged locomotion.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    plot = commands.add_parser("plot", help="plots of run outputs").add_subparsers(
+        dest="plot_command", required=True, metavar="SUBCOMMAND")
+    terrain.add_parsers(commands)
+    episodes.add_parsers(commands)
+    pretrain.add_parsers(commands, plot)
+    runs.add_parsers(commands)
+    compare.add_parsers(commands, plot)
+    archive.add_parsers(commands, plot)
+    policy.add_parsers(commands)
+    robustness.add_parsers(commands)
+    bench.add_parsers(commands)
+    return parser
+
+
+def main(argv=None) -> int:
+    if argv is None:  # the command itself, not a call from Python: glibc's maths pinned for the run (envs.libm)
+        from envs import libm
+
+        libm.pin_by_reexec()
+    args = build_parser().parse_args(argv)
+    try:
+        code = args.handler(args)
+        sys.stdout.flush()  # here, so that a reader gone away is caught below, not at the interpreter's exit
+        return code
+    except BrokenPipeError:  # the reader went away (`poet archive RUN | head`): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except KeyboardInterrupt:
+        print("poet: interrupted", file=sys.stderr)
+        return 130
+    except INPUT_ERRORS as error:
+        print(f"poet: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
