@@ -201,9 +201,16 @@ POLICY_CONDITIONS = {
     "random_pushes": {"pushes": True},
     "strong_push": {"push_force": 4000.0, "push_time": 3.5},
 }
-# Constant yaw-rate commands (rad/s, heading loop off) whose tracking the bench measures; the goal is on +-0.5.
+# Constant yaw-rate commands (rad/s, heading loop off) whose tracking the bench measures.
 TRACKED_RATES = (-0.5, -0.25, 0.0, 0.25, 0.5)
-TRACKING_GOAL_RATES = (-0.5, 0.5)
+
+
+def policy_goals() -> dict:
+    """The thresholds a policy is checked against (runs/policy_goals.json, shipped with the package)."""
+    import json
+    from importlib import resources
+
+    return json.loads(resources.files("poet_runs").joinpath("policy_goals.json").read_text())
 
 
 def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0, heading_gain: float | None = None) -> dict:
@@ -215,11 +222,7 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0, heading_gain
     of ``TRACKED_RATES`` with the loop off: per rate the mean and the mean
     absolute error of (mean yaw rate after the first second - command), and
     at 0 the policy's own drift (its final heading error without the loop).
-    The goals (issue 19): at least 1.8 m with no fall on flat, no fall under
-    random pushes, at most 20% falls under the strong push, after which the
-    median final |heading| is back within 8 degrees; on flat a final heading
-    error of at most 8 degrees in the median and 20 at most; each of +-0.5
-    rad/s tracked within 0.1 rad/s on average.
+    ``goals_met`` checks the report against ``policy_goals()`` (runs/policy_goals.json says what each is).
     Choose a policy on other seeds than the ones it is reported on.
     """
     from envs.commands import HEADING_GAIN
@@ -253,16 +256,18 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0, heading_gain
             tracking[f"{rate:+.2f}"].update(
                 median_abs_heading_deg=round(float(np.median([abs(r["final_heading_deg"]) for r in rows])), 2))
     report["tracking"] = tracking
-    strong = report["strong_push"]
+    strong, goals = report["strong_push"], policy_goals()
     report["goals_met"] = {
-        "flat_distance": report["flat"]["mean_distance_m"] >= 1.8,
+        "flat_distance": report["flat"]["mean_distance_m"] >= goals["flat_distance_m"],
         "flat_no_fall": report["flat"]["falls"] == 0,
         "random_pushes_no_fall": report["random_pushes"]["falls"] == 0,
-        "strong_push_survival": episodes - strong["falls"] >= 0.8 * episodes,
+        "strong_push_survival": episodes - strong["falls"] >= goals["strong_push_survival"] * episodes,
         "strong_push_turns_back": strong["median_final_abs_heading_deg_standing"] is not None
-        and strong["median_final_abs_heading_deg_standing"] <= 8.0,
-        "flat_heading": report["flat"]["median_abs_heading_deg"] <= 8.0 and report["flat"]["max_abs_heading_deg"] <= 20.0,
-        "yaw_rate_tracking": all(tracking[f"{rate:+.2f}"]["mean_abs_error"] <= 0.1 for rate in TRACKING_GOAL_RATES),
+        and strong["median_final_abs_heading_deg_standing"] <= goals["turn_back_deg"],
+        "flat_heading": report["flat"]["median_abs_heading_deg"] <= goals["flat_median_heading_deg"]
+        and report["flat"]["max_abs_heading_deg"] <= goals["flat_max_heading_deg"],
+        "yaw_rate_tracking": all(tracking[f"{rate:+.2f}"]["mean_abs_error"] <= goals["tracking_error"]
+                                 for rate in goals["tracking_rates"]),
     }
     return report
 

@@ -219,8 +219,9 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
     terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json",
                      runs / "test_set_hard.json"}
     regions = set(runs.glob("region_*.json"))
-    curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files - regions)
-    curricula += sorted(runs.glob("kick_ablation/*.json"))
+    goals = runs / "policy_goals.json"
+    curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files - regions - {goals})
+    curricula += sorted(runs.glob("kick_ablation/*.json")) + sorted(runs.glob("hard_comparison/*.json"))
     assert pretraining and curricula
     for path in pretraining:  # as `poet pretrain --config` reads it
         assert isinstance(load_config(PretrainConfig, path), PretrainConfig), path
@@ -234,3 +235,6 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
     from poet.curricula.parts.sources import load_region
 
     assert regions and all(load_region(str(path)) for path in regions)
+    from poet.bench import policy_goals
+
+    assert policy_goals() == json.loads(goals.read_text()) and policy_goals()["tracking_rates"] == [-0.5, 0.5]

@@ -234,8 +234,8 @@ class _CriterionSchool:
         self.archive.add(Environment.make(0, np.zeros(8), run_seed=0, name="flat"))
         self.table, self.fresh, self.pair_calls = np.asarray(table, dtype=np.float64), np.asarray(fresh), []
 
-    def make_env(self, encoding, *, parent=None, name="", id=None):
-        return Environment.make(id, encoding, run_seed=self.seed, parent=parent, name=name)
+    def make_env(self, encoding, *, parent=None, name=""):
+        return Environment.make(self.archive.new_id(), encoding, run_seed=self.seed, parent=parent, name=name)
 
     def score(self, agents, envs, *, purpose):
         assert purpose == "criterion" and self.table.shape == (len(agents), len(envs))
@@ -325,16 +325,13 @@ def test_the_medium_budget_is_the_long_settings_at_4_million_steps():
     assert medium == long and medium_settings == long_settings
 
 
-def test_a_budget_is_estimated_at_the_rate_measured_at_its_own_iteration_scale():
-    from poet.curricula.engine.run_config import MEASURED_MINUTES, SECONDS_PER_MILLION_STEPS, seconds_per_million_steps
-
-    long_rates = [60 * minutes / 20 for (_, budget), minutes in MEASURED_MINUTES.items() if budget == "long"]
-    quick_rates = [60 * minutes / 1.3 for (_, budget), minutes in MEASURED_MINUTES.items() if budget == "quick"]
-    assert long_rates and quick_rates
-    # medium differs from long in its step budget alone, so it goes at long's measured rate, not quick's.
-    assert seconds_per_million_steps("medium") == pytest.approx(np.mean(long_rates))
-    assert seconds_per_million_steps("long") == pytest.approx(np.mean(long_rates))
-    assert seconds_per_million_steps("quick") == pytest.approx(np.mean(quick_rates))
-    assert seconds_per_million_steps("medium") > seconds_per_million_steps("quick")
-    # Nothing measured at thesis's scale (smoke's whole-command time does not count): the fallback rate.
-    assert seconds_per_million_steps("thesis") == seconds_per_million_steps("smoke") == SECONDS_PER_MILLION_STEPS
+def test_the_archive_gives_distinct_ids_to_envs_made_before_one_is_added():
+    archive = Archive()
+    archive.add(Environment.make(archive.new_id(), np.zeros(8), run_seed=0))
+    first, second = archive.new_id(), archive.new_id()  # two candidates, neither added yet
+    assert (first, second) == (1, 2)
+    archive.release(first)  # a rejected candidate gives its id back to the ones after the highest
+    archive.add(Environment.make(second, np.zeros(8), run_seed=0))
+    assert archive.new_id() == 3
+    archive.release_unadded()  # between iterations: the ids follow the archive alone, as after a resume
+    assert archive.new_id() == 3 and Archive.from_json(archive.to_json()).new_id() == 3

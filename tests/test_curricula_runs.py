@@ -296,13 +296,8 @@ def test_list_names_every_algorithm_and_budget():
     assert result.returncode == 0, result.stderr
     for name in (*ALGORITHMS, "smoke", "quick", "medium", "long", "thesis"):
         assert name in result.stdout
-    # A time measured on another machine says which, on its budget's line.
-    from poet.curricula.engine.run_config import MEASURED_ELSEWHERE
-
-    lines = result.stdout.splitlines()
-    for (algorithm, budget), (minutes, machine) in MEASURED_ELSEWHERE.items():
-        line = next(line for line in lines if line.strip().startswith(budget + " "))
-        assert f"{algorithm} {minutes:,.1f} {machine}" in line
+    # The library keeps no measured times: the budgets' line points to the docs, which do.
+    assert "minutes" not in result.stdout and "docs/curricula.md" in result.stdout
 
 
 def test_an_address_where_no_cluster_answers_fails_fast(tmp_path):

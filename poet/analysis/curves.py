@@ -130,8 +130,8 @@ def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", p
 
     ``algorithm`` is the curve's label: the algorithm's name, with the config
     keys its runs differ in when one algorithm comes in several variants.
-    ``past_budget``: keep each run's tests after its budget (for runs made
-    before issue 20, which have no test at it).
+    ``past_budget``: keep each run's tests after its budget (for runs made before
+    the budget test existed, which have none at it).
     """
     import pandas as pd
 

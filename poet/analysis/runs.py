@@ -77,7 +77,7 @@ def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
         raise AnalysisError(f"{run_dir} is not a readable run ({error})") from None
     if test.empty:
         raise AnalysisError(f"{run_dir} has no test-set row yet")
-    if "test_set" not in test:  # written before issue 20: the hand-made set only, no budget test
+    if "test_set" not in test:  # from before the broad set and the budget test: the hand-made set only
         test["test_set"], test["at_budget"] = "handmade", 0
     test["success"] = success(test["distance_m"], test["fell"])
     finished = run_status(run_dir)["status"] == "finished"  # without a checkpoint: by metrics.csv's last row

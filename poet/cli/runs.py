@@ -12,14 +12,7 @@ from poet.cli.common import UserError, budget_names, cluster, parent, read_confi
 
 def cmd_run(args) -> int:
     from poet.curricula.engine.loop import CurriculumRun
-    from poet.curricula.engine.run_config import (
-        BUDGETS,
-        MEASURED_ELSEWHERE,
-        MEASURED_MINUTES,
-        STARTUP_MINUTES,
-        budget_config,
-        seconds_per_million_steps,
-    )
+    from poet.curricula.engine.run_config import BUDGETS, budget_config
     from poet.curricula.interface.registry import broken, teacher, teachers
 
     if args.list:
@@ -31,16 +24,12 @@ def cmd_run(args) -> int:
                 print(f"  {'':<17}settings: " + ", ".join(f"{key}={value!r}" for key, value in own.items()))
         for why in broken().values():
             print(f"poet: {why}", file=sys.stderr)
-        print("budgets (charged env steps; minutes on both workers of the benchmarks' machine, where `poet bench env` "
-              "gives about 1,900 env steps/s: scale by your own; docs/curricula.md):")
+        print("budgets (charged env steps; the times they took on the machines here are in docs/curricula.md, "
+              "under the budgets' table):")
         for name in BUDGETS:
-            steps = budget_config(name).budget_env_steps
-            measured = {alg: m for (alg, budget), m in MEASURED_MINUTES.items() if budget == name}
-            text = ", ".join([f"{alg} {m:,.1f}" for alg, m in measured.items()]
-                             + [f"{alg} {m:,.1f} {machine}" for (alg, budget), (m, machine) in
-                                MEASURED_ELSEWHERE.items() if budget == name])
-            print(f"  {name:<8}{steps:>13,} steps  estimate {STARTUP_MINUTES + steps / 1e6 * seconds_per_million_steps(name) / 60:,.1f} min"
-                  + (f"; measured (min): {text}" if text else ""))
+            config = budget_config(name)
+            print(f"  {name:<8}{config.budget_env_steps:>13,} steps  {config.ars_steps} ARS steps per iteration, "
+                  f"{config.ars.directions} directions")
         return 0
     if args.algorithm is None or args.out is None:
         raise UserError("give ALGORITHM and --out (or --list)")

@@ -65,7 +65,7 @@ from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
 
-CHECKPOINT_FORMAT = 2  # 1: before the teacher interface (issue 21)
+CHECKPOINT_FORMAT = 2  # 1: before the teacher interface
 METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p in PURPOSES],
                    "rollout_objective_mean", "rollout_objective_max", "rollout_falls", "active_envs", "archive_size",
                    "envs_admitted", "agents_replaced", "test_distance_m", "test_falls")

@@ -32,8 +32,8 @@ class CurriculumConfig:
 
     budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
     ars: ARSConfig = dataclasses.field(
-        # 32 directions, top 16 (the thesis's): with 8 (top 4) the quick open generalist's test score fell
-        # from 1.26 to 0.51 m in 0.44 M env steps; with 32 it rose (docs/curricula.md, first trials).
+        # 32 directions, top 16 (the thesis's): with 8 the quick open generalist's test score fell where with
+        # 32 it rose (docs/curricula.md, first trials).
         default_factory=lambda: ARSConfig(directions=32, top_directions=16, step_size=0.003, noise=0.01))
     ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
     grid_file: str = ""  # "" = runs/grid.json
@@ -50,7 +50,7 @@ class CurriculumConfig:
     broad_test_terrains: int = 12
     # "per_terrain_seed": each terrain seed has its own episode seeds.  "shared": episode i has one seed on every
     # terrain seed, so on plain stairs (one map whatever the seed) the second seed's episodes are copies; the
-    # runs committed before issue 20 were tested so.
+    # runs made before the per-seed episodes existed were tested so.
     test_episode_seeds: str = "per_terrain_seed"
     # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, friction, fall
     # penalty, progress, tilt), less its 4000 N kick: the policy comes with kick recovery, continuing to kick
@@ -132,42 +132,6 @@ BUDGETS = {
                "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
                "transfer_every": 1},
 }
-# Both workers here, in the loop: the mean over the quick runs of seed 1 (alone on the machine), 370-470 s;
-# the estimate for a budget measured at no budget of its scale (seconds_per_million_steps).
-SECONDS_PER_MILLION_STEPS = 410.0
-STARTUP_MINUTES = 0.5  # Ray's start, the first and the last test: the smoke run's whole command took 0.85 min
-# Minutes measured on this machine (2 workers), by (algorithm, budget): smoke is the whole command, quick the
-# loop (metrics.csv's last wall_time_s; Ray's start and the last test add under a minute). docs/curricula.md.
-MEASURED_MINUTES: dict[tuple[str, str], float] = {
-    ("open-generalist", "smoke"): 0.85,
-    ("specialists", "quick"): 10.5,
-    ("generalist", "quick"): 8.8,
-    ("close-poet", "quick"): 8.6,
-    ("open-poet", "quick"): 10.5,
-    ("open-generalist", "quick"): 8.5,
-    ("random", "quick"): 9.7,
-    ("levels", "quick"): 8.9,
-    ("ramp", "quick"): 8.8,
-    ("open-generalist", "long"): 161.3,  # the flagship, seed 0, over three sessions (part shared the machine)
-    ("close-poet", "long"): 154.2,  # seed 0, over two sessions (part shared the machine)
-}
-# Minutes measured on other machines, with what they were: (algorithm, budget) -> (minutes, the machine).
-_MEDIUM_SWEEP_FIRST = "on a machine at 370-490 env steps/s"  # results/medium_sweep's first machine
-_MEDIUM_SWEEP_SECOND = "on a machine at 1,220 env steps/s"  # its second (poet bench env, 2026-12-17)
-MEASURED_ELSEWHERE: dict[tuple[str, str], tuple[float, str]] = {
-    # results/medium_sweep, seed 0, over two sessions (part shared the machine)
-    ("open-generalist", "medium"): (161.9, _MEDIUM_SWEEP_FIRST),
-    # seed 2, one session (5 minutes of it beside the open generalist's final test)
-    ("random", "medium"): (65.9, _MEDIUM_SWEEP_SECOND),
-    # seed 2, over two sessions on that machine
-    ("levels", "medium"): (68.2, _MEDIUM_SWEEP_SECOND),
-    # the teachers' seed 0: alp-gmm 36 minutes beside the test command, adr alone, plr alone (its first
-    # iteration a session earlier), accel 11 minutes beside a final test and pytest
-    ("alp-gmm", "medium"): (87.1, _MEDIUM_SWEEP_SECOND),
-    ("adr", "medium"): (59.1, _MEDIUM_SWEEP_SECOND),
-    ("plr", "medium"): (49.6, _MEDIUM_SWEEP_SECOND),
-    ("accel", "medium"): (48.2, _MEDIUM_SWEEP_SECOND),
-}
 
 
 def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfig, dict]:
@@ -217,20 +181,6 @@ def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfi
     settings = {name: from_dict(TEACHERS[name].Settings, section, where=f"config section {name!r}")
                 for name, section in sections.items()}
     return config, settings
-
-
-def seconds_per_million_steps(budget: str) -> float:
-    """Loop seconds per million charged env steps on this machine's two workers, to estimate ``budget`` with:
-    the mean rate of ``MEASURED_MINUTES``' loop times at the budgets whose settings differ from ``budget``'s in
-    the step budget alone (their iterations cost alike); ``SECONDS_PER_MILLION_STEPS`` (quick's) where none was
-    measured.  ``smoke``'s time is the whole command, so it is left out."""
-    def scale(name):
-        return {key: value for key, value in BUDGETS[name].items() if key != "budget_env_steps"}
-
-    rates = [60 * minutes / (BUDGETS[measured]["budget_env_steps"] / 1e6)
-             for (_, measured), minutes in MEASURED_MINUTES.items()
-             if measured != "smoke" and scale(measured) == scale(budget)]
-    return sum(rates) / len(rates) if rates else SECONDS_PER_MILLION_STEPS
 
 
 def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:

@@ -37,10 +37,8 @@ class Settings:
     boundary_probability: float = 0.5
     queue_length: int = 24  # episodes per boundary decision
     step: float = 0.05
-    # Calibrated on the pre-trained policy's ARS rollouts (training settings: pushes, kicks in half the
-    # episodes): 0.36-0.55 of them succeed on flat ground and every type at height 0.25, 0.25-0.48 at 0.5,
-    # 0.05-0.13 on steps, hills and stairs at 0.75 (docs/scripts/calibrate_adr.py,
-    # results/teachers/adr_calibration.csv).
+    # Between the success rates of the pre-trained policy's ARS rollouts where it still walks and where it
+    # mostly fails, so the box widens into what it can learn (the calibration: docs/curricula.md, ADR).
     widen_above: float = 0.35
     narrow_below: float = 0.15
 
