@@ -7,8 +7,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from tests.conftest import run_poet
-from tests.test_curricula_runs import ALGORITHMS, FINGERPRINTS, TINY, TINY_SECTIONS, fingerprint
+from tests.helpers import ALGORITHMS, FINGERPRINTS, TINY, TINY_SECTIONS, fingerprint, run_poet
 
 
 def main() -> int:

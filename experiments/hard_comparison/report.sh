@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The tables of issue 42's comparison from its finished runs, with main's poet: the final agents scored again
+# (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
+# each test set against domain randomisation on the target (random_target), with each terrain of the hard set
+# alone, into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while
+# the comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
+set -euo pipefail
+root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
+here=$root/results/hard_comparison  # the runs, and where the tables go
+budget=${1:-quick}
+shopt -s nullglob
+runs=("$here/$budget"/*/seed_*)
+runs=("${runs[@]%.log}")
+mapfile -t dirs < <(printf '%s\n' "${runs[@]}" | sort -u | python -c '
+import sys
+from poet.rundir import run_status
+for run in sys.stdin.read().split():
+    status = run_status(run)["status"]
+    print(run) if status == "finished" else print(f"report.sh: {run} left out ({status})", file=sys.stderr)
+')
+[ ${#dirs[@]} -gt 0 ] || { echo "report.sh: no finished run in $here/$budget" >&2; exit 2; }
+out=$here/tables/$budget
+mkdir -p "$out"
+cd "$root"  # runs/ and the pre-trained policy
+poet final-test "${dirs[@]}" --workers 2
+# random_target and random are both `random`; poet compare labels them by the config they differ in (region)
+reference="random (region=hard)"
+for metric in distance success falls; do
+  poet compare "${dirs[@]}" --final --metric "$metric" --reference "$reference" \
+    --csv "$out/final_$metric.csv" --out "$out/final_$metric.png"
+done
+poet compare "${dirs[@]}" --final --test-set hard --per-terrain --reference "$reference" \
+  --csv "$out/final_distance_hard_vs_random_target.csv"
+poet status "$here/$budget" > "$out/status.txt"

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Issue 42's comparison: domain randomisation on the hard region (random_target) and on the whole box
+# (random), and five curricula on the whole box, 5 seeds each at quick, from a worktree pinned at one commit
+# of main, each run on one core without Ray (two lanes run side by side on a 2-core machine).
+#   experiments/hard_comparison/run.sh lane [BUDGET]       take the next run of the plan that is neither finished nor
+#                                                      taken by another lane, run or resume it, and so on
+#   experiments/hard_comparison/run.sh VARIANT SEED [BUDGET]  one run, started or resumed
+#   experiments/hard_comparison/run.sh prepare             the pinned worktree only
+# BUDGET is quick (default) or medium; runs go to results/hard_comparison/BUDGET/VARIANT/seed_SEED with
+# their log beside them. A lane claims a run by a folder under outputs/ (git-ignored), so a new machine
+# starts with no claims and resumes the runs that were going. VARIANTS and SEEDS change the plan.
+. "$(dirname "$0")/../pinned_worktree.sh"
+commit=d325882
+pin=$root/outputs/pinned/$commit
+pinned_worktree $commit "$pin" || exit 1
+plan_variants=${VARIANTS:-random_target random sfl accel levels adr open-generalist}
+plan_seeds=${SEEDS:-0 1 2 3 4}
+
+algorithm_of() { case $1 in random_target) echo random ;; *) echo "$1" ;; esac; }
+config_of() { case $1 in random_target) echo "$root/runs/hard_comparison/random_on_target.json" ;; esac; }
+
+finished() {  # the pinned package's word on one run directory
+  [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null) | grep -q "^all 1 run(s) finished"
+}
+
+run_one() {
+  local variant=$1 seed=$2 budget=$3 algorithm config out
+  algorithm=$(algorithm_of "$variant"); config=$(config_of "$variant")
+  out=$root/results/hard_comparison/$budget/$variant/seed_$seed
+  (
+    cd "$pin" && . .venv/bin/activate
+    if [ -f "$out/run.json" ]; then
+      poet run "$algorithm" --out "$out" --resume --local --no-progress >> "$out.log" 2>&1
+    else
+      mkdir -p "$(dirname "$out")"
+      poet run "$algorithm" --budget "$budget" ${config:+--config "$config"} --seed "$seed" --out "$out" \
+        --local --no-progress > "$out.log" 2>&1
+    fi
+  )
+}
+
+case ${1:-} in
+  prepare) exit 0 ;;
+  lane)
+    budget=${2:-quick}
+    claims=$root/outputs/hard_comparison_claims/$budget
+    mkdir -p "$claims"
+    for seed in $plan_seeds; do
+      for variant in $plan_variants; do
+        out=$root/results/hard_comparison/$budget/$variant/seed_$seed
+        finished "$out" && continue
+        mkdir "$claims/${variant}_$seed" 2>/dev/null || continue  # another lane has it
+        echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed ($budget)"
+        run_one "$variant" "$seed" "$budget" || echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed failed, see $out.log"
+      done
+    done
+    echo "$(date -u +%FT%TZ) lane $$: nothing left to take" ;;
+  ""|-h|--help) sed -n '2,13p' "$0"; exit 2 ;;
+  *) run_one "$1" "${2:?usage: $0 VARIANT SEED [BUDGET]}" "${3:-quick}" ;;
+esac

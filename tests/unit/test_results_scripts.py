@@ -1,0 +1,53 @@
+"""The scripts under results/ that make reported numbers, on hand-made curves."""
+
+import importlib.util
+
+import pandas as pd
+
+from tests.helpers import ROOT
+
+
+def load(path):
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_reach_finds_the_first_step_count_where_the_trailing_mean_gets_to_the_target():
+    reach = load(ROOT / "experiments/medium_sweep/reach.py")
+    assert reach.WINDOW == 1_000_000
+    curve = pd.DataFrame({"env_steps": [0, 400_000, 1_200_000, 1_800_000, 2_600_000],
+                          "value": [1.0, 1.0, 1.6, 1.6, 1.2]})
+    # At the tests: (0.2 M, 1.2 M] holds 1.0 and 1.6, mean 1.3; (0.8 M, 1.8 M] holds 1.6 twice.
+    assert reach.trailing(curve, 1_200_000) == 1.3 and reach.trailing(curve, 1_800_000) == 1.6
+    # The 0.4 M test leaves the window at 1.4 M, between tests: that is where 1.6 is first reached.
+    assert reach.first_reached(curve, 1.6) == 1_400_000
+    assert reach.first_reached(curve, 1.3) == 1_200_000
+    assert reach.first_reached(curve, 1.0) == 0
+    assert reach.first_reached(curve, 1.7) is None
+
+
+def test_why_reads_the_dominant_height_and_the_update_share():
+    why = load(ROOT / "experiments/medium_sweep/why.py")
+    archive = pd.DataFrame({"dominant_type": ["flat", "steps", "stairs", "mountains"],
+                            "mountains_amplitude": [0.0, 0.1, 0.0, 0.8], "steps_height": [0.0, 0.6, 0.2, 0.0],
+                            "hills_amplitude": [0.0, 0.0, 0.0, 0.3], "stairs_height": [0.0, 0.0, 0.4, 0.0]})
+    # flat 0, steps 0.6, stairs 0.4, mountains 0.8: the other types' heights do not count
+    assert abs(why.dominant_height(archive) - 0.45) < 1e-12
+    metrics = pd.DataFrame({"env_steps": [100, 1_000], "steps_optimisation": [100, 450]})
+    assert why.update_share(metrics) == 0.45
+
+
+def test_why_measures_how_alike_one_iterations_levels_are():
+    why = load(ROOT / "experiments/medium_sweep/why.py")
+    zeros = {name: [0.0] * 5 for name in why.ENCODING_NAMES}
+    archive = pd.DataFrame(zeros | {"created": [0, 0, 0, 1, 1]})
+    # iteration 0: three levels at 0, e1 and 2 e1 in the first coordinate, pairwise 1, 2, 1; iteration 1 has
+    # two levels only and is left out
+    archive.loc[[1, 2], "mountains_amplitude"] = [1.0, 2.0]
+    archive.loc[4, "stairs_height"] = 9.0
+    assert abs(why.batch_spread(archive) - 4 / 3) < 1e-12
+    archive.loc[[3, 4], "created"] = 0  # now one batch of five
+    assert why.batch_spread(archive) > 4 / 3
+    assert pd.isna(why.batch_spread(archive[archive["created"] > 0]))
