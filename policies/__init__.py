@@ -6,7 +6,7 @@ from policies.normalizer import Normalizer, RunningStats
 
 PRETRAINED_DIR = __import__("pathlib").Path(__file__).resolve().parent / "pretrained"
 PRETRAINED_FLAT = PRETRAINED_DIR / "a1_flat.npz"
-# The pre-trained policy before it learned to turn on command (issue 19), migrated to today's observation
+# The pre-trained policy before it learned to turn on command, migrated to today's observation
 # layout (it acts exactly as before and ignores the yaw-rate command): the init of every run reported before.
 PRETRAINED_FLAT_NO_STEERING = PRETRAINED_DIR / "a1_flat_no_steering.npz"
 # The flagship: ``poet run open-generalist --budget long --seed 0`` from PRETRAINED_FLAT_NO_STEERING (as it was
