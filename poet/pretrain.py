@@ -25,10 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.commands import HEADING_GAIN, check_command_settings
+from envs.commands import check_command_settings
 from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.config import ConfigError, from_dict, to_dict
-from poet.rollout import Shaping
 from poet.rundir import (
     RunDirectoryError,
     read_checkpoint,
@@ -40,6 +39,7 @@ from poet.rundir import (
     write_checkpoint,
     write_run_json,
 )
+from poet.training_settings import TrainingSettings
 from poet.workers import EpisodeSpec, PolicyBatch
 from policies.files import load_policy, save_policy
 from policies.network import NUM_PARAMETERS
@@ -54,69 +54,47 @@ METRICS_COLUMNS = (
 
 
 @dataclasses.dataclass
-class PretrainConfig:
-    """What ``poet pretrain`` optimises and how; see docs/ars.md."""
+class PretrainConfig(TrainingSettings):
+    """What ``poet pretrain`` optimises and how; see docs/ars.md.  The settings it shares with the curricula
+    (pushes, friction, the strong push, shaping, ARS, evaluation) are ``TrainingSettings``'."""
 
-    iterations: int = 600
     ars: ARSConfig = dataclasses.field(
         default_factory=lambda: ARSConfig(
             directions=16, top_directions=8, step_size=0.005, noise=0.01, select_first=True, first_noise=0.06,
             first_directions=64,
         )
     )
-    random_pushes: bool = True
-    push_std: float = 30.0  # N per axis, at every action
+    iterations: int = 600
     push_ramp_iterations: int = 100  # push std grows linearly from 0 over these iterations
-    randomize_friction: bool = True
-    # Probability that a training episode gets one strong sideways push
-    # (``strong_push_force`` N for one physics step at a random time): trains
-    # for the strong-push test; evaluation rows never have it.
-    strong_push_probability: float = 0.0
-    strong_push_force: float = 4000.0
     # Start from this policy file's parameters and normaliser instead of from
     # zero (a second phase of a run; the file's provenance goes into every
     # policy this run writes).  ``ars.select_first`` then does not apply.
     # Empty: from zero parameters.
     init_policy: str = ""
-    # Shaping of the optimised objective (evaluation always reports the plain env reward).
-    fall_penalty: float = 2.0
-    reward_shift: float = 0.0
-    progress_weight: float = 10.0
-    progress_cap: float = 2.5
-    tilt_weight: float = 0.0  # per step, times roll^2 + pitch^2 (rad^2)
-    heading_weight: float = 0.0  # per step, times 1 - cos(heading error)
-    tracking_weight: float = 0.0  # per step, times max(0, 1 - |unwrapped heading error| / pi)
-    # Training episodes start facing a yaw drawn from U(-r, r) (rad), so the
-    # policy learns to turn to its heading; evaluation episodes start at 0.
-    start_yaw_range: float = 0.0
-    # Commands (envs.commands): the heading loop's gain (0 = off), and the
-    # share of training episodes that turn at a constant rate from
-    # U(-max_turn_rate, max_turn_rate) or run the heading loop (the rest walk
-    # straight with a zero command).  Evaluation runs the heading loop, and
-    # with eval_turn_rate > 0 also one episode each at +- that rate (loop
-    # off), whose mean |yaw rate - command| is the metrics' eval_yaw_rate_error.
-    heading_gain: float = HEADING_GAIN
+    reward_shift: float = 0.0  # per step, added to the objective
+    # Commands (envs.commands): the share of training episodes that turn at a
+    # constant rate from U(-max_turn_rate, max_turn_rate) or run the heading
+    # loop (the rest walk straight with a zero command).  Evaluation runs the
+    # heading loop, and with eval_turn_rate > 0 also one episode each at +-
+    # that rate (loop off), whose mean |yaw rate - command| is the metrics'
+    # eval_yaw_rate_error.
     turn_probability: float = 0.0
     loop_probability: float = 0.0
     max_turn_rate: float = 0.5
     eval_turn_rate: float = 0.0
     warmup_episodes: int = 4  # zero-policy episodes that initialise the normaliser
-    eval_episodes: int = 2
     checkpoint_every: int = 1
     snapshot_every: int = 25  # also keep the policy of every this many iterations (snapshots/), 0 = never
-    episode_steps: int = 420  # shorter only for smoke tests
 
     def __post_init__(self):
-        if self.iterations < 0 or self.checkpoint_every < 1 or self.eval_episodes < 1:
-            raise ValueError("iterations >= 0, checkpoint_every >= 1 and eval_episodes >= 1")
-        if not 0.0 <= self.strong_push_probability <= 1.0:
-            raise ValueError("strong_push_probability must be in [0, 1]")
-        if not 0.0 <= self.start_yaw_range <= 3.14159 or self.heading_weight < 0:
-            raise ValueError("start_yaw_range must be in [0, pi] and heading_weight >= 0")
+        self.check_training_settings()
+        if self.iterations < 0 or self.checkpoint_every < 1:
+            raise ValueError("iterations >= 0 and checkpoint_every >= 1")
         check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,
                                loop_probability=self.loop_probability, max_turn_rate=self.max_turn_rate)
         if self.eval_turn_rate < 0:
             raise ValueError("eval_turn_rate must be at least 0")
+
 
 def _seed(*words) -> int:
     return int(np.random.SeedSequence(list(words)).generate_state(1)[0])
@@ -150,12 +128,7 @@ class Pretraining:
             self.config, self.seed = config or PretrainConfig(), 0 if seed is None else seed
         if iterations is not None:
             self.config = dataclasses.replace(self.config, iterations=iterations)
-        self.shaping = Shaping(
-            fall_penalty=self.config.fall_penalty, reward_shift=self.config.reward_shift,
-            progress_weight=self.config.progress_weight, progress_cap=self.config.progress_cap,
-            tilt_weight=self.config.tilt_weight, heading_weight=self.config.heading_weight,
-            tracking_weight=self.config.tracking_weight,
-        )
+        self.shaping = self.config.shaping(reward_shift=self.config.reward_shift)
         self.ars = dataclasses.replace(self.config.ars, select_first=False) if self.config.init_policy else self.config.ars
         # Read now, so a bad file fails before anything is written; a resumed
         # run takes it from run.json and no longer needs the file.

@@ -21,26 +21,27 @@ from __future__ import annotations
 
 import dataclasses
 
-from envs.commands import HEADING_GAIN
 from poet.ars import ARSConfig
 from poet.config import ConfigError, from_dict, to_dict
+from poet.training_settings import TrainingSettings
 
 
 @dataclasses.dataclass
-class CurriculumConfig:
-    """The engine's settings, the same for every algorithm; ``docs/curricula.md`` lists each teacher's own."""
+class CurriculumConfig(TrainingSettings):
+    """The engine's settings, the same for every algorithm; ``docs/curricula.md`` lists each teacher's own.  The
+    settings it shares with pre-training (pushes, friction, the strong push, shaping, ARS, evaluation) are
+    ``TrainingSettings``'."""
 
-    budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
     ars: ARSConfig = dataclasses.field(
         # 32 directions, top 16 (the thesis's): with 8 the quick open generalist's test score fell where with
         # 32 it rose (docs/curricula.md, first trials).
         default_factory=lambda: ARSConfig(directions=32, top_directions=16, step_size=0.003, noise=0.01))
+    budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
     ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
     grid_file: str = ""  # "" = runs/grid.json
     test_set_file: str = ""  # "" = runs/test_set.json, the hand-made hard frontier
     broad_test_set_file: str = ""  # "" = runs/test_set_broad.json, 60 terrains drawn over the whole encoding space
     terrain_seeds_per_env: int = 4
-    eval_episodes: int = 2  # per (agent, env): criterion, transfers, grid scores, level checks
     # The test sets, not charged to the budget: every ``test_every`` iterations the hand-made set on
     # ``test_terrain_seeds`` terrain seeds and the broad set's first ``broad_test_terrains`` terrains on their
     # own seed; at the budget (the last iteration that ends within it) both sets whole (``CurriculumRun.run``).
@@ -52,56 +53,30 @@ class CurriculumConfig:
     # terrain seed, so on plain stairs (one map whatever the seed) the second seed's episodes are copies; the
     # runs made before the per-seed episodes existed were tested so.
     test_episode_seeds: str = "per_terrain_seed"
-    # Env settings and shaping of training, as the pre-trained policy's last phase (pushes, friction, fall
-    # penalty, progress, tilt), less its 4000 N kick: the policy comes with kick recovery, continuing to kick
-    # did not keep more of it (results/kick_ablation), and a kicked rollout tells a teacher nothing about the
-    # terrain.
     reward: str = "thesis"
-    random_pushes: bool = True
-    push_std: float = 30.0
-    randomize_friction: bool = True
-    strong_push_probability: float = 0.0
-    strong_push_force: float = 4000.0
-    start_yaw_range: float = 0.0
-    # The heading loop (envs.commands) in training and in every evaluation, holding the heading along +x;
-    # 0 turns it off (the yaw-rate command is then 0 throughout).
-    heading_gain: float = HEADING_GAIN
+    # Training as the pre-trained policy's last phase (pushes, friction, fall penalty, progress, tilt), less its
+    # 4000 N kick: the policy comes with kick recovery, continuing to kick did not keep more of it
+    # (results/kick_ablation), and a kicked rollout tells a teacher nothing about the terrain.
     fall_penalty: float = 10.0
-    progress_weight: float = 10.0
-    progress_cap: float = 2.5
     tilt_weight: float = 0.2
-    # 0: the heading loop holds the heading; with 0.8 the scores of the policy before steering were mostly
-    # this term (docs/curricula.md, grid calibration).
-    heading_weight: float = 0.0
-    tracking_weight: float = 0.0  # per step, times max(0, 1 - |heading error| / pi) (poet.rollout.Shaping)
-    episode_steps: int = 420  # shorter only for tests
+    # eval_episodes: per (agent, env), for the criterion, transfers, grid scores and level checks.
 
     def __post_init__(self):
-        if self.budget_env_steps < 1 or self.ars_steps < 1 or self.eval_episodes < 1:
-            raise ValueError("budget_env_steps, ars_steps and eval_episodes must be at least 1")
+        self.check_training_settings()
+        if self.budget_env_steps < 1 or self.ars_steps < 1:
+            raise ValueError("budget_env_steps and ars_steps must be at least 1")
         if self.test_every < 1 or self.test_episodes < 1 or self.test_terrain_seeds < 1:
             raise ValueError("test_every, test_episodes and test_terrain_seeds must be at least 1")
         from envs.rewards import REWARDS
 
         if self.reward not in REWARDS:
             raise ValueError(f"unknown reward {self.reward!r}; choose from {sorted(REWARDS)}")
-        if self.push_std < 0 or self.strong_push_force < 0 or not 0 <= self.strong_push_probability <= 1:
-            raise ValueError("push_std and strong_push_force must be at least 0, strong_push_probability in [0, 1]")
-        if self.heading_gain < 0 or self.tracking_weight < 0:
-            raise ValueError("heading_gain and tracking_weight must be at least 0")
         if self.broad_test_terrains < 0:
             raise ValueError("broad_test_terrains must be at least 0")
         if self.test_episode_seeds not in ("shared", "per_terrain_seed"):
             raise ValueError("test_episode_seeds must be 'shared' or 'per_terrain_seed'")
-        if self.episode_steps < 1 or self.terrain_seeds_per_env < 1:
-            raise ValueError("episode_steps and terrain_seeds_per_env must be at least 1")
-
-    def shaping(self):
-        from poet.rollout import Shaping
-
-        return Shaping(fall_penalty=self.fall_penalty, progress_weight=self.progress_weight,
-                       progress_cap=self.progress_cap, tilt_weight=self.tilt_weight,
-                       heading_weight=self.heading_weight, tracking_weight=self.tracking_weight)
+        if self.terrain_seeds_per_env < 1:
+            raise ValueError("terrain_seeds_per_env must be at least 1")
 
     def training_settings(self) -> dict:
         return {"reward": self.reward, "random_pushes": self.random_pushes, "push_std": self.push_std,

@@ -1,0 +1,56 @@
+"""What pre-training and the curricula share in their configs: how training episodes are varied (pushes,
+friction, the strong push, the starting yaw, the heading loop), the shaping of the objective ARS optimises,
+ARS itself and the evaluation episodes.  ``PretrainConfig`` and ``CurriculumConfig`` are this with their own
+settings added (and their own defaults where they differ); their keys in a config file stay flat."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from envs.commands import HEADING_GAIN
+from poet.ars import ARSConfig
+
+
+@dataclasses.dataclass
+class TrainingSettings:
+    ars: ARSConfig = dataclasses.field(default_factory=ARSConfig)
+    random_pushes: bool = True
+    push_std: float = 30.0  # N per axis, at every action
+    randomize_friction: bool = True
+    # Probability that a training episode gets one strong sideways push (``strong_push_force`` N for one
+    # physics step at a random time); evaluation episodes never have it.
+    strong_push_probability: float = 0.0
+    strong_push_force: float = 4000.0
+    # Training episodes start facing a yaw drawn from U(-r, r) (rad); evaluation episodes start at 0.
+    start_yaw_range: float = 0.0
+    # The heading loop (envs.commands) in training and evaluation, holding the heading along +x; 0 = off.
+    heading_gain: float = HEADING_GAIN
+    # Shaping of the optimised objective (evaluation always reports the plain env reward too).
+    fall_penalty: float = 2.0
+    progress_weight: float = 10.0
+    progress_cap: float = 2.5
+    tilt_weight: float = 0.0  # per step, times roll^2 + pitch^2 (rad^2)
+    heading_weight: float = 0.0  # per step, times 1 - cos(heading error)
+    tracking_weight: float = 0.0  # per step, times max(0, 1 - |unwrapped heading error| / pi)
+    eval_episodes: int = 2
+    episode_steps: int = 420  # shorter only for tests
+
+    def check_training_settings(self) -> None:
+        """ValueError (one line) for a shared setting out of its range."""
+        if self.push_std < 0 or self.strong_push_force < 0 or not 0 <= self.strong_push_probability <= 1:
+            raise ValueError("push_std and strong_push_force must be at least 0, strong_push_probability in [0, 1]")
+        if not 0.0 <= self.start_yaw_range <= 3.14159:
+            raise ValueError("start_yaw_range must be in [0, pi]")
+        if self.heading_gain < 0 or self.heading_weight < 0 or self.tracking_weight < 0:
+            raise ValueError("heading_gain, heading_weight and tracking_weight must be at least 0")
+        if self.eval_episodes < 1 or self.episode_steps < 1:
+            raise ValueError("eval_episodes and episode_steps must be at least 1")
+
+    def shaping(self, *, reward_shift: float = 0.0):
+        """The objective's shaping (``poet.rollout.Shaping``) these settings give."""
+        from poet.rollout import Shaping
+
+        return Shaping(fall_penalty=self.fall_penalty, reward_shift=reward_shift,
+                       progress_weight=self.progress_weight, progress_cap=self.progress_cap,
+                       tilt_weight=self.tilt_weight, heading_weight=self.heading_weight,
+                       tracking_weight=self.tracking_weight)
