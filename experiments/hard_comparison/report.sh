@@ -11,13 +11,11 @@ budget=${1:-quick}
 shopt -s nullglob
 runs=("$here/$budget"/*/seed_*)
 runs=("${runs[@]%.log}")
-mapfile -t dirs < <(printf '%s\n' "${runs[@]}" | sort -u | python -c '
-import sys
-from poet.rundir import run_status
-for run in sys.stdin.read().split():
-    status = run_status(run)["status"]
-    print(run) if status == "finished" else print(f"report.sh: {run} left out ({status})", file=sys.stderr)
-')
+dirs=()
+for run in $(printf '%s\n' "${runs[@]}" | sort -u); do
+  if poet status "$run" 2>/dev/null | grep -q "^all 1 run(s) finished"; then dirs+=("$run")
+  else echo "report.sh: $run left out (not finished)" >&2; fi
+done
 [ ${#dirs[@]} -gt 0 ] || { echo "report.sh: no finished run in $here/$budget" >&2; exit 2; }
 out=$here/tables/$budget
 mkdir -p "$out"

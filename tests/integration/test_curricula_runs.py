@@ -46,10 +46,27 @@ def tiny_config(tmp_path):
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
-def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config, algorithm):
-    out = tmp_path / algorithm
-    result = run_poet("run", algorithm, "--out", str(out), "--config", str(tiny_config), "--local", "--no-progress",
-                      "--seed", "3")
+@pytest.fixture(scope="module")
+def seed_3_runs(tmp_path_factory):
+    """Each algorithm's tiny run at seed 3, made once for the tests that read it: returns a function of the
+    algorithm giving (its run directory, the finished command)."""
+    folder = tmp_path_factory.mktemp("seed_3_runs")
+    config = folder / "tiny.json"
+    config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
+    made = {}
+
+    def run(algorithm):
+        if algorithm not in made:
+            out = folder / algorithm
+            made[algorithm] = (out, run_poet("run", algorithm, "--out", str(out), "--config", str(config), "--local",
+                                             "--no-progress", "--seed", "3"))
+        return made[algorithm]
+
+    return run
+
+
+def test_each_algorithm_runs_and_leaves_its_run_directory(seed_3_runs, algorithm):
+    out, result = seed_3_runs(algorithm)
     assert result.returncode == 0, result.stderr
     assert {p.name for p in out.iterdir()} >= {"run.json", "metrics.csv", "test.csv", "archive.csv", "agents",
                                                "checkpoint.npz"}
@@ -163,12 +180,11 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(tmp_path, tiny_config,
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
-def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, algorithm):
-    whole, killed = tmp_path / "whole", tmp_path / "killed"
-    assert run_poet("run", algorithm, "--out", str(whole), "--config", str(tiny_config), "--local",
-                    "--no-progress").returncode == 0
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, seed_3_runs, algorithm):
+    (whole, done), killed = seed_3_runs(algorithm), tmp_path / "killed"
+    assert done.returncode == 0, done.stderr
     command = [sys.executable, "-m", "poet", "run", algorithm, "--out", str(killed), "--config", str(tiny_config),
-               "--local", "--no-progress"]
+               "--local", "--no-progress", "--seed", "3"]
     kill_after_two_iterations(command, killed)
     assert len(rows(killed / "metrics.csv")) < len(rows(whole / "metrics.csv"))
     resumed = run_poet("run", algorithm, "--out", str(killed), "--local", "--no-progress", "--resume")
