@@ -45,7 +45,6 @@ def tiny_config(tmp_path):
 
 
 
-@pytest.mark.parametrize("algorithm", ALGORITHMS)
 @pytest.fixture(scope="module")
 def seed_3_runs(tmp_path_factory):
     """Each algorithm's tiny run at seed 3, made once for the tests that read it: returns a function of the
@@ -65,6 +64,7 @@ def seed_3_runs(tmp_path_factory):
     return run
 
 
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_each_algorithm_runs_and_leaves_its_run_directory(seed_3_runs, algorithm):
     out, result = seed_3_runs(algorithm)
     assert result.returncode == 0, result.stderr
