@@ -6,7 +6,7 @@ import sys
 
 from tests.helpers import ROOT
 
-SCRIPT = ROOT / "results" / "hard_target" / "choose_hard_set.py"
+SCRIPT = ROOT / "experiments" / "hard_target" / "choose_hard_set.py"
 
 
 def choose(out, *args):
