@@ -2,7 +2,6 @@ import json
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import opensimplex
@@ -20,6 +19,7 @@ from terrains import (
     validate_encoding,
 )
 from terrains.opensimplex_grid import noise2, permutation
+from tests.helpers import ROOT
 
 FLAT = [0.0] * 8
 
@@ -179,10 +179,10 @@ def test_shipped_test_set():
     used = sorted(int(np.flatnonzero(np.array(t["encoding"][0::2]) > 0)[0]) for t in singles)
     assert sorted(set(used)) == [0, 1, 2, 3]
     # Version 2 keeps version 1's terrains first (steps moved off a grid cell).
-    version_1 = load_encodings(Path(__file__).resolve().parent.parent / "runs" / "test_set_v1.json")
+    version_1 = load_encodings(ROOT / "runs" / "test_set_v1.json")
     assert [t["name"] for t in terrains[: len(version_1)]] == [t["name"] for t in version_1]
     # Held out: no test terrain is a cell of the shipped grid.
-    grid = json.loads((Path(__file__).resolve().parent.parent / "runs" / "grid.json").read_text())["cells"]
+    grid = json.loads((ROOT / "runs" / "grid.json").read_text())["cells"]
     assert not {tuple(t["encoding"]) for t in terrains} & {tuple(map(float, c["encoding"])) for c in grid}
 
 
@@ -205,7 +205,7 @@ def test_the_broad_test_set_is_its_seeded_draw_and_held_out():
     from terrains import broad_test_set, draw_broad_test_set, named_test_set
 
     shipped = broad_test_set()
-    document = json.loads((Path(__file__).resolve().parent.parent / "runs" / "test_set_broad.json").read_text())
+    document = json.loads((ROOT / "runs" / "test_set_broad.json").read_text())
     # The shipped file is exactly what its recorded draw gives, so it can be remade and extended.
     assert shipped == draw_broad_test_set(len(shipped), seed=document["seed"])
     assert len(shipped) >= 50 and named_test_set("broad") == shipped
@@ -218,7 +218,7 @@ def test_the_broad_test_set_is_its_seeded_draw_and_held_out():
         assert terrain["kind"] == ("single" if present == 1 else "mixed")
         assert len(terrain["name"].split("_", 2)[2].split("+")) == present
     assert all(count >= 8 for count in counts.values())  # every number of types, mixes of all four included
-    grid = json.loads((Path(__file__).resolve().parent.parent / "runs" / "grid.json").read_text())["cells"]
+    grid = json.loads((ROOT / "runs" / "grid.json").read_text())["cells"]
     hand_made = named_test_set("handmade")
     encodings = {tuple(t["encoding"]) for t in shipped}
     assert not encodings & {tuple(map(float, c["encoding"])) for c in grid}
