@@ -95,7 +95,7 @@ def test_a_sweep_on_a_cluster_starts_runs_that_load_the_outside_teacher(tmp_path
     from tests.helpers import loopback_cluster
 
     out = tmp_path / "sweep"
-    with loopback_cluster("6393") as address:
+    with loopback_cluster("6397") as address:
         done = run_poet("sweep", "--algorithms", "growing-box", "--seeds", "0", "--budget", "smoke", "--out",
                         str(out), "--config", str(tiny_config), "--address", address, "--workers", "1",
                         "--no-progress", env={**with_packages(site), "RAY_AUTH_MODE": "disabled"}, timeout=600)
