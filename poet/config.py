@@ -52,28 +52,26 @@ def to_dict(config) -> dict:
 
 
 def load_config(cls, path) -> object:
-    from terrains.test_set import read_json
-
     path = Path(path)
-    try:
-        data = read_json(path, "config file")
-    except ValueError as error:
-        raise ConfigError(str(error)) from None
-    return from_dict(cls, data, where=f"config {path.name}")
+    return from_dict(cls, _parse_json(path, "config file"), where=f"config {path.name}")
 
 
 def read_config_file(path, what: str = "config file") -> dict:
     """The JSON object in the file ``path``; ConfigError (one line, naming it as ``what``) if it is missing, is
     not JSON or holds something else."""
+    document = _parse_json(Path(path), what)
+    if not isinstance(document, dict):
+        raise ConfigError(f"{what} {path} must hold a JSON object")
+    return document
+
+
+def _parse_json(path: Path, what: str):
+    """The JSON in the file ``path``; ConfigError (one line, naming it as ``what``) if it is missing or not JSON."""
     import json
 
-    path = Path(path)
     try:
-        document = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except FileNotFoundError:
         raise ConfigError(f"{what} {path} does not exist") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
         raise ConfigError(f"{what} {path} is not valid JSON: {error}".splitlines()[0]) from None
-    if not isinstance(document, dict):
-        raise ConfigError(f"{what} {path} must hold a JSON object")
-    return document

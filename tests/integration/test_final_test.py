@@ -5,12 +5,7 @@ import json
 
 import pytest
 
-from tests.helpers import run_poet, run_tiny
-
-
-def rows(path):
-    with open(path, newline="") as stream:
-        return list(csv.DictReader(stream))
+from tests.helpers import rows, run_poet, run_tiny
 
 
 @pytest.fixture(scope="module")

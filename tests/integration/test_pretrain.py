@@ -1,4 +1,3 @@
-import csv
 import hashlib
 import json
 import signal
@@ -10,7 +9,7 @@ import numpy as np
 import pytest
 
 from policies import load_policy
-from tests.helpers import ROOT, loopback_cluster, run_poet
+from tests.helpers import ROOT, loopback_cluster, rows, run_poet
 from tests.helpers import TINY_PRETRAIN as TINY
 
 
@@ -22,8 +21,7 @@ def tiny_config(tmp_path):
 
 
 def metrics_rows(run_dir):
-    with open(run_dir / "metrics.csv", newline="") as stream:
-        return list(csv.DictReader(stream))
+    return rows(run_dir / "metrics.csv")
 
 
 def tree_digest(folder):
