@@ -2,6 +2,7 @@
 
 import gymnasium
 
+from envs.errors import EnvSettingsError
 from envs.locomotion import A1TerrainEnv
 from envs.observation import (
     ACTION_SIZE,
@@ -9,6 +10,7 @@ from envs.observation import (
     OBSERVATION_SLICES,
     OBSERVATION_VERSION,
     PROPRIOCEPTIVE_SIZE,
+    YAW_RATE_COMMAND_INDEX,
 )
 
 ENV_ID = "poet/A1Terrain-v0"
@@ -19,8 +21,10 @@ __all__ = [
     "ACTION_SIZE",
     "A1TerrainEnv",
     "ENV_ID",
+    "EnvSettingsError",
     "OBSERVATION_SIZE",
     "OBSERVATION_SLICES",
     "OBSERVATION_VERSION",
     "PROPRIOCEPTIVE_SIZE",
+    "YAW_RATE_COMMAND_INDEX",
 ]

@@ -7,6 +7,7 @@ proportional loop: command = clip(-``gain`` * heading error, +-``max_rate``).
 
 from __future__ import annotations
 
+from envs.errors import EnvSettingsError
 from envs.observation import wrap_angle
 
 # The heading loop's gain (1/s) and its command's bound (rad/s); the gain was
@@ -37,13 +38,13 @@ def heading_loop_command(heading_error: float, *, gain: float = HEADING_GAIN,
 
 def check_command_settings(*, heading_gain: float, turn_probability: float, loop_probability: float,
                            max_turn_rate: float, max_yaw_rate_command: float = MAX_YAW_RATE_COMMAND) -> None:
-    """ValueError (one line) unless the command settings make sense together."""
+    """EnvSettingsError (one line) unless the command settings make sense together."""
     if heading_gain < 0 or max_yaw_rate_command < 0 or max_turn_rate < 0:
-        raise ValueError("heading_gain, max_yaw_rate_command and max_turn_rate must be at least 0")
+        raise EnvSettingsError("heading_gain, max_yaw_rate_command and max_turn_rate must be at least 0")
     if not (0 <= turn_probability and 0 <= loop_probability and turn_probability + loop_probability <= 1):
-        raise ValueError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
+        raise EnvSettingsError("turn_probability and loop_probability must be at least 0 and sum to at most 1")
     if loop_probability > 0 and heading_gain == 0:
-        raise ValueError("loop_probability > 0 needs heading_gain > 0")
+        raise EnvSettingsError("loop_probability > 0 needs heading_gain > 0")
 
 
 def draw_command(rng, *, turn_probability: float, loop_probability: float, max_turn_rate: float) -> tuple[str, float]:

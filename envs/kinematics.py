@@ -12,7 +12,6 @@ import math
 import numpy as np
 
 from envs import portable_math
-
 from envs.a1 import ABDUCTION_OFFSET, LEG_SIDE, LOWER_LENGTH, UPPER_LENGTH
 
 _MIN_REACH = 0.05  # keep the knee from folding completely

@@ -59,9 +59,8 @@ sideways push of ``strong_push_force`` at a random time (for training).
 
 from __future__ import annotations
 
-import math
-
 import contextlib
+import math
 import os
 import time
 
@@ -123,10 +122,16 @@ with _quiet_stdout():
         os.close(_stderr)
 
 from envs import a1
-from envs.kinematics import inverse_kinematics
 from envs.commands import (
-    HEADING_GAIN, MAX_YAW_RATE_COMMAND, check_command_settings, command_inputs, draw_command, heading_loop_command,
+    HEADING_GAIN,
+    MAX_YAW_RATE_COMMAND,
+    check_command_settings,
+    command_inputs,
+    draw_command,
+    heading_loop_command,
 )
+from envs.errors import EnvSettingsError
+from envs.kinematics import inverse_kinematics
 from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, wrap_angle
 from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
 from envs.portable_math import rotate_transposed
@@ -178,11 +183,11 @@ class A1TerrainEnv(gymnasium.Env):
         render_mode: str | None = None,
     ):
         if reward not in REWARDS:
-            raise ValueError(f"unknown reward {reward!r}; choose from {sorted(REWARDS)}")
+            raise EnvSettingsError(f"unknown reward {reward!r}; choose from {sorted(REWARDS)}")
         if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"unknown render mode {render_mode!r}")
+            raise EnvSettingsError(f"unknown render mode {render_mode!r}")
         if (push_force is None) != (push_time is None):
-            raise ValueError("push_force and push_time go together")
+            raise EnvSettingsError("push_force and push_time go together")
         self.encoding = validate_encoding(encoding)
         self.terrain_seed = terrain_seed
         self.reward_name = reward
@@ -234,7 +239,7 @@ class A1TerrainEnv(gymnasium.Env):
                                loop_probability=self.loop_probability, max_turn_rate=self.max_turn_rate,
                                max_yaw_rate_command=self.max_yaw_rate_command)
         if not math.isfinite(self.yaw_rate_command):
-            raise ValueError("yaw_rate_command must be finite")
+            raise EnvSettingsError("yaw_rate_command must be finite")
 
     def configure(self, **settings) -> None:
         """Change episode settings (any of ``SETTINGS``) for the next ``reset``, without rebuilding.
@@ -244,10 +249,10 @@ class A1TerrainEnv(gymnasium.Env):
         """
         unknown = set(settings) - set(self.SETTINGS)
         if unknown:
-            raise ValueError(f"unknown env settings {sorted(unknown)}")
+            raise EnvSettingsError(f"unknown env settings {sorted(unknown)}")
         if "reward" in settings:
             if settings["reward"] not in REWARDS:
-                raise ValueError(f"unknown reward {settings['reward']!r}; choose from {sorted(REWARDS)}")
+                raise EnvSettingsError(f"unknown reward {settings['reward']!r}; choose from {sorted(REWARDS)}")
             self.reward_name = settings["reward"]
             self._reward_fn = REWARDS[self.reward_name]
         for name, value in settings.items():
@@ -256,7 +261,7 @@ class A1TerrainEnv(gymnasium.Env):
             if name != "reward":
                 setattr(self, name, value)
         if (self.push_force is None) != (self.push_time is None):
-            raise ValueError("push_force and push_time go together")
+            raise EnvSettingsError("push_force and push_time go together")
         for name in ("heading_gain", "max_yaw_rate_command", "yaw_rate_command", "turn_probability",
                      "loop_probability", "max_turn_rate"):
             setattr(self, name, float(getattr(self, name)))

@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 
 from envs import portable_math
-
 from envs.a1 import ABDUCTION_OFFSET, LEG_SIDE, STANCE_HEIGHT
 
 BASE_FREQUENCY = 1.25  # Hz

@@ -1,4 +1,10 @@
-"""Reading JSON configs into dataclasses: unknown keys are errors, nested dataclasses by field type."""
+"""Reading JSON configs into dataclasses: unknown keys are errors, nested dataclasses by field type.
+
+Configs come in layers (a dataclass's defaults, a budget's preset, a ``--config`` file, an algorithm's section
+of it, a command's flags), and ``layered`` is the one rule that stacks them: a later layer wins key by key, and
+an object (``"ars": {"directions": 8}``) is merged key by key into the one below, so it changes only the keys
+it names.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +14,7 @@ from pathlib import Path
 
 
 class ConfigError(ValueError):
-    """A config that cannot be used; the message is one line."""
+    """Settings that cannot be used, from a config file or a command's flags; the message is one line."""
 
 
 def from_dict(cls, data: dict, where: str = "config"):
@@ -51,9 +57,22 @@ def to_dict(config) -> dict:
     return dataclasses.asdict(config)
 
 
+def layered(*layers: dict) -> dict:
+    """The layers stacked, later over earlier (see the module's docstring)."""
+    out: dict = {}
+    for layer in layers:
+        for key, value in layer.items():
+            out[key] = layered(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
 def load_config(cls, path) -> object:
+    """Dataclass ``cls`` from the JSON file ``path`` layered over ``cls``'s defaults."""
     path = Path(path)
-    return from_dict(cls, _parse_json(path, "config file"), where=f"config {path.name}")
+    data = _parse_json(path, "config file")
+    if not isinstance(data, dict):
+        raise ConfigError(f"config {path.name} must be a JSON object")
+    return from_dict(cls, layered(to_dict(cls()), data), where=f"config {path.name}")
 
 
 def read_config_file(path, what: str = "config file") -> dict:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from poet.config import ConfigError
 from poet.rollout import run_episode
 from policies.files import load_policy
 from policies.network import GRUPolicy
@@ -55,7 +56,7 @@ def evaluate_policy_file(
 
     heading_gain = HEADING_GAIN if heading_gain is None else heading_gain
     if heading_gain > 0 and yaw_rate != 0:
-        raise ValueError("a constant yaw-rate command needs the heading loop off (heading gain 0)")
+        raise ConfigError("a constant yaw-rate command needs the heading loop off (heading gain 0)")
     params, stats, metadata = load_policy(policy_path)
     policy = GRUPolicy(params, Normalizer(stats))
     env = A1TerrainEnv(
@@ -69,7 +70,7 @@ def evaluate_policy_file(
         yaw_rate_command=yaw_rate,
     )
     if terrain_seeds < 1:
-        raise ValueError("terrain_seeds must be at least 1")
+        raise ConfigError("terrain_seeds must be at least 1")
     rows = []
     try:
         for base, k in itertools.product(terrains, range(terrain_seeds)):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from poet.config import ConfigError
 from poet.rollout import run_episode
 
 STEPS_PER_SECOND = 60  # the policy's rate: one frame per env step at most
@@ -25,14 +26,14 @@ def render_gif(policy_path, encoding, out_path, *, seed: int = 0, terrain_seed: 
     from policies.normalizer import Normalizer
 
     if not 1 <= fps <= STEPS_PER_SECOND:
-        raise ValueError(f"--fps must be between 1 and {STEPS_PER_SECOND}, got {fps}")
+        raise ConfigError(f"--fps must be between 1 and {STEPS_PER_SECOND}, got {fps}")
     if not 32 <= width <= 1280:
-        raise ValueError(f"--width must be between 32 and 1280 pixels, got {width}")
+        raise ConfigError(f"--width must be between 32 and 1280 pixels, got {width}")
     if not 0 < seconds <= 7.0:
-        raise ValueError(f"--seconds must be in (0, 7], got {seconds}")
+        raise ConfigError(f"--seconds must be in (0, 7], got {seconds}")
     out_path = Path(out_path)
     if out_path.suffix.lower() != ".gif":
-        raise ValueError(f"--out must name a .gif file, got {out_path}")
+        raise ConfigError(f"--out must name a .gif file, got {out_path}")
     params, stats, _ = load_policy(policy_path)
     policy = GRUPolicy(params, Normalizer(stats))
     every = max(1, round(STEPS_PER_SECOND / fps))

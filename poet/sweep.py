@@ -22,6 +22,7 @@ import sys
 import time
 from pathlib import Path
 
+from poet.config import layered
 from poet.rundir import run_progress, run_status
 
 SWEEP_FILE = "sweep.json"
@@ -68,13 +69,7 @@ def split_config(config: dict, algorithms: list[str]) -> dict[str, dict]:
         if not isinstance(section, dict):
             raise SweepError(f"the sweep config's {name!r} section must be a JSON object")
     common = {key: value for key, value in config.items() if key not in ALGORITHMS}
-    merged = {}
-    for name in algorithms:
-        own = dict(common)
-        for key, value in sections.get(name, {}).items():
-            own[key] = {**own[key], **value} if isinstance(value, dict) and isinstance(own.get(key), dict) else value
-        merged[name] = own
-    return merged
+    return {name: layered(common, sections.get(name, {})) for name in algorithms}
 
 
 @dataclasses.dataclass(frozen=True)

@@ -28,6 +28,10 @@ os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
 os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 
 
+class ClusterError(ValueError):
+    """A Ray cluster address that is malformed or where nothing answers; the message is one line."""
+
+
 def perturbation(run_seed: int, iteration: int, pair: int, direction: int, trainable: str = "all") -> np.ndarray:
     """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (NUM_PARAMETERS,).
 
@@ -282,7 +286,7 @@ class RayPool:
 
 
 def check_cluster_address(address: str, *, timeout: float = 5.0) -> None:
-    """ValueError (one line) unless something accepts connections at ``address`` (HOST:PORT).
+    """ClusterError (one line) unless something accepts connections at ``address`` (HOST:PORT).
 
     Without this, ``ray.init`` waits for minutes on an address where no
     cluster runs, printing its internal log lines.  "auto" is left to Ray.
@@ -293,11 +297,11 @@ def check_cluster_address(address: str, *, timeout: float = 5.0) -> None:
         return
     host, _, port = address.removeprefix("ray://").rpartition(":")
     if not host or not port.isdigit():
-        raise ValueError(f"--address {address!r} must be HOST:PORT")
+        raise ClusterError(f"--address {address!r} must be HOST:PORT")
     try:
         socket.create_connection((host, int(port)), timeout=timeout).close()
     except OSError as error:
-        raise ValueError(f"no Ray cluster answers at {address} ({error.strerror or error})") from None
+        raise ClusterError(f"no Ray cluster answers at {address} ({error.strerror or error})") from None
 
 
 def start_ray(*, address: str | None = None, num_workers: int | None = None) -> int:

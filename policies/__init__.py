@@ -1,7 +1,7 @@
 """Policy networks and policy files."""
 
 from policies.files import PolicyFileError, load_policy, save_policy
-from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, GRUPolicy
+from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, GRUPolicy, input_column, unflatten
 from policies.normalizer import Normalizer, RunningStats
 
 PRETRAINED_DIR = __import__("pathlib").Path(__file__).resolve().parent / "pretrained"
@@ -23,6 +23,8 @@ __all__ = [
     "PRETRAINED_OPEN_GENERALIST",
     "PolicyFileError",
     "RunningStats",
+    "input_column",
     "load_policy",
     "save_policy",
+    "unflatten",
 ]

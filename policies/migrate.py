@@ -40,7 +40,7 @@ def migrate_params(params: np.ndarray, version: str) -> tuple[np.ndarray, bool]:
         migrated[input_column(FORWARD_SPEED_INDEX)] += migrated[lateral]  # cos e = 1 on course
         exact = bool(np.all(migrated[yaw_rate] == 0.0)) and bool(np.all(params[lateral] == 0.0))
     elif version != _V1:
-        raise ValueError(f"no migration from observation layout {version!r}")
+        raise PolicyFileError(f"no migration from observation layout {version!r}")
     migrated[lateral] = 0.0
     migrated[yaw_rate] = 0.0
     return migrated, exact

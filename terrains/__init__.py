@@ -1,19 +1,29 @@
 """Terrain generation: the 8-parameter encoding, heightfields, caching and pictures."""
 
+from terrains.cache import TerrainCache
 from terrains.generate import (
     CELL_SIZE,
     COLS,
     ENCODING_NAMES,
     ENCODING_SIZE,
-    TERRAIN_TYPES,
     ROWS,
+    TERRAIN_TYPES,
+    EncodingError,
     heightfield,
     layer_parameters,
     present_types,
     validate_encoding,
 )
-from terrains.cache import TerrainCache
-from terrains.test_set import RUN_TEST_SETS, TEST_SETS, broad_test_set, default_test_set, draw_broad_test_set, load_encodings, named_test_set
+from terrains.test_set import (
+    RUN_TEST_SETS,
+    TEST_SETS,
+    TerrainFileError,
+    broad_test_set,
+    default_test_set,
+    draw_broad_test_set,
+    load_encodings,
+    named_test_set,
+)
 
 FLAT = (0.0,) * ENCODING_SIZE
 
@@ -25,6 +35,8 @@ __all__ = [
     "FLAT",
     "ROWS",
     "TERRAIN_TYPES",
+    "EncodingError",
+    "TerrainFileError",
     "TerrainCache",
     "RUN_TEST_SETS",
     "TEST_SETS",

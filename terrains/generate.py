@@ -58,21 +58,25 @@ HILL_MAX_AMPLITUDE = 0.1
 STAIR_MAX_RISE = 0.05
 
 
+class EncodingError(ValueError):
+    """A terrain encoding that is not 8 finite numbers in [0, 1]; the message is one line naming the entry."""
+
+
 def validate_encoding(encoding) -> np.ndarray:
-    """Return ``encoding`` as a float64 array of shape (8,), or raise ValueError naming the bad entry."""
+    """Return ``encoding`` as a float64 array of shape (8,), or raise EncodingError naming the bad entry."""
     try:
         values = np.asarray(encoding, dtype=np.float64)
     except (TypeError, ValueError) as error:
-        raise ValueError(f"terrain encoding must be {ENCODING_SIZE} numbers: {error}") from None
+        raise EncodingError(f"terrain encoding must be {ENCODING_SIZE} numbers: {error}") from None
     if values.ndim != 1 or values.size != ENCODING_SIZE:
-        raise ValueError(
+        raise EncodingError(
             f"terrain encoding must have {ENCODING_SIZE} values ({', '.join(ENCODING_NAMES)}), got shape {values.shape}"
         )
     for index, value in enumerate(values):
         if not math.isfinite(value):
-            raise ValueError(f"terrain encoding entry {index} ({ENCODING_NAMES[index]}) is {value}, not a finite number")
+            raise EncodingError(f"terrain encoding entry {index} ({ENCODING_NAMES[index]}) is {value}, not a finite number")
         if not 0.0 <= value <= 1.0:
-            raise ValueError(f"terrain encoding entry {index} ({ENCODING_NAMES[index]}) is {value}, outside [0, 1]")
+            raise EncodingError(f"terrain encoding entry {index} ({ENCODING_NAMES[index]}) is {value}, outside [0, 1]")
     return values
 
 
@@ -159,7 +163,7 @@ def heightfield(encoding, seed: int = 0) -> np.ndarray:
     """The terrain for ``encoding`` and ``seed``: float32 array of shape (256, 256), metres.
 
     Pure: the same arguments give the same array, bit for bit.  Raises
-    ValueError for an encoding of the wrong length or with a NaN, inf or
+    EncodingError for an encoding of the wrong length or with a NaN, inf or
     out-of-range entry.
     """
     params = layer_parameters(encoding)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from terrains.generate import TERRAIN_TYPES, validate_encoding
+from terrains.generate import TERRAIN_TYPES, EncodingError, validate_encoding
 
 try:  # installed: runs/ is the package poet_runs (setup.cfg)
     import poet_runs
@@ -23,21 +23,25 @@ RUN_TEST_SETS = {"handmade": DEFAULT_TEST_SET, "broad": BROAD_TEST_SET}
 TEST_SETS = {**RUN_TEST_SETS, "hard": HARD_TEST_SET}
 
 
+class TerrainFileError(ValueError):
+    """A terrain, test-set or grid file that is missing, is not JSON or holds a bad item; one line naming it."""
+
+
 def read_json(path, what: str):
-    """Parse the JSON file at ``path``; ValueError with a one-line reason naming it as ``what``."""
+    """Parse the JSON file at ``path``; TerrainFileError with a one-line reason naming it as ``what``."""
     path = Path(path)
     try:
         return json.loads(path.read_text())
     except FileNotFoundError:
-        raise ValueError(f"{what} {path} does not exist") from None
+        raise TerrainFileError(f"{what} {path} does not exist") from None
     except (OSError, json.JSONDecodeError) as error:
-        raise ValueError(f"{what} {path} is not valid JSON: {error}") from None
+        raise TerrainFileError(f"{what} {path} is not valid JSON: {error}") from None
 
 
 def read_encoded_items(path, what: str, list_key: str, allowed: set, item_word: str) -> list[tuple[dict, list[float]]]:
     """The items of ``{list_key: [{..., "encoding": [8 floats]}, ...]}`` in the JSON file ``path``.
 
-    Returns (item, validated encoding) pairs; ValueError with a one-line
+    Returns (item, validated encoding) pairs; TerrainFileError with a one-line
     reason naming the file (as ``what``) for a missing, malformed or invalid
     file, an item without an encoding or with keys outside ``allowed``.
     """
@@ -45,18 +49,18 @@ def read_encoded_items(path, what: str, list_key: str, allowed: set, item_word: 
     document = read_json(path, what)
     items = document.get(list_key) if isinstance(document, dict) else None
     if not isinstance(items, list) or not items:
-        raise ValueError(f"{what} {path} must hold an object with a non-empty '{list_key}' list")
+        raise TerrainFileError(f"{what} {path} must hold an object with a non-empty '{list_key}' list")
     out = []
     for index, item in enumerate(items):
         if not isinstance(item, dict) or "encoding" not in item:
-            raise ValueError(f"{what} {path}: {item_word} {index} has no 'encoding'")
+            raise TerrainFileError(f"{what} {path}: {item_word} {index} has no 'encoding'")
         unknown = set(item) - allowed - {"encoding"}
         if unknown:
-            raise ValueError(f"{what} {path}: {item_word} {index} has unknown keys {sorted(unknown)}")
+            raise TerrainFileError(f"{what} {path}: {item_word} {index} has unknown keys {sorted(unknown)}")
         try:
             encoding = validate_encoding(item["encoding"])
-        except ValueError as error:
-            raise ValueError(f"{what} {path}: {item_word} {index}: {error}") from None
+        except EncodingError as error:
+            raise TerrainFileError(f"{what} {path}: {item_word} {index}: {error}") from None
         out.append((item, [float(v) for v in encoding]))
     return out
 
@@ -65,7 +69,7 @@ def load_encodings(path) -> list[dict]:
     """Read ``{"terrains": [{"name": str, "encoding": [8 floats], "seed": int}, ...]}``.
 
     Returns the list of terrain dicts, each encoding validated; raises
-    ValueError with a one-line reason for a missing, malformed or invalid file.
+    TerrainFileError with a one-line reason for a missing, malformed or invalid file.
     """
     return [{"name": str(item.get("name", f"terrain_{index}")), "kind": str(item.get("kind", "")),
              "encoding": encoding, "seed": int(item.get("seed", 0))}
@@ -79,9 +83,9 @@ def default_test_set() -> list[dict]:
 
 
 def named_test_set(name: str) -> list[dict]:
-    """A shipped test set by its name in ``TEST_SETS``; ValueError naming the choices for another name."""
+    """A shipped test set by its name in ``TEST_SETS``; TerrainFileError naming the choices for another name."""
     if name not in TEST_SETS:
-        raise ValueError(f"unknown test set {name!r}; choose from {', '.join(TEST_SETS)}")
+        raise TerrainFileError(f"unknown test set {name!r}; choose from {', '.join(TEST_SETS)}")
     return load_encodings(TEST_SETS[name])
 
 

@@ -107,7 +107,8 @@ TINY = {"budget_env_steps": 2500, "episode_steps": 30, "population": 2, "childre
         "eval_episodes": 1, "ars": {"directions": 2, "top_directions": 1}, "test_every": 2, "test_episodes": 1,
         "test_terrain_seeds": 1, "transfer_every": 1, "mc_lower": -5.0, "mc_upper": 5.0,
         "levels_promote_m": 0.005, "levels_demote_m": -1.0, "ramp_success_m": 0.005, "ramp_step": 0.25,
-        "broad_test_set_file": "tests/test_set_broad_tiny.json", "broad_test_terrains": 1}
+        "test_set_file": "tests/data/test_set_tiny.json", "broad_test_set_file": "tests/data/test_set_broad_tiny.json",
+        "broad_test_terrains": 1}
 
 
 # The teachers' own sections: buffers, fits and queues small enough to replay, fit and decide within a tiny run
@@ -140,24 +141,25 @@ def run_outcome(run_dir) -> dict:
             "state": json.dumps(state, sort_keys=True), "arrays": arrays, "agents": agents}
 
 
-def fingerprint(run_dir) -> str:
-    """One hash of everything a run produced except wall-clock times (``run_outcome``)."""
+def fingerprint(run_dir) -> dict:
+    """A hash of each part of what a run produced except wall-clock times (``run_outcome``), so that a
+    mismatch names the part that changed."""
     import hashlib
 
-    outcome = run_outcome(run_dir)
-    digest = hashlib.sha256()
-    for key in sorted(outcome):
-        value = outcome[key]
+    parts = {}
+    for key, value in run_outcome(run_dir).items():
+        digest = hashlib.sha256()
         if key in ("arrays", "agents"):
             for name in sorted(value):
                 digest.update(name.encode() + hashlib.sha256(value[name]).digest())
         else:
-            digest.update(key.encode() + json.dumps(value, sort_keys=True).encode())
-    return digest.hexdigest()
+            digest.update(json.dumps(value, sort_keys=True).encode())
+        parts[key] = digest.hexdigest()[:16]
+    return parts
 
 
-# The fingerprints of each algorithm's tiny run at seed 3, as the code made them before the package was
-# rearranged (issue 43): a rearrangement that changes nothing leaves them as they are.  tests/make_fingerprints.py
+# The fingerprints of each algorithm's tiny run at seed 3: a change that is not meant to change what runs
+# produce leaves them as they are, on any machine and wherever the project is checked out.  tests/make_fingerprints.py
 # writes them anew, on purpose only, when a change is meant to change what runs produce.
 FINGERPRINTS = ROOT / "tests" / "data" / "run_fingerprints.json"
 

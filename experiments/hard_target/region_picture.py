@@ -14,9 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from poet.curricula.parts.sources import load_region  # noqa: E402
-from terrains import ENCODING_NAMES, heightfield, named_test_set  # noqa: E402
-from terrains.generate import CELL_SIZE, COLS, ROWS  # noqa: E402
+from poet.curricula import load_region  # noqa: E402
+from terrains import CELL_SIZE, COLS, ENCODING_NAMES, ROWS, heightfield, named_test_set  # noqa: E402
 
 
 def main() -> int:

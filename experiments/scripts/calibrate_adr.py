@@ -11,13 +11,7 @@ import sys
 
 import numpy as np
 
-from poet.curricula.engine.budget import Budget
-from poet.curricula.engine.run_config import budget_config
-from poet.curricula.engine.school import School
-from poet.curricula.interface.teacher import Lesson, Trainee
-from poet.curricula.parts.archive import Archive
-from poet.curricula.parts.level_scores import level_numbers
-from poet.curricula.parts.population import Agent
+from poet.curricula import Agent, Archive, Budget, Lesson, School, Trainee, budget_config, level_numbers
 from poet.workers import LocalPool
 from policies import PRETRAINED_FLAT, load_policy
 

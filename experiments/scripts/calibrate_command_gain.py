@@ -25,8 +25,8 @@ SEED, EPISODES = 1000, 10
 
 
 def scaled(params, scale):
-    from envs.observation import YAW_RATE_COMMAND_INDEX
-    from policies.network import input_column
+    from envs import YAW_RATE_COMMAND_INDEX
+    from policies import input_column
     params = params.copy()
     params[input_column(YAW_RATE_COMMAND_INDEX)] *= scale
     return params
@@ -35,7 +35,7 @@ def scaled(params, scale):
 def measure(args):
     source, scale = args
     from poet.evaluate import evaluate_policy_file
-    from policies.files import load_policy, save_policy
+    from policies import load_policy, save_policy
     from terrains import FLAT
     params, stats, meta = load_policy(source)
     flat = [{"name": "flat", "encoding": list(FLAT), "seed": 0}]
@@ -60,7 +60,7 @@ def measure(args):
 if __name__ == "__main__":
     import pandas as pd
 
-    from policies.files import load_policy, save_policy
+    from policies import load_policy, save_policy
     source, out, csv = sys.argv[1], sys.argv[2], sys.argv[3]
     scales = json.loads(sys.argv[4]) if len(sys.argv) > 4 else [1.0, 1.2, 1.4, 1.6, 1.8]
     with Pool(2) as pool:

@@ -25,8 +25,7 @@ def collect(args):
     c, seed = args
     from envs import A1TerrainEnv
     from poet.rollout import run_episode
-    from policies.network import GRUPolicy
-    from policies.normalizer import Normalizer
+    from policies import GRUPolicy, Normalizer
     env = A1TerrainEnv(heading_gain=2.0, randomize_friction=True, random_pushes=True, start_yaw_range=0.5,
                        turn_probability=0.5, loop_probability=0.25, max_turn_rate=0.6)
     base = GRUPolicy(search._params, Normalizer(search._stats))
@@ -53,8 +52,7 @@ if __name__ == '__main__':
         res = pool.map(collect, [(c, 50000 + i) for i in range(episodes)])
     search.init()
     data = np.concatenate([r for r, f in res]); print('samples', len(data), 'teacher falls', sum(f for r, f in res), flush=True)
-    from policies.files import load_policy, save_policy
-    from policies.network import unflatten
+    from policies import load_policy, save_policy, unflatten
     params0 = search._params.copy()
     views = unflatten(params0.copy())
     W0 = [views['mlp_0'].copy(), views['mlp_1'].copy(), views['mlp_2'].copy()]

@@ -13,12 +13,7 @@ import tempfile
 
 import numpy as np
 
-from poet.curricula.engine.budget import PURPOSES
-from poet.curricula.engine.loop import CurriculumRun
-from poet.curricula.engine.scoring import score_agents
-from poet.curricula.parts.environment import Environment
-from poet.curricula.parts.sources import Mutation
-from poet.curricula.teachers.open_generalist import OpenGeneralist
+from poet.curricula import PURPOSES, CurriculumRun, Environment, Mutation, score_agents, teacher
 from poet.workers import LocalPool
 
 CHILDREN = 24
@@ -26,7 +21,7 @@ CHILDREN = 24
 
 def main(scales):
     with tempfile.TemporaryDirectory() as folder:
-        run = CurriculumRun(OpenGeneralist, folder, budget="quick", seed=0)
+        run = CurriculumRun(teacher("open-generalist"), folder, budget="quick", seed=0)
     config, criterion, pool = run.config, run.settings.criterion(), LocalPool()
     agent = run.school(pool, None, None).init_agent("pretrained")
     for scale in scales:

@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from poet.analysis.runs import read_run
-from poet.curricula.engine.heldout import answers
+from poet.curricula import answers
 from poet.evaluate import evaluate_policy_file
 from terrains import default_test_set
 

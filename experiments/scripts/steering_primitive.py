@@ -27,7 +27,7 @@ _env = _base = None
 def init():
     global _env, _base, _params, _stats
     from envs import A1TerrainEnv
-    from policies.files import load_policy
+    from policies import load_policy
     _params, _stats, _ = load_policy(ROOT / 'policies/pretrained/a1_flat_no_steering.npz')
     _env = A1TerrainEnv(heading_gain=0.0, randomize_friction=True)
 def primitive(c, obs):
@@ -38,8 +38,7 @@ def primitive(c, obs):
     return d
 class Steered:
     def __init__(self, c):
-        from policies.network import GRUPolicy
-        from policies.normalizer import Normalizer
+        from policies import GRUPolicy, Normalizer
         self.base = GRUPolicy(_params, Normalizer(_stats)); self.c = c
     def reset(self): self.base.reset()
     def act(self, obs):

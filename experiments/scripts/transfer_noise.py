@@ -22,12 +22,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import numpy as np  # noqa: E402
 
-from poet.curricula.engine.budget import PURPOSES  # noqa: E402
-from poet.curricula.engine.run_config import CurriculumConfig  # noqa: E402
-from poet.curricula.engine.scoring import score_agents  # noqa: E402
-from poet.curricula.parts.environment import Environment  # noqa: E402
-from poet.curricula.parts.population import Agent  # noqa: E402
-from poet.curricula.parts.sources import load_grid  # noqa: E402
+from poet.curricula import (
+    PURPOSES,  # noqa: E402
+    Agent,  # noqa: E402
+    CurriculumConfig,  # noqa: E402
+    Environment,  # noqa: E402
+    load_grid,  # noqa: E402
+    score_agents,  # noqa: E402
+)
 from poet.workers import LocalPool  # noqa: E402
 from policies import load_policy  # noqa: E402
 

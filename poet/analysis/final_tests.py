@@ -27,6 +27,7 @@ from pathlib import Path
 
 from poet.analysis.metrics import success
 from poet.analysis.runs import FINAL_TEST
+from poet.config import ConfigError
 from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
 from poet.curricula.parts.population import Agent
 from poet.rundir import RunDirectoryError, read_run_json, start_csv
@@ -49,7 +50,7 @@ class FinalTestSettings:
         for key, value in dataclasses.asdict(self).items():
             least = 0 if key == "hard_seeds" else 1
             if int(value) < least:
-                raise ValueError(f"{key.replace('_', '-')} must be at least {least}, got {value}")
+                raise ConfigError(f"{key.replace('_', '-')} must be at least {least}, got {value}")
 
 
 

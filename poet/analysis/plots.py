@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from poet.analysis.metrics import COMPARE_METRICS, METRICS, X_AXES
+from poet.analysis.runs import AnalysisError
 
 METRICS_NEEDED = {"iteration", "wall_time_s", "env_steps", "eval_distance_m", "eval_reward", "mean_rollout_reward"}
 
@@ -20,12 +21,12 @@ def read_metrics(spec: str):
     try:
         frame = pd.read_csv(path)
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        raise ValueError(f"cannot read metrics file {path}: {error}") from None
+        raise AnalysisError(f"cannot read metrics file {path}: {error}") from None
     if not METRICS_NEEDED <= set(frame.columns) or frame.empty:
-        raise ValueError(f"metrics file {path} lacks rows or columns {sorted(METRICS_NEEDED - set(frame.columns))}")
+        raise AnalysisError(f"metrics file {path} lacks rows or columns {sorted(METRICS_NEEDED - set(frame.columns))}")
     if keep is not None:
         if keep < 1 or keep > len(frame):
-            raise ValueError(f"metrics file {path} has {len(frame)} iterations, cannot keep {keep}")
+            raise AnalysisError(f"metrics file {path} has {len(frame)} iterations, cannot keep {keep}")
         frame = frame.iloc[:keep]
     return frame
 

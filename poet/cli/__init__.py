@@ -9,11 +9,31 @@ import sys
 from poet.cli import archive, bench, compare, episodes, policy, pretrain, robustness, runs, terrain
 from poet.cli.common import OneLineParser, UserError
 
-# Bad input (a file, a flag, a config, a run directory) is printed as one line with exit status 2.  The
-# toolkit's own error classes all derive from ValueError, and so do the checks of envs, terrains and policies
-# (an encoding's length or range, a policy's shape), which do not have classes of their own yet, so ValueError
-# is what is caught.
-INPUT_ERRORS = (UserError, ValueError)
+# Bad input (a file, a flag, a config, a run directory, a policy, an encoding) is printed as one line with exit
+# status 2; these are the classes that say so.  Any other exception is a bug and keeps its traceback.  They are
+# looked up among the modules already imported (an error can only come from a loaded one), so that `poet --help`
+# does not import PyBullet and Ray.
+INPUT_ERRORS = (
+    ("poet.cli.common", "UserError"),
+    ("poet.config", "ConfigError"),
+    ("poet.rundir", "RunDirectoryError"),
+    ("poet.curricula.engine.state", "StateError"),
+    ("poet.curricula.interface.registry", "TeacherUnavailable"),
+    ("poet.analysis.runs", "AnalysisError"),
+    ("poet.sweep", "SweepError"),
+    ("poet.robustness", "RobustnessError"),
+    ("poet.workers", "ClusterError"),
+    ("policies.files", "PolicyFileError"),
+    ("envs.errors", "EnvSettingsError"),
+    ("envs.libm", "LibmMismatch"),
+    ("terrains.generate", "EncodingError"),
+    ("terrains.test_set", "TerrainFileError"),
+)
+
+
+def is_input_error(error: BaseException) -> bool:
+    return any(module in sys.modules and isinstance(error, getattr(sys.modules[module], name))
+               for module, name in INPUT_ERRORS)
 
 
 def build_parser() -> OneLineParser:
@@ -49,7 +69,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("poet: interrupted", file=sys.stderr)
         return 130
-    except INPUT_ERRORS as error:
+    except Exception as error:
+        if not is_input_error(error):
+            raise
         print(f"poet: error: {error}", file=sys.stderr)
         return 2
 

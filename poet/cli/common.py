@@ -57,7 +57,7 @@ def write_csv(frame, path) -> None:
 
 
 def parse_encoding(text: str) -> list[float]:
-    from terrains import validate_encoding
+    from terrains import EncodingError, validate_encoding
 
     try:
         values = [float(part) for part in text.replace(" ", "").split(",") if part != ""]
@@ -65,7 +65,7 @@ def parse_encoding(text: str) -> list[float]:
         raise UserError(f"encoding {text!r} must be 8 comma-separated numbers in [0, 1]") from None
     try:
         return [float(v) for v in validate_encoding(values)]
-    except ValueError as error:
+    except EncodingError as error:
         raise UserError(str(error)) from None
 
 

@@ -84,6 +84,7 @@ def ray_session():
     ray.shutdown()
 
 
+@pytest.mark.slow
 def test_same_seed_same_parameters_with_one_and_two_workers(ray_session):
     from poet.workers import RayPool
 
@@ -100,6 +101,7 @@ def test_same_seed_same_parameters_with_one_and_two_workers(ray_session):
         np.testing.assert_array_equal(state[0].stats.m2, reference[0].stats.m2)
 
 
+@pytest.mark.slow
 def test_killed_worker_gives_the_same_iteration(ray_session):
     from poet.workers import RayPool
 

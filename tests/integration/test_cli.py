@@ -142,6 +142,7 @@ def test_bench_policy_several_files_one_line_each(tmp_path):
     assert [r["policy"] for r in reports] == [str(f) for f in files]
 
 
+@pytest.mark.slow
 def test_bench_ars_json_small():
     result = run_poet("bench", "ars", "--json", "--directions", "1", "--bare-episodes", "2")
     assert result.returncode == 0, result.stderr

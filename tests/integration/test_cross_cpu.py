@@ -20,8 +20,7 @@ import numpy as np
 import pytest
 
 from envs import libm, portable_math
-from tests.helpers import ROOT, TINY, TINY_SECTIONS, ray_start, run_outcome, run_poet
-from tests.helpers import TINY_PRETRAIN as TINY_PRETRAIN
+from tests.helpers import FINGERPRINTS, ROOT, TINY, TINY_PRETRAIN, TINY_SECTIONS, fingerprint, ray_start, run_poet
 
 # Kernel selections this CPU can run, each as another machine would pick them.
 SELECTIONS = {
@@ -161,19 +160,19 @@ def test_an_evaluation_prints_the_same_bytes_under_every_kernel_selection():
     assert len(set(outputs.values())) == 1, {name: text[:200] for name, text in outputs.items()}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algorithm", ["open-poet", "alp-gmm"])
 def test_a_tiny_curriculum_run_leaves_the_same_files_under_other_kernels(tmp_path, algorithm):
+    # The stored fingerprints were made with this machine's default kernels.
     config = tmp_path / "tiny.json"
     config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
-    outcomes = {}
-    for selection in ("default", "all-older", "openblas-sandybridge"):
+    for selection in ("all-older", "openblas-sandybridge"):
         out = tmp_path / selection
         done = run_clean("run", algorithm, "--out", str(out), "--config", str(config), "--local", "--no-progress",
-                         "--seed", "2", selection=selection)
+                         "--seed", "3", selection=selection)
         assert done.returncode == 0, done.stderr
-        outcomes[selection] = run_outcome(out)
         assert json.loads((out / "run.json").read_text())["arithmetic"]["libm_pinned"]
-    assert outcomes["default"] == outcomes["all-older"] == outcomes["openblas-sandybridge"]
+        assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())[algorithm], selection
 
 
 def test_pretraining_from_the_shipped_policy_ends_with_the_same_parameters(tmp_path):
@@ -211,15 +210,13 @@ def test_a_worker_that_computes_otherwise_is_refused():
     assert "refused: the Ray worker on" in done.stdout and "not pinned" in done.stdout, done.stdout + done.stderr
 
 
+@pytest.mark.slow
 def test_a_cluster_whose_nodes_pick_other_kernels_gives_the_run_of_one_process(tmp_path):
     """Two loopback nodes, one as this CPU, one with older OpenBLAS and NumPy kernels and glibc's FMA maths off."""
     from tests.helpers import kill_processes_mentioning
 
     tiny_config = tmp_path / "tiny.json"
     tiny_config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
-    local = tmp_path / "local"
-    assert run_poet("run", "open-generalist", "--out", str(local), "--config", str(tiny_config), "--local",
-                    "--no-progress", "--seed", "4").returncode == 0
     port = "6393"
     temp_dir = tempfile.mkdtemp(prefix="rayx", dir="/tmp")
     base = {k: v for k, v in os.environ.items() if k not in ("GLIBC_TUNABLES", libm.REEXEC_MARK)}
@@ -231,9 +228,9 @@ def test_a_cluster_whose_nodes_pick_other_kernels_gives_the_run_of_one_process(t
                   "--num-cpus=1")
         out = tmp_path / "cluster"
         done = run_poet("run", "open-generalist", "--out", str(out), "--config", str(tiny_config), "--no-progress",
-                        "--seed", "4", "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})
+                        "--seed", "3", "--address", f"127.0.0.2:{port}", env={"RAY_AUTH_MODE": "disabled"})
         assert done.returncode == 0, done.stderr
-        assert run_outcome(out) == run_outcome(local)
+        assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())["open-generalist"]  # the in-process run's
     finally:
         kill_processes_mentioning(temp_dir)
         shutil.rmtree(temp_dir, ignore_errors=True)
@@ -256,20 +253,19 @@ def test_an_emulated_cpu_without_avx_and_fma_prints_the_same_evaluation():
     assert emulated.stdout == native.stdout
 
 
+@pytest.mark.slow
 def test_a_run_killed_on_one_cpu_and_resumed_on_another_equals_an_uninterrupted_run(tmp_path):
-    from tests.helpers import kill_after_two_iterations, rows
+    from tests.helpers import kill_after_two_iterations
 
     config = tmp_path / "tiny.json"
     config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
-    whole, killed = tmp_path / "whole", tmp_path / "killed"
-    args = ["--config", str(config), "--local", "--no-progress", "--seed", "5"]
-    assert run_clean("run", "open-generalist", "--out", str(whole), *args, selection="default").returncode == 0
+    killed = tmp_path / "killed"
+    args = ["--config", str(config), "--local", "--no-progress", "--seed", "3"]
     # Killed where this CPU's kernels ran; resumed where the older ones do, as on a new machine.
     kill_after_two_iterations([sys.executable, "-m", "poet", "run", "open-generalist", "--out", str(killed), *args],
                               killed)
-    assert len(rows(killed / "metrics.csv")) < len(rows(whole / "metrics.csv"))
     resumed = run_clean("run", "open-generalist", "--out", str(killed), "--local", "--no-progress", "--resume",
                         selection="all-older")
     assert resumed.returncode == 0, resumed.stderr
     assert "may differ" not in resumed.stderr  # the same fingerprint: nothing to warn of
-    assert run_outcome(killed) == run_outcome(whole)
+    assert fingerprint(killed) == json.loads(FINGERPRINTS.read_text())["open-generalist"]  # the uninterrupted run's

@@ -95,10 +95,11 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(seed_3_runs, algorithm
     answering_episodes = TINY["test_terrain_seeds"] * TINY["test_episodes"] * len({row["terrain"] for row in handmade})
     falls = test_curve(run_data, metric="falls", within_budget=False).iloc[-1]["value"]
     assert int(last["test_falls"]) == round(falls * answering_episodes)
-    from terrains import default_test_set, load_encodings
+    from terrains import load_encodings
 
     broad = [t["name"] for t in load_encodings(ROOT / TINY["broad_test_set_file"])]
-    assert {row["terrain"] for row in handmade} == {t["name"] for t in default_test_set()}
+    handmade_names = {t["name"] for t in load_encodings(ROOT / TINY["test_set_file"])}
+    assert {row["terrain"] for row in handmade} == handmade_names
     # The periodic tests take the broad set's first terrain; the budget test, at the last iteration that ended
     # within the budget, takes both sets whole (marked at_budget where it adds to a periodic test).
     steps = {int(row["iteration"]) + 1: int(row["env_steps"]) for row in metrics}
@@ -108,7 +109,7 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(seed_3_runs, algorithm
     assert {row["at_budget"] for row in at_budget} >= {"1"} and all(int(r["env_steps"]) <= TINY["budget_env_steps"]
                                                                     for r in at_budget)
     assert {row["terrain"] for row in at_budget if row["test_set"] == "broad"} == set(broad)
-    assert {row["terrain"] for row in at_budget if row["test_set"] == "handmade"} == {t["name"] for t in default_test_set()}
+    assert {row["terrain"] for row in at_budget if row["test_set"] == "handmade"} == handmade_names
     from policies import load_policy as load
 
     budget_agents = sorted((out / "agents_at_budget").glob("*.npz"))
@@ -174,7 +175,7 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(seed_3_runs, algorithm
 
     _, _, metadata = load_policy(out / "agents" / f"{agents[0]}.npz")
     assert metadata["trained_by"] == f"poet run {algorithm}" and metadata["init_policy"]["metadata"]["kind"]
-    assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())[algorithm], "the run files changed"
+    assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())[algorithm], "the run files changed (parts above)"
 
 
 
@@ -271,22 +272,22 @@ def test_an_address_where_no_cluster_answers_fails_fast(tmp_path):
         assert not out.exists()
 
 
-def test_one_and_two_ray_workers_give_the_same_run(tmp_path, tiny_config):
-    outcomes = []
-    for workers in ("1", "2"):
-        out = tmp_path / f"workers_{workers}"
-        result = run_poet("run", "open-poet", "--out", str(out), "--config", str(tiny_config), "--workers", workers,
-                          "--no-progress", "--seed", "1")
-        assert result.returncode == 0, result.stderr
-        outcomes.append(run_outcome(out))
-    assert outcomes[0] == outcomes[1]
+@pytest.mark.slow
+def test_one_and_two_ray_workers_give_the_same_run(seed_3_runs, tmp_path, tiny_config):
+    # The in-process run (one worker, no Ray) against two Ray workers, and both against the stored fingerprint.
+    local, _ = seed_3_runs("open-poet")
+    out = tmp_path / "workers_2"
+    result = run_poet("run", "open-poet", "--out", str(out), "--config", str(tiny_config), "--workers", "2",
+                      "--no-progress", "--seed", "3")
+    assert result.returncode == 0, result.stderr
+    assert run_outcome(out) == run_outcome(local)
+    assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())["open-poet"]
 
 
-def test_a_run_killed_before_its_first_checkpoint_starts_again(tmp_path, tiny_config):
-    whole, early = tmp_path / "whole", tmp_path / "early"
-    for out in (whole, early):
-        assert run_poet("run", "open-generalist", "--out", str(out), "--config", str(tiny_config), "--local",
-                        "--no-progress").returncode == 0
+def test_a_run_killed_before_its_first_checkpoint_starts_again(seed_3_runs, tmp_path, tiny_config):
+    (whole, _), early = seed_3_runs("open-generalist"), tmp_path / "early"
+    assert run_poet("run", "open-generalist", "--out", str(early), "--config", str(tiny_config), "--local",
+                    "--no-progress", "--seed", "3").returncode == 0
     # As if killed after run.json and some rows, before checkpoint.npz existed.
     (early / "checkpoint.npz").unlink()
     with open(early / "metrics.csv", "a") as stream:

@@ -6,9 +6,12 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from tests.helpers import ROOT, TINY
 
 
+@pytest.mark.slow
 def test_a_wheel_install_finds_its_grid_test_sets_and_policies_from_any_folder(tmp_path):
     wheels, site, elsewhere = tmp_path / "wheels", tmp_path / "site", tmp_path / "elsewhere"
     elsewhere.mkdir()
@@ -40,9 +43,9 @@ def test_a_wheel_install_finds_its_grid_test_sets_and_policies_from_any_folder(t
                       test_set, "--episodes", "1", "--json")
         assert result.returncode == 0, result.stderr
         assert len(json.loads(result.stdout)["episodes"]) == count
-    # close-POET reads the grid; the tiny broad test set is given by its path in the source tree.
+    # close-POET reads the grid; the tiny test sets are given by their paths in the source tree.
     config = elsewhere / "tiny.json"
-    config.write_text(json.dumps({**TINY, "broad_test_set_file": str(ROOT / TINY["broad_test_set_file"])}))
+    config.write_text(json.dumps({**TINY, **{key: str(ROOT / TINY[key]) for key in ("test_set_file", "broad_test_set_file")}}))
     result = poet("run", "close-poet", "--out", "run", "--config", str(config), "--local", "--no-progress")
     assert result.returncode == 0, result.stderr
     assert (elsewhere / "run" / "test.csv").is_file() and (elsewhere / "run" / "agents").is_dir()

@@ -67,6 +67,7 @@ def test_side_by_side_shares_the_cluster():
     assert side_by_side(2, 0) == (0, 0)
 
 
+@pytest.mark.slow
 def test_a_sweep_killed_in_its_second_run_finishes_every_run_once(tmp_path):
     config = tmp_path / "tiny.json"
     config.write_text(json.dumps(TINY))

@@ -90,6 +90,7 @@ def test_a_one_seed_sweep_runs_the_outside_teacher(tmp_path, site, tiny_config):
     assert status.returncode == 0 and "all 1 run(s) finished" in status.stdout, status.stdout + status.stderr
 
 
+@pytest.mark.slow
 def test_a_sweep_on_a_cluster_starts_runs_that_load_the_outside_teacher(tmp_path, site, tiny_config):
     """On a loopback cluster, the sweep starts each run as ``python -m poet run ... --address``."""
     from tests.helpers import loopback_cluster
@@ -105,6 +106,7 @@ def test_a_sweep_on_a_cluster_starts_runs_that_load_the_outside_teacher(tmp_path
     assert (run / "agents" / "generalist.npz").exists()
 
 
+@pytest.mark.slow
 def test_the_outside_teacher_resumes_after_a_kill_to_the_same_run(tmp_path, site, tiny_config):
     whole, killed = tmp_path / "whole", tmp_path / "killed"
     base = ["run", "growing-box", "--config", str(tiny_config), "--local", "--no-progress"]

@@ -137,3 +137,30 @@ def sub_commands() -> list[tuple[str, ...]]:
 def test_the_parser_has_every_command():
     names = {" ".join(command) for command in sub_commands()}
     assert {"run", "sweep", "status", "compare", "final-test", "plot compare", "bench policy", "terrain sample"} <= names
+
+
+# What experiment scripts may import from the project: a package's exports (its __all__) and these modules,
+# whose functions the docs name.
+PUBLIC_MODULES = {"poet.evaluate", "poet.rollout", "poet.workers", "poet.sweep", "poet.robustness",
+                  *(f"poet.analysis.{name}" for name in ANALYSIS_CHAIN)}
+PUBLIC_PACKAGES = {"poet", "poet.analysis", "poet.curricula", "envs", "policies", "terrains"}
+
+
+def test_experiment_scripts_use_only_the_public_api():
+    import importlib
+
+    public = PUBLIC_MODULES | PUBLIC_PACKAGES
+    for path in sorted((ROOT / "experiments").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.ImportFrom) or not node.module or node.module.split(".")[0] not in PACKAGES:
+                continue
+            where = f"{path.relative_to(ROOT)}:{node.lineno}: from {node.module}"
+            assert node.module in public, f"{where}: not a public module"
+            module = importlib.import_module(node.module)
+            for alias in node.names:
+                name = alias.name
+                if node.module in PUBLIC_PACKAGES:
+                    assert name in getattr(module, "__all__", ()) or f"{node.module}.{name}" in public, \
+                        f"{where} import {name}: not exported"
+                else:
+                    assert hasattr(module, name) and not name.startswith("_"), f"{where} import {name}: not public"

@@ -115,14 +115,14 @@ class CurriculumRun:
             self._restart = not (self.out / "checkpoint.npz").is_file()
             if self._restart:
                 params, stats, _ = load_policy(self.init_metadata["path"])
-                self._init_agent = Agent("init", params, stats, origin=f"init policy {self.init_metadata['path']}")
+                self._init_agent = Agent("init", params, stats, origin=_init_origin(self.init_metadata["path"]))
         else:
             require_new(self.out)
             self.budget_name, self.seed = budget, 0 if seed is None else int(seed)
             self.config, settings = resolve(budget, config_overrides)
             path = str(init_policy or PRETRAINED_FLAT)
             params, stats, metadata = load_policy(path)
-            self._init_agent = Agent("init", params, stats, origin=f"init policy {path}")
+            self._init_agent = Agent("init", params, stats, origin=_init_origin(path))
             self.init_metadata = {"path": path, "metadata": metadata}
         self.settings = settings[algorithm.name]
         # Read the grid and test sets now: a bad file fails before anything is written.
@@ -130,7 +130,7 @@ class CurriculumRun:
         self.test_set = load_encodings(self.config.test_set_file or DEFAULT_TEST_SET)
         self.broad_test_set = load_encodings(self.config.broad_test_set_file or BROAD_TEST_SET)
         if self.config.broad_test_terrains > len(self.broad_test_set):
-            raise ValueError(f"broad_test_terrains is {self.config.broad_test_terrains} but the broad test set has "
+            raise ConfigError(f"broad_test_terrains is {self.config.broad_test_terrains} but the broad test set has "
                              f"{len(self.broad_test_set)} terrains")
         for key, terrains, path in (("test_set", self.test_set, self.config.test_set_file or DEFAULT_TEST_SET),
                                     ("broad_test_set", self.broad_test_set,
@@ -307,6 +307,11 @@ class CurriculumRun:
         for name in self.log_names:
             if (self.out / name).is_file():
                 truncate_csv(self.out / name, lambda row: int(row[0]) < iteration)
+
+
+def _init_origin(path) -> str:
+    # The file's name only: the run's files must not depend on where the project is checked out.
+    return f"init policy {Path(str(path)).name}"
 
 
 def _round(value):

@@ -22,7 +22,7 @@ from __future__ import annotations
 import dataclasses
 
 from poet.ars import ARSConfig
-from poet.config import ConfigError, from_dict, to_dict
+from poet.config import ConfigError, from_dict, layered, to_dict
 from poet.training_settings import TrainingSettings
 
 
@@ -133,16 +133,14 @@ def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfi
                     unknown = sorted(set(value) - set(common[key]))
                     if unknown:
                         raise ConfigError(f"unknown config key(s) {key}.{unknown}; known: {sorted(common[key])}")
-                    common[key] = {**common[key], **value}
-                else:
-                    common[key] = value
+                common = layered(common, {key: value})
                 continue
-            owners = [section for section in sections.values() if key in section]
+            owners = [name for name, section in sections.items() if key in section]
             if not owners and check:
                 known = sorted(set(common) | {k for s in sections.values() for k in s} | set(TEACHERS))
                 raise ConfigError(f"unknown config key {key!r}; known: {known}")
-            for section in owners:
-                section[key] = value
+            for name in owners:
+                sections[name] = layered(sections[name], {key: value})
         for name, section in layer.items():
             if name not in TEACHERS:
                 continue
@@ -151,7 +149,7 @@ def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfi
             unknown = sorted(set(section) - set(sections[name]))
             if unknown:
                 raise ConfigError(f"unknown key(s) {unknown} in config section {name!r}; known: {sorted(sections[name])}")
-            sections[name].update(section)
+            sections[name] = layered(sections[name], section)
     config = from_dict(CurriculumConfig, common, where="config")
     settings = {name: from_dict(TEACHERS[name].Settings, section, where=f"config section {name!r}")
                 for name, section in sections.items()}

@@ -162,17 +162,17 @@ class BoxSettings:
 
 def load_region(spec: str) -> Region:
     """A region by shipped name (``REGIONS``) or from a JSON file ``{"low": [...], "high": [...]}``."""
-    from terrains.test_set import read_json
+    from terrains.test_set import TerrainFileError, read_json
 
     path = REGIONS.get(spec, spec)
     document = read_json(path, "region file")
     if not isinstance(document, dict):
-        raise ValueError(f"region file {path} must hold a JSON object")
+        raise TerrainFileError(f"region file {path} must hold a JSON object")
     unknown = set(document) - {"name", "low", "high", "description", "how"}
     if unknown:
-        raise ValueError(f"region file {path} has unknown key(s) {sorted(unknown)}")
+        raise TerrainFileError(f"region file {path} has unknown key(s) {sorted(unknown)}")
     try:
         return Region(tuple(float(v) for v in document.get("low", [])), tuple(float(v) for v in document.get("high", [])),
                       str(document.get("name", spec)))
     except (TypeError, ValueError) as error:
-        raise ValueError(f"region file {path}: {error}") from None
+        raise TerrainFileError(f"region file {path}: {error}") from None
