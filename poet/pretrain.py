@@ -52,6 +52,12 @@ METRICS_COLUMNS = (
     "eval_abs_heading_deg", "eval_yaw_rate_error",
 )
 
+# The event-file tag (group, name) of each metrics column after the first three (iteration, time, env steps).
+EVENT_TAGS = (("rollout", "reward_mean"), ("rollout", "reward_max"), ("rollout", "objective_mean"),
+              ("rollout", "falls"), ("eval", "reward"), ("eval", "distance_m"), ("eval", "falls"),
+              ("ars", "step_size"), ("ars", "noise"), ("ars", "reward_std"), ("train", "push_std"),
+              ("eval", "abs_heading_deg"), ("eval", "yaw_rate_error"))
+
 
 @dataclasses.dataclass
 class PretrainConfig(TrainingSettings):
@@ -202,10 +208,14 @@ class Pretraining:
         return metadata
 
     # ------------------------------------------------------------------ loop
-    def run(self, pool, *, progress: bool = True) -> dict:
+    def run(self, pool, *, progress: bool = True, tensorboard: bool = True) -> dict:
         from tqdm import tqdm
 
+        from poet.run_events import run_events
+
         state = self._load_checkpoint() if self.resume else self._start_fresh(pool)
+        # Events past the checkpoint (an attempt killed before its next checkpoint) are hidden from readers.
+        events = run_events(self.out, enabled=tensorboard, resumed_at_step=state["env_steps"] if self.resume else None)
         config = self.config
         bar = tqdm(total=config.iterations, initial=min(state["iteration"], config.iterations), disable=not progress,
                    unit="it", dynamic_ncols=True)
@@ -243,6 +253,8 @@ class Pretraining:
                    if turning else ""]
             with open(self.out / "metrics.csv", "a", newline="") as stream:
                 csv.writer(stream).writerow(row)
+            events.scalars({f"{group}/{name}": value for (group, name), value in zip(EVENT_TAGS, row[3:])},
+                           state["env_steps"])
             if eval_reward > state["best_eval_reward"]:
                 state["best_eval_reward"] = eval_reward
                 save_policy(self.out / "best.npz", state["params"], state["stats"], self._policy_metadata(state, "best"))
@@ -250,9 +262,11 @@ class Pretraining:
                 save_policy(self.out / "snapshots" / f"iteration_{state['iteration']:05d}.npz", state["params"],
                             state["stats"], self._policy_metadata(state, "snapshot"))
             if state["iteration"] % config.checkpoint_every == 0 or state["iteration"] == config.iterations:
+                events.flush()  # before the checkpoint: a resume continues after what it trusts
                 self._checkpoint(state)
             bar.update(1)
             bar.set_postfix(eval_m=f"{eval_distance:.2f}", eval_r=f"{eval_reward:.1f}", falls=update.falls)
         bar.close()
+        events.close()
         save_policy(self.out / "final.npz", state["params"], state["stats"], self._policy_metadata(state, "final"))
         return state

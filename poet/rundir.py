@@ -84,10 +84,43 @@ def write_run_json(out: Path, document: dict) -> None:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     document = {**document, "project_version": __version__, "observation_version": OBSERVATION_VERSION,
-                "arithmetic": libm.describe()}
+                "arithmetic": libm.describe(), "provenance": provenance()}
     temporary = out / f".{RUN_FILE}.tmp"
     temporary.write_text(json.dumps(document, indent=2))
     os.replace(temporary, out / RUN_FILE)
+
+
+def provenance() -> dict:
+    """Where a run was made: the code's git commit (and whether it had uncommitted changes), the machine's
+    name and CPU, Python's version; what git cannot tell (an installed package, no git) is null."""
+    import platform
+    import subprocess
+
+    here = Path(__file__).resolve().parent
+
+    def git(*args):
+        try:
+            done = subprocess.run(["git", "-C", str(here), *args], capture_output=True, text=True, timeout=10)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return done.stdout.strip() if done.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    changes = git("status", "--porcelain", "--untracked-files=no") if commit else None
+    return {"commit": commit, "dirty": None if changes is None else bool(changes), "host": platform.node(),
+            "cpu": _cpu_model(), "python": platform.python_version()}
+
+
+def _cpu_model() -> str:
+    import platform
+
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def write_checkpoint(out: Path, document: dict, arrays: dict) -> None:

@@ -145,7 +145,7 @@ class Sweep:
         return [{"algorithm": r.algorithm, "seed": r.seed, **run_status(r.path)} for r in self.runs]
 
     # ------------------------------------------------------------ one machine
-    def run_here(self, pool, *, progress: bool = True) -> list[dict]:
+    def run_here(self, pool, *, progress: bool = True, tensorboard: bool = True) -> list[dict]:
         """Every unfinished run, one after another, on ``pool``; returns the final status rows."""
         from tqdm import tqdm
 
@@ -163,7 +163,7 @@ class Sweep:
             started = status["status"] != "pending"
             curriculum = CurriculumRun(teacher(run.algorithm), run.path, budget=self.budget,
                                        config_overrides=None if started else self.overrides[run.algorithm],
-                                       seed=None if started else run.seed, resume=started)
+                                       seed=None if started else run.seed, resume=started, tensorboard=tensorboard)
             curriculum.run(pool, progress=progress, bar_position=1)
             bar.update(1)
         bar.close()
@@ -171,7 +171,7 @@ class Sweep:
 
     # ------------------------------------------------------------ a cluster
     def run_on_cluster(self, address: str, *, workers: int | None = None, cpus: int, progress: bool = True,
-                       poll_s: float = 5.0) -> list[dict]:
+                       poll_s: float = 5.0, tensorboard: bool = True) -> list[dict]:
         """Every unfinished run side by side as ``poet run --address`` subprocesses, each with its CPU share."""
         from tqdm import tqdm
 
@@ -188,7 +188,8 @@ class Sweep:
         while queue or running:
             while queue and len(running) < slots:
                 run = queue.pop(0)
-                running[run] = subprocess.Popen(self._command(run, address, share, config_dir),
+                command = self._command(run, address, share, config_dir) + ([] if tensorboard else ["--no-tensorboard"])
+                running[run] = subprocess.Popen(command,
                                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             time.sleep(poll_s)
             for run, process in list(running.items()):

@@ -203,3 +203,23 @@ TINY_PRETRAIN = {
     "ars": {"directions": 3, "top_directions": 2, "step_size": 0.02, "noise": 0.03, "select_first": True,
             "first_directions": 4},
 }
+
+
+def event_scalars(run_dir, *, leave_out=("time/",)) -> dict:
+    """A run's TensorBoard scalars as TensorBoard's own reader gives them (a resumed run's purge honoured):
+    {tag: [(step, value), ...]}, the tags starting with ``leave_out`` (wall-clock times) left out."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    reader = EventAccumulator(str(run_dir), size_guidance={"scalars": 0, "images": 0})
+    reader.Reload()
+    return {tag: [(event.step, event.value) for event in reader.Scalars(tag)]
+            for tag in reader.Tags()["scalars"] if not tag.startswith(tuple(leave_out))}
+
+
+def event_images(run_dir) -> dict:
+    """{tag: [step, ...]} of a run's TensorBoard images."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    reader = EventAccumulator(str(run_dir), size_guidance={"scalars": 0, "images": 0})
+    reader.Reload()
+    return {tag: [event.step for event in reader.Images(tag)] for tag in reader.Tags()["images"]}

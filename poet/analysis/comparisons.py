@@ -68,9 +68,9 @@ def scores_at(run: dict, *, test_set: str, at_steps: int):
 
 
 
-def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
-    """CompareError unless every run was tested on the same ``test_set``, started from the same init policy
-    (unless ``across_inits``) and has a budget that reaches ``at_steps`` (and, if unfinished, has got there)."""
+def check_same_tests(runs: list[dict], *, test_set: str, across_inits: bool = False) -> None:
+    """CompareError unless every run was tested on the same ``test_set`` and started from the same init
+    policy (unless ``across_inits``)."""
     first = None
     for run in runs:
         info = run["info"]
@@ -91,6 +91,13 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_i
         elif mark["init"] != first[1]["init"] and not across_inits:
             raise CompareError(f"{run['path']} and {first[0]['path']} started from different init policies "
                                f"({mark['init_path']} and {first[1]['init_path']})")
+
+
+def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
+    """CompareError unless the runs pass ``check_same_tests`` and each has a budget that reaches ``at_steps``
+    (and, if unfinished, has got there)."""
+    check_same_tests(runs, test_set=test_set, across_inits=across_inits)
+    for run in runs:
         budget = int(run["config"].get("budget_env_steps", 0))
         if budget < at_steps:
             raise CompareError(f"{run['path']} has a budget of {budget} env steps, which does not reach "
@@ -98,7 +105,6 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_i
         reached = int(run["metrics"]["env_steps"].max()) if not run["metrics"].empty else 0
         if not run["finished"] and reached < at_steps:
             raise CompareError(f"{run['path']} is still running and has reached {reached} of {at_steps} env steps")
-
 
 
 def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:

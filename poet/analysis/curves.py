@@ -125,19 +125,26 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
 
 def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
                   exclude_terrains=(), test_set: str = "handmade", reps: int = BAND_REPS, past_budget: bool = False):
-    """Every algorithm's aggregated test curve: (table with algorithm[, terrain], x, iqm, low, high, mean, n;
-    run summaries).
-
-    ``algorithm`` is the curve's label: the algorithm's name, with the config
-    keys its runs differ in when one algorithm comes in several variants.
-    ``past_budget``: keep each run's tests after its budget (for runs made before
-    the budget test existed, which have none at it).
-    """
-    import pandas as pd
-
+    """Every algorithm's aggregated test curve of the runs in ``run_dirs`` (``curve_table``)."""
     runs = [read_run(path) for path in run_dirs]
     for run, label in zip(runs, label_runs(runs)):
         run["label"] = label
+    return curve_table(runs, metric=metric, x=x, per_terrain=per_terrain, exclude_terrains=exclude_terrains,
+                       test_set=test_set, reps=reps, past_budget=past_budget)
+
+
+def curve_table(runs: list[dict], *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
+                exclude_terrains=(), test_set: str = "handmade", reps: int = BAND_REPS, past_budget: bool = False):
+    """Every algorithm's aggregated test curve of labelled runs (``read_run`` with a ``label``): (table with
+    algorithm[, terrain], x, iqm, low, high, mean, n; run summaries).
+
+    ``algorithm`` is the curve's label: the algorithm's name, with the config
+    keys its runs differ in when one algorithm comes in several variants
+    (``label_runs``).  ``past_budget``: keep each run's tests after its budget
+    (for runs made before the budget test existed, which have none at it).
+    """
+    import pandas as pd
+
     frames = []
     for algorithm in dict.fromkeys(run["label"] for run in runs):
         own = [run for run in runs if run["label"] == algorithm]

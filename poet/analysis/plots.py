@@ -331,6 +331,11 @@ def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
 
 
 def plot_archive_spread(archive, out_png) -> Path:
+    """How the archive spread over the encoding space (``archive_spread_figure``), as a PNG."""
+    return _save(archive_spread_figure(archive), out_png)
+
+
+def archive_spread_figure(archive, *, size=(11.0, 9.0)):
     """How the archive spread over the encoding space: each parameter against the iteration an env was
     created, and a 2-D projection (principal components) of the encodings, coloured by creation time."""
     import numpy as np
@@ -338,7 +343,7 @@ def plot_archive_spread(archive, out_png) -> Path:
     from terrains import ENCODING_NAMES
 
     plt = _pyplot()
-    figure, axes = plt.subplots(3, 3, figsize=(11, 9))
+    figure, axes = plt.subplots(3, 3, figsize=size)
     created = archive["created"].to_numpy(dtype=float)
     encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float)
     for index, (axis, name) in enumerate(zip(axes.ravel(), ENCODING_NAMES)):
@@ -348,7 +353,7 @@ def plot_archive_spread(archive, out_png) -> Path:
         axis.set_xlabel("created at iteration", fontsize=8)
         axis.grid(alpha=0.3)
     axis = axes.ravel()[-1]
-    centred = encodings - encodings.mean(axis=0)
+    centred = encodings - encodings.mean(axis=0) if len(encodings) else encodings
     if len(encodings) > 1 and np.abs(centred).max() > 0:
         _, _, components = np.linalg.svd(centred, full_matrices=False)
         projected = centred @ components[:2].T if len(components) > 1 else np.c_[centred @ components[0], np.zeros(len(centred))]
@@ -359,4 +364,4 @@ def plot_archive_spread(archive, out_png) -> Path:
     axis.set_title("encodings, 2 principal components", fontsize=9)
     figure.suptitle(f"the archive: {len(archive)} envs", fontsize=11)
     figure.tight_layout()
-    return _save(figure, out_png)
+    return figure

@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 import sys
 
-from poet.cli import archive, bench, compare, episodes, policy, pretrain, robustness, runs, terrain
+from poet.cli import archive, bench, compare, episodes, policy, pretrain, report, robustness, runs, terrain
 from poet.cli.common import OneLineParser, UserError
 
 # Bad input (a file, a flag, a config, a run directory, a policy, an encoding) is printed as one line with exit
@@ -47,6 +47,7 @@ def build_parser() -> OneLineParser:
     runs.add_parsers(commands)
     compare.add_parsers(commands, plot)
     archive.add_parsers(commands, plot)
+    report.add_parsers(commands)
     policy.add_parsers(commands)
     robustness.add_parsers(commands)
     bench.add_parsers(commands)

@@ -35,6 +35,8 @@ FLAGS = {
     "local": (("--local",), dict(action="store_true", help="run rollouts in this process, without Ray")),
     "json": (("--json",), dict(action="store_true", help="print one JSON object")),
     "no-progress": (("--no-progress",), dict(action="store_true", help="no progress bars")),
+    "no-tensorboard": (("--no-tensorboard",), dict(action="store_true",
+                                                   help="write no TensorBoard event files into the run directory")),
     "resume": (("--resume",), dict(action="store_true", help="continue the run in --out where it stopped")),
     "seed": (("--seed",), dict(type=int, default=0, help="seed (default 0)")),
 }

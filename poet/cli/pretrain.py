@@ -20,7 +20,7 @@ def cmd_pretrain(args) -> int:
     run = Pretraining(args.out, config=config, seed=args.seed, iterations=args.iterations, resume=args.resume)
     pool = make_pool(workers=args.workers, address=args.address, local=args.local)
     try:
-        state = run.run(pool, progress=not args.no_progress)
+        state = run.run(pool, progress=not args.no_progress, tensorboard=not args.no_tensorboard)
     finally:
         pool.close()
     print(f"done: {state['iteration']} iterations, {state['env_steps']} env steps, "
@@ -42,7 +42,7 @@ def cmd_plot_pretrain(args) -> int:
 
 def add_parsers(commands, plots) -> None:
     pretrain = commands.add_parser("pretrain", help="train the flat-ground policy with ARS from zero parameters",
-                                   parents=[cluster(), parent("resume", "no-progress")])
+                                   parents=[cluster(), parent("resume", "no-progress", "no-tensorboard")])
     pretrain.add_argument("--out", required=True, help="run directory (never overwritten without --resume)")
     pretrain.add_argument("--iterations", type=int, help="total ARS iterations (default from the config)")
     pretrain.add_argument("--seed", type=int, help="run seed (default 0)")

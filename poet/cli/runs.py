@@ -46,7 +46,8 @@ def cmd_run(args) -> int:
     from poet.workers import make_pool
 
     run = CurriculumRun(algorithm, args.out, budget=args.budget, config_overrides=overrides,
-                        seed=args.seed, init_policy=args.init, resume=args.resume)
+                        seed=args.seed, init_policy=args.init, resume=args.resume,
+                        tensorboard=not args.no_tensorboard)
     pool = make_pool(workers=args.workers, address=args.address, local=args.local)
     try:
         state = run.run(pool, progress=not args.no_progress)
@@ -119,13 +120,14 @@ def cmd_sweep(args) -> int:
         import ray
 
         ray.shutdown()  # each run joins the cluster itself
-        statuses = sweep.run_on_cluster(args.address, workers=args.workers, cpus=cpus, progress=not args.no_progress)
+        statuses = sweep.run_on_cluster(args.address, workers=args.workers, cpus=cpus, progress=not args.no_progress,
+                                        tensorboard=not args.no_tensorboard)
     else:
         from poet.workers import make_pool
 
         pool = make_pool(workers=args.workers, local=args.local)
         try:
-            statuses = sweep.run_here(pool, progress=not args.no_progress)
+            statuses = sweep.run_here(pool, progress=not args.no_progress, tensorboard=not args.no_tensorboard)
         finally:
             pool.close()
     done = sum(s["status"] == "finished" for s in statuses)
@@ -136,7 +138,7 @@ def cmd_sweep(args) -> int:
 
 def add_parsers(commands) -> None:
     run = commands.add_parser("run", help="run a curriculum (an outer loop of the thesis) from the pre-trained policy",
-                              parents=[cluster(), parent("resume", "no-progress")])
+                              parents=[cluster(), parent("resume", "no-progress", "no-tensorboard")])
     run.add_argument("algorithm", nargs="?", help="a curriculum: specialists, generalist, open-poet, close-poet, "
                      "open-generalist; a baseline: random, levels, ramp; a teacher: alp-gmm, adr, plr, accel, sfl; "
                      "or one of an installed package (see --list)")
@@ -151,7 +153,7 @@ def add_parsers(commands) -> None:
 
     sweep = commands.add_parser("sweep", help="run every (algorithm, seed) of a grid, one run directory each, "
                                 "resumable; with --address, the runs side by side on the cluster, --workers each",
-                                parents=[cluster(), parent("no-progress")])
+                                parents=[cluster(), parent("no-progress", "no-tensorboard")])
     sweep.add_argument("--algorithms", required=True, help="comma-separated algorithms (poet run --list)")
     sweep.add_argument("--seeds", default="0", help="run seeds: a range like 0-4 or a list like 0,1,5")
     sweep.add_argument("--budget", default="quick", choices=budget_names(), help="the budget (default quick; see "

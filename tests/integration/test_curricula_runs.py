@@ -14,6 +14,8 @@ from tests.helpers import (
     ROOT,
     TINY,
     TINY_SECTIONS,
+    event_images,
+    event_scalars,
     fingerprint,
     kill_after_two_iterations,
     rows,
@@ -191,6 +193,54 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, 
     resumed = run_poet("run", algorithm, "--out", str(killed), "--local", "--no-progress", "--resume")
     assert resumed.returncode == 0, resumed.stderr
     assert run_outcome(killed) == run_outcome(whole)
+    # The event files too: the resumed curves continue with no step twice and none missing.
+    events = event_scalars(killed)
+    assert events == event_scalars(whole) and "test/handmade/distance_m" in events
+    assert all(len({step for step, _ in values}) == len(values) for values in events.values())
+    assert len(list(killed.glob("events.out.tfevents.*"))) == 2  # one file per attempt
+
+
+def test_a_runs_event_files_hold_its_tests_steps_and_teacher_state(seed_3_runs):
+    import pandas as pd
+
+    from poet.analysis.metrics import success
+    from poet.curricula import answers
+
+    out, done = seed_3_runs("adr")
+    assert done.returncode == 0, done.stderr
+    events = event_scalars(out)
+    test = pd.read_csv(out / "test.csv")
+    test["success"] = success(test["distance_m"], test["fell"])
+    for test_set in ("handmade", "broad"):
+        periodic = answers(test[(test["test_set"] == test_set) & (test["at_budget"] == 0)])
+        by_step = periodic.groupby("env_steps")[["distance_m", "success", "fell"]].mean()
+        for column, name in (("distance_m", "distance_m"), ("success", "success"), ("fell", "falls")):
+            written = events[f"test/{test_set}/{name}"]
+            assert [step for step, _ in written] == list(by_step.index)
+            assert [value for _, value in written] == pytest.approx(list(by_step[column]), abs=1e-5)
+    budget = answers(test[(test["iteration"] == test.loc[test["at_budget"] == 1, "iteration"].iloc[0])
+                          & (test["test_set"] == "handmade")])
+    assert events["budget_test/handmade/distance_m"] == [(int(budget["env_steps"].iloc[0]),
+                                                          pytest.approx(budget["distance_m"].mean(), abs=1e-5))]
+    metrics = rows(out / "metrics.csv")
+    assert [step for step, _ in events["steps/charged"]] == [int(row["env_steps"]) for row in metrics]
+    assert [value for _, value in events["archive/size"]] == [float(row["archive_size"]) for row in metrics]
+    assert [value for _, value in events["steps/optimisation"]] == [float(row["steps_optimisation"]) for row in metrics]
+    progress = rows(out / "progress.csv")
+    width = [(int(row["env_steps"]), float(row["value"])) for row in progress if row["name"] == "box_width_mean"]
+    assert [(step, pytest.approx(value, abs=1e-4)) for step, value in width] == events["teacher/box_width_mean"]
+    assert {f"teacher/{row['name']}" for row in progress} <= set(events)
+    assert event_images(out)["archive/spread"] == list(by_step.index)  # a picture of the archive at each test
+
+
+def test_no_tensorboard_writes_no_event_file_and_the_same_run(tmp_path, tiny_config, seed_3_runs):
+    (whole, done), out = seed_3_runs("random"), tmp_path / "quiet"
+    assert done.returncode == 0, done.stderr
+    result = run_poet("run", "random", "--out", str(out), "--config", str(tiny_config), "--local", "--no-progress",
+                      "--seed", "3", "--no-tensorboard")
+    assert result.returncode == 0, result.stderr
+    assert not list(out.glob("events.out.tfevents.*")) and list(whole.glob("events.out.tfevents.*"))
+    assert run_outcome(out) == run_outcome(whole)
 
 
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, tiny_config):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from policies import load_policy
-from tests.helpers import ROOT, loopback_cluster, rows, run_poet
+from tests.helpers import ROOT, event_scalars, loopback_cluster, rows, run_poet
 from tests.helpers import TINY_PRETRAIN as TINY
 
 
@@ -102,6 +102,12 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config):
     np.testing.assert_array_equal(a_stats.m2, b_stats.m2)
     drop_time = lambda rows: [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows]
     assert drop_time(metrics_rows(straight)) == drop_time(metrics_rows(killed))
+    # The event files: the metrics at their env steps, the resumed run's with no step twice and none missing.
+    events = event_scalars(killed)
+    assert events == event_scalars(straight)
+    assert [step for step, _ in events["eval/distance_m"]] == [int(row["env_steps"]) for row in metrics_rows(straight)]
+    assert [value for _, value in events["eval/distance_m"]] == pytest.approx(
+        [float(row["eval_distance_m"]) for row in metrics_rows(straight)], abs=1e-6)
 
 
 def test_second_phase_starts_from_a_policy_file(tmp_path, tiny_config):

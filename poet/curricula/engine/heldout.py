@@ -74,11 +74,32 @@ def answers(test):
     return pd.DataFrame(out)
 
 
+def test_scalars(rows, *, prefix: str = "test") -> dict:
+    """One test's numbers per test set, as the run's answers (``answers``) give them:
+    ``{prefix}/{test set}/distance_m``, ``/success`` and ``/falls`` (the share of answering episodes that fell)."""
+    import pandas as pd
+
+    from poet.analysis.metrics import success
+
+    test = pd.DataFrame(rows, columns=list(TEST_COLUMNS))
+    for column in ("iteration", "env_steps", "terrain_seed", "episode", "distance_m", "fell", "reward"):
+        test[column] = pd.to_numeric(test[column])  # rows read back from test.csv are strings
+    test["success"] = success(test["distance_m"], test["fell"])
+    out = {}
+    for test_set, own in test.groupby("test_set", sort=False):
+        answer = answers(own)
+        out.update({f"{prefix}/{test_set}/distance_m": float(answer["distance_m"].mean()),
+                    f"{prefix}/{test_set}/success": float(answer["success"].mean()),
+                    f"{prefix}/{test_set}/falls": float(answer["fell"].mean())})
+    return out
+
+
 class HeldOutTests:
     """The run's two test sets (lists of terrains with ``name``, ``encoding``, ``seed``) and how to run them."""
 
     def __init__(self, *, config, seed: int, handmade: list[dict], broad: list[dict], path):
         self.config, self.seed, self.handmade, self.broad, self.path = config, int(seed), handmade, broad, path
+        self.taken: list[tuple[int, list]] = []  # (env steps, rows) of each test since ``take_results``
 
     def terrains(self, *, whole: bool = False) -> list[tuple[str, dict, int]]:
         """(test set name, terrain, terrain seeds) of a periodic test, or of the budget test (``whole``)."""
@@ -108,11 +129,22 @@ class HeldOutTests:
                 for job, outcome in zip(jobs, outcomes)]
         with open(self.path, "a", newline="") as stream:
             csv.writer(stream).writerows(rows)
+        self.taken.append((env_steps, rows))
         if at_budget:
             return steps, None
         handmade = [row for row, job in zip(rows, jobs) if job.label[4] == "handmade"]
         return steps, test_summary(handmade, iteration=iteration,
                                    episodes_per_terrain=config.test_terrain_seeds * config.test_episodes)
+
+    def take_results(self) -> list[tuple[int, list]]:
+        """(env steps, ``test.csv`` rows) of each test run since the last call, for the run's event files."""
+        taken, self.taken = self.taken, []
+        return taken
+
+    def rows_of(self, iteration: int) -> list:
+        """Every ``test.csv`` row of the tests at ``iteration`` (as the file holds them: strings)."""
+        with open(self.path, newline="") as stream:
+            return [row for row in csv.reader(stream) if row and row[0] == str(iteration)]
 
     def missing_at_budget(self, iteration: int) -> list:
         """The terrains the budget test of ``iteration`` still lacks: all, less a periodic test taken there."""

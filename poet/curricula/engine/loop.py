@@ -39,7 +39,7 @@ import numpy as np
 
 from poet.config import ConfigError
 from poet.curricula.engine.budget import PURPOSES, Budget
-from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
+from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests, test_scalars
 from poet.curricula.engine.run_config import resolve, stored_config
 from poet.curricula.engine.school import School, iteration_rng, lesson_numbers
 from poet.curricula.engine.state import StateError, decode, encode
@@ -61,6 +61,7 @@ from poet.rundir import (
     write_checkpoint,
     write_run_json,
 )
+from poet.run_events import NoEvents, archive_spread_image, run_events
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
@@ -87,10 +88,12 @@ class CurriculumRun:
     spent."""
 
     def __init__(self, algorithm, out_dir, *, budget: str = "quick", config_overrides: dict | None = None,
-                 seed: int | None = None, init_policy: str | None = None, resume: bool = False):
+                 seed: int | None = None, init_policy: str | None = None, resume: bool = False,
+                 tensorboard: bool = True):
         from policies import PRETRAINED_FLAT
 
         self.algorithm, self.out, self.resume, self._restart = algorithm, Path(out_dir), resume, False
+        self.tensorboard, self.events = tensorboard, NoEvents()
         self._stored = {}
         if resume:
             stored = self._stored = read_run_json(self.out, required=("seed", "budget", "config", "init_policy"))
@@ -172,8 +175,11 @@ class CurriculumRun:
 
         if self.resume and not self._restart:
             state, school, teacher = self._load_checkpoint(pool)
+            # Events past the checkpoint (an attempt killed before its next checkpoint) are hidden from readers.
+            self.events = run_events(self.out, enabled=self.tensorboard, resumed_at_step=state.budget.charged)
         else:
             self._write_run_json()
+            self.events = run_events(self.out, enabled=self.tensorboard, resumed_at_step=-1 if self._restart else None)
             for name, columns in (("metrics.csv", METRICS_COLUMNS), ("test.csv", TEST_COLUMNS)):
                 start_csv(self.out / name, columns)
             for name in self.log_names:  # from an attempt killed before its first checkpoint
@@ -205,15 +211,16 @@ class CurriculumRun:
                 self._budget_test(pool, state, *within)
             if state.iteration % self.config.test_every == 0 or state.budget.exhausted:
                 self._test(pool, state, teacher.agents())
-            self._append_logs(state, {**lesson_numbers(results), "active_envs": len(teacher.active_env_ids()),
-                                      "archive_size": len(school.archive),
-                                      "envs_admitted": len(school.archive) - archived,
-                                      "agents_replaced": report.agents_replaced}, report)
-            self._save(state, school, teacher)
+            row = {**lesson_numbers(results), "active_envs": len(teacher.active_env_ids()),
+                   "archive_size": len(school.archive), "envs_admitted": len(school.archive) - archived,
+                   "agents_replaced": report.agents_replaced}
+            self._append_logs(state, row, report)
+            self._save(state, school, teacher, scalars=_iteration_scalars(state, row, report))
             bar.update(min(state.budget.charged, limit) - min(before, limit))
             if state.last_test:
                 bar.set_postfix(test_m=f"{state.last_test['distance']:.2f}", falls=state.last_test["falls"])
         bar.close()
+        self.events.close()
         return state
 
     def _test(self, pool, state: LoopState, agents: list[Agent]) -> None:
@@ -262,8 +269,9 @@ class CurriculumRun:
                            columns=("iteration", "env_steps", *columns))
 
     # ------------------------------------------------------------ checkpoints
-    def _save(self, state: LoopState, school: School, teacher) -> None:
-        """archive.csv, agents/ and the checkpoint, the checkpoint last (it is what a resume trusts)."""
+    def _save(self, state: LoopState, school: School, teacher, *, scalars: dict | None = None) -> None:
+        """archive.csv, agents/, the iteration's events and the checkpoint, the checkpoint last (it is what a
+        resume trusts)."""
         school.archive.write_csv(self.out / "archive.csv")
         agents = teacher.agents()
         for agent in agents:
@@ -272,11 +280,27 @@ class CurriculumRun:
         for stale in (self.out / "agents").glob("*.npz"):
             if stale.stem not in names:
                 stale.unlink()
+        self._write_events(state, scalars or {})
         document, arrays = encode(teacher.state)
         write_checkpoint(self.out, {
             "format": CHECKPOINT_FORMAT, "iteration": state.iteration, "ars_step": school.ars_step,
             "budget": state.budget.to_json(), "archive": school.archive.to_json(), "teacher": document,
             "wall_time": state.wall_time, "last_test": state.last_test}, arrays)
+
+    def _write_events(self, state: LoopState, scalars: dict) -> None:
+        """The iteration's scalars and each test taken in it, at the charged env steps; the archive's spread
+        image at each periodic test.  Flushed before the checkpoint, so a resume never loses them."""
+        step = state.budget.charged
+        self.events.scalars(scalars, step)
+        for env_steps, rows in self.tests.take_results():
+            if any(int(row[-1]) for row in rows):  # the budget test: both sets whole, with a test taken there
+                self.events.scalars(test_scalars(self.tests.rows_of(int(rows[0][0])), prefix="budget_test"),
+                                    env_steps)
+                continue
+            self.events.scalars(test_scalars(rows), env_steps)
+            if self.events.enabled:
+                self.events.image("archive/spread", archive_spread_image(self.out / "archive.csv"), env_steps)
+        self.events.flush()
 
     def _load_checkpoint(self, pool):
         document, arrays = read_checkpoint(self.out)
@@ -307,6 +331,19 @@ class CurriculumRun:
         for name in self.log_names:
             if (self.out / name).is_file():
                 truncate_csv(self.out / name, lambda row: int(row[0]) < iteration)
+
+
+def _iteration_scalars(state: LoopState, row: dict, report) -> dict:
+    """The event-file scalars of one iteration: charged steps by purpose, the ARS rollouts' rewards, the
+    archive and the teacher's own state (``progress.csv``'s names)."""
+    scalars = {f"steps/{purpose}": state.budget.steps[purpose] for purpose in PURPOSES}
+    scalars.update({"steps/charged": state.budget.charged, "rollout/objective_mean": row["rollout_objective_mean"],
+                    "rollout/objective_max": row["rollout_objective_max"], "rollout/falls": row["rollout_falls"],
+                    "archive/size": row["archive_size"], "archive/active_envs": row["active_envs"],
+                    "archive/admitted": row["envs_admitted"], "archive/agents_replaced": row["agents_replaced"],
+                    "time/loop_s": state.wall_time})
+    scalars.update({f"teacher/{name}": value for name, value in (report.progress or {}).items()})
+    return scalars
 
 
 def _init_origin(path) -> str:

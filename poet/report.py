@@ -1,0 +1,337 @@
+"""``poet report``: one self-contained HTML page of runs and sweeps.
+
+``FOLDER/index.html`` and what it shows sit in one folder (figures, rollouts and the tables as CSV beside the
+page), so it opens with no network and travels as one folder: what was run (algorithms, seeds, budget,
+commit, machine, loop time); the comparisons at equal env steps (``poet compare``'s interval estimates of the
+interquartile mean, probability of improvement over a reference and performance profiles, for distance,
+success and falls, on the runs' own tests and, where every run has one, on its final test); learning curves
+with their bands; per-terrain tables; what each algorithm trained on (its archive by type); and a rollout
+of each algorithm's best agent on the hardest hand-made test terrain.
+
+A run still going is shown as far as it is and marked so: in the curves, and in the comparisons once it has
+passed the env steps they are made at (the smallest budget); if no run has got there, the comparisons are
+made as far as every run has been tested.  Everything is checked before anything is written, and the page is
+built in a temporary folder that replaces ``FOLDER`` at the end.
+"""
+
+from __future__ import annotations
+
+import html
+import shutil
+from pathlib import Path
+
+from poet.analysis.comparisons import (
+    DEFAULT_REFERENCE,
+    CompareError,
+    available_test_sets,
+    check_same_tests,
+    compare,
+    per_terrain,
+    performance_profiles,
+)
+from poet.analysis.metrics import COMPARE_METRICS
+from poet.analysis.runs import FINAL_TEST, AnalysisError, find_runs, label_runs, read_run
+
+PAGE = "index.html"
+METRICS = ("distance", "success", "falls")
+
+
+class ReportError(AnalysisError):
+    """Runs or a folder a report cannot be made of; the message is one line."""
+
+
+def load_runs(paths, *, across_inits: bool = False) -> list[dict]:
+    """The runs under ``paths``, read and labelled; ReportError (one line) if there is none, one has no
+    test yet, or they were tested on different test sets or started from different init policies."""
+    runs = [read_run(path) for path in find_runs(paths)]
+    for run, label in zip(runs, label_runs(runs)):
+        init = Path(str(run["info"].get("init_policy", {}).get("path", "?"))).name
+        run["label"] = f"{label} from {init}" if across_inits else label
+        run["reached"] = int(run["metrics"]["env_steps"].max()) if not run["metrics"].empty else 0
+    for test_set in ("handmade", "broad"):
+        if all((run["test"]["test_set"] == test_set).any() for run in runs):
+            check_same_tests(runs, test_set=test_set, across_inits=across_inits)
+    return runs
+
+
+def comparison_point(runs: list[dict]) -> tuple[int, list[dict], str]:
+    """(the env steps the comparisons are made at, the runs compared there, a note on the others)."""
+    at_steps = min(int(run["config"].get("budget_env_steps", 0)) for run in runs)
+    compared = [run for run in runs if run["finished"] or run["reached"] >= at_steps]
+    if compared:
+        left = [run for run in runs if run not in compared]
+        note = "" if not left else "left out, still short of {:,} env steps: {}".format(
+            at_steps, ", ".join(f"{r['label']} seed {r['seed']} ({r['reached']:,})" for r in left))
+        return at_steps, compared, note
+    handmade = [run["test"][run["test"]["test_set"] == "handmade"]["env_steps"] for run in runs]
+    at_steps = min(int(steps.max()) for steps in handmade)
+    return at_steps, runs, f"no run has reached its budget yet: compared at {at_steps:,} env steps, as far as every run has been tested"
+
+
+def final_runs(compared: list[dict]) -> list[dict] | None:
+    """The compared runs scored by their final test, if every one of them has taken it with one setting."""
+    from poet.analysis.final_tests import settings_of
+
+    if not all((run["path"] / FINAL_TEST).is_file() for run in compared):
+        return None
+    finals = []
+    for run in compared:
+        final = read_run(run["path"], test_file=FINAL_TEST)
+        final.update(label=run["label"], reached=run["reached"])
+        finals.append(final)
+    if len({settings_of(run["test"]) for run in finals}) > 1:
+        return None
+    return finals
+
+
+def check_folder(out: Path) -> None:
+    if out.exists() and (not out.is_dir() or (any(out.iterdir()) and not (out / PAGE).is_file())):
+        raise ReportError(f"{out} exists and holds no report; give an empty or new folder")
+
+
+def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = True, reps: int | None = None,
+                 seed: int = 0, workers: int = 2) -> Path:
+    """Write the report of the runs under ``paths`` into the folder ``out``; returns its page."""
+    from poet.analysis.statistics import IQM_REPS
+
+    out = Path(out)
+    check_folder(out)
+    runs = load_runs(paths, across_inits=across_inits)
+    at_steps, compared, note = comparison_point(runs)
+    building = out.with_name(out.name + ".building")
+    shutil.rmtree(building, ignore_errors=True)
+    building.mkdir(parents=True)
+    try:
+        sections = [_runs_section(runs)]
+        finals = final_runs(compared)
+        text, matrices = _comparison_section(compared, at_steps, building, final=False, note=note,
+                                             reps=reps or IQM_REPS, seed=seed)
+        sections.append(text)
+        if finals:
+            text, matrices = _comparison_section(finals, at_steps, building, final=True, note=note,
+                                                 reps=reps or IQM_REPS, seed=seed)
+            sections.append(text)
+        sections.append(_curves_section(runs, building))
+        sections.append(_archive_section(runs))
+        if rollouts:  # the agents as the last comparison scored them
+            sections.append(_rollout_section(finals or compared, at_steps, matrices, building, workers=workers))
+        (building / PAGE).write_text(_page(runs, sections))
+    except BaseException:
+        shutil.rmtree(building, ignore_errors=True)
+        raise
+    if out.exists():
+        shutil.rmtree(out)
+    building.replace(out)
+    return out / PAGE
+
+
+# ---------------------------------------------------------------------------------------------- sections
+def _runs_section(runs: list[dict]) -> str:
+    import pandas as pd
+
+    rows = []
+    for run in runs:
+        info, metrics = run["info"], run["metrics"]
+        provenance = info.get("provenance", {})
+        arithmetic = info.get("arithmetic", {})
+        budget = int(run["config"].get("budget_env_steps", 0))
+        rows.append({
+            "algorithm": run["label"], "seed": run["seed"], "budget": run["budget"],
+            "status": "finished" if run["finished"] else f"in progress ({run['reached']:,} of {budget:,} env steps)",
+            "env steps": run["reached"],
+            "loop time (h)": round(float(metrics["wall_time_s"].iloc[-1]) / 3600, 2) if not metrics.empty else 0.0,
+            "commit": (provenance.get("commit") or "not recorded")[:10],
+            "machine": provenance.get("host") or arithmetic.get("machine") or "not recorded",
+            "cpu": provenance.get("cpu", ""),
+            "version": info.get("project_version", ""),
+            "run": str(run["path"]),
+        })
+    table = pd.DataFrame(rows)
+    unfinished = sum(not run["finished"] for run in runs)
+    mark = f" <span class=going>{unfinished} still in progress</span>" if unfinished else ""
+    algorithms = ", ".join(dict.fromkeys(run["label"] for run in runs))
+    return (f"<h2>What was run</h2><p>{len(runs)} runs of {html.escape(algorithms)}.{mark}</p>"
+            + _table(table))
+
+
+def _comparison_section(runs, at_steps, folder: Path, *, final: bool, note: str, reps: int, seed: int):
+    """The comparisons on every shared test set and metric; returns (html, the distance matrices by test set)."""
+    import numpy as np
+    import pandas as pd
+
+    from poet.analysis.plots import plot_comparison
+
+    tag = "final" if final else "own"
+    labels = list(dict.fromkeys(run["label"] for run in runs))
+    reference = DEFAULT_REFERENCE if DEFAULT_REFERENCE in labels else labels[0]
+    title = "on the final tests (each run's agents at its budget, poet final-test)" if final else \
+        "on the runs' own tests"
+    parts = [f"<h2>Comparison at {at_steps:,} env steps, {title}</h2>"]
+    if note and not final:
+        parts.append(f"<p class=going>{html.escape(note)}</p>")
+    parts.append(f"<p>Reference: {html.escape(reference)}. Intervals: 95% stratified bootstrap ({reps:,} "
+                 "replicates for the IQM).</p>")
+    test_sets = available_test_sets(runs)
+    found = {}
+    for metric in METRICS:
+        tables, figures = [], []
+        for test_set in test_sets:
+            table, matrices, terrains = compare(runs, metric=metric, test_set=test_set, at_steps=at_steps,
+                                                reference=reference, seed=seed, reps=reps)
+            tables.append(table)
+            top = max(float(np.max(m)) for m in matrices.values())
+            taus = np.linspace(0.0, 1.0 if metric != "distance" else max(top, 1e-9), 41)
+            figures.append((test_set, table, performance_profiles(matrices, taus, seed=seed), taus))
+            if metric == "distance":
+                found[test_set] = (matrices, terrains)
+        pngs = plot_comparison(figures, folder / f"{tag}_{metric}.png", metric=metric)
+        table = pd.concat(tables, ignore_index=True)
+        table.to_csv(folder / f"{tag}_{metric}.csv", index=False)
+        parts.append(f"<h3>{html.escape(COMPARE_METRICS[metric][2])}</h3>")
+        parts.extend(_image(path.name, f"{metric}, {tag} tests") for path in pngs)
+        parts.append(_table(table[["test_set", "algorithm", "runs", "terrains", "iqm", "iqm_low", "iqm_high", "mean",
+                                   "update_share", "improvement", "improvement_low", "improvement_high"]
+                                  if "improvement" in table else ["test_set", "algorithm", "runs", "iqm"]]))
+    for test_set, (matrices, terrains) in found.items():
+        place = per_terrain(matrices, terrains, reference)
+        place.to_csv(folder / f"{tag}_distance_per_terrain_{test_set}.csv", index=False)
+        wide = place.pivot(index="terrain", columns="algorithm", values="mean").reindex(terrains)[labels]
+        parts.append(f"<h3>Distance per {html.escape(test_set)} test terrain (mean over runs, m)</h3>")
+        parts.append(_table(wide.reset_index()))
+    return "\n".join(parts), found
+
+
+def _curves_section(runs: list[dict], folder: Path) -> str:
+    from poet.analysis.curves import curve_table
+    from poet.analysis.plots import plot_compare
+
+    parts = ["<h2>Learning curves</h2><p>The distance on each test set against charged env steps: the IQM over "
+             "seeds x terrains, shaded its 95% stratified bootstrap interval; each run up to its budget, a run in "
+             "progress as far as it is.</p>"]
+    for test_set in available_test_sets(runs):
+        if test_set == "hard":
+            continue
+        table, summaries = curve_table(runs, metric="distance", x="env_steps", test_set=test_set)
+        table.to_csv(folder / f"curves_{test_set}.csv", index=False)
+        path = plot_compare(table, summaries, folder / f"curves_{test_set}.png", x="env_steps", metric="distance",
+                            test_set=test_set)
+        parts.append(_image(path.name, f"learning curves, {test_set} test set"))
+    return "\n".join(parts)
+
+
+def _archive_section(runs: list[dict]) -> str:
+    import pandas as pd
+
+    from poet.analysis.archives import archive_by_type, read_archive
+
+    tables = []
+    for run in runs:
+        try:
+            table = archive_by_type(read_archive(run["path"]))
+        except AnalysisError:
+            continue  # a run without an archive yet
+        tables.append(table.assign(algorithm=run["label"]))
+    if not tables:
+        return "<h2>What each algorithm trained on</h2><p>No run has an archive yet.</p>"
+    table = pd.concat(tables, ignore_index=True)
+    numbers = [c for c in table.columns if c not in ("algorithm", "dominant_type") and pd.api.types.is_numeric_dtype(table[c])]
+    mean = table.groupby(["algorithm", "dominant_type"], sort=False)[numbers].mean().reset_index()
+    return ("<h2>What each algorithm trained on</h2><p>Each run's terrain archive by dominant type, the mean over "
+            "an algorithm's runs (<code>poet archive RUN --by-type</code>).</p>" + _table(mean))
+
+
+def _rollout_section(runs, at_steps, matrices, folder: Path, *, workers: int) -> str:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from poet.render import render_gif
+
+    if "handmade" not in matrices:
+        return ""
+    scores, terrains = matrices["handmade"]
+    means = {terrain: sum(float(m[:, t].mean()) for m in scores.values()) / len(scores)
+             for t, terrain in enumerate(terrains)}
+    hardest = min(means, key=means.get)
+    listed = {t["name"]: t for t in runs[0]["info"].get("test_set", [])}
+    if hardest not in listed:
+        return ""
+    terrain = listed[hardest]
+    jobs = {label: best_agent(runs, label, at_steps) for label in dict.fromkeys(run["label"] for run in runs)}
+    names = {label: f"rollout_{index}.gif" for index, label in enumerate(jobs)}
+    with ProcessPoolExecutor(max_workers=max(1, min(workers, len(jobs)))) as pool:
+        done = {label: pool.submit(render_gif, path, terrain["encoding"], folder / names[label], seed=0,
+                                   terrain_seed=int(terrain["seed"]), fps=15, width=320)
+                for label, (path, _) in jobs.items()}
+        results = {label: future.result() for label, future in done.items()}
+    parts = [f"<h2>The best agent of each algorithm on the hardest hand-made terrain</h2><p>{html.escape(hardest)} "
+             f"(the lowest mean distance over the algorithms), terrain seed {int(terrain['seed'])}, one episode "
+             "(seed 0) without pushes; each algorithm's agent with the best mean distance on the hand-made set.</p>"
+             "<div class=gifs>"]
+    for label, (path, description) in jobs.items():
+        result = results[label]
+        caption = (f"{label}: {description}; {result['distance']:.2f} m" + (", fell" if result["fell"] else ""))
+        parts.append(f"<figure><img src='{names[label]}' alt='{html.escape(label)}'><figcaption>"
+                     f"{html.escape(caption)}</figcaption></figure>")
+    parts.append("</div>")
+    return "\n".join(parts)
+
+
+def best_agent(runs: list[dict], label: str, at_steps: int) -> tuple[Path, str]:
+    """(policy file, description) of the agent of ``label`` with the best mean hand-made distance in the test
+    the comparison used (the final test, or the run's last test at or before ``at_steps``)."""
+    best = None
+    for run in (r for r in runs if r["label"] == label):
+        test = run["test"]
+        test = test[(test["test_set"] == "handmade") & (test["env_steps"] <= at_steps)]
+        if test.empty:
+            continue
+        chosen = test[test["iteration"] == test["iteration"].max()]
+        for agent, score in chosen.groupby("agent")["distance_m"].mean().items():
+            if best is None or score > best[0]:
+                best = (score, run, str(agent), int(chosen["iteration"].iloc[0]))
+    if best is None:
+        raise ReportError(f"no run of {label} has a hand-made test at or before {at_steps} env steps")
+    score, run, agent, iteration = best
+    for folder in ("agents_at_budget", "agents"):
+        path = run["path"] / folder / f"{agent}.npz"
+        if path.is_file():
+            from policies.files import load_policy
+
+            steps = int(load_policy(path)[2].get("env_steps", 0))  # agents/ holds a run's latest agents
+            return path, (f"seed {run['seed']}, {agent} at {steps:,} env steps ({score:.2f} m mean in the test at "
+                          f"iteration {iteration})")
+    raise ReportError(f"{run['path']} has no policy file for its agent {agent}")
+
+
+# ---------------------------------------------------------------------------------------------- HTML
+STYLE = """
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1200px; color: #222; }
+h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+table { border-collapse: collapse; font-size: .85em; margin: .8em 0; }
+td, th { border: 1px solid #ddd; padding: .25em .5em; text-align: right; }
+th { background: #f3f3f3; } td:first-child, th:first-child { text-align: left; }
+img { max-width: 100%; border: 1px solid #eee; margin: .5em 0; }
+.going { color: #a60; } .gifs { display: flex; flex-wrap: wrap; gap: 1em; }
+figure { margin: 0; } figcaption { font-size: .8em; max-width: 320px; }
+"""
+
+
+def _page(runs: list[dict], sections: list[str]) -> str:
+    import datetime
+
+    made = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    paths = sorted({str(Path(run["path"]).parent) for run in runs})
+    body = "\n".join(section for section in sections if section)
+    return (f"<!doctype html>\n<html lang=en><head><meta charset=utf-8><meta name=generator content='poet report'>"
+            f"<title>poet report: {html.escape(', '.join(paths))}</title><style>{STYLE}</style></head><body>"
+            f"<h1>poet report</h1><p>{html.escape(', '.join(paths))}; made {made}.</p>\n{body}\n</body></html>\n")
+
+
+def _table(frame) -> str:
+    return frame.to_html(index=False, border=0, na_rep="", float_format=lambda x: f"{x:.3g}", escape=True)
+
+
+def _image(name: str, alt: str) -> str:
+    return f"<p><img src='{html.escape(name)}' alt='{html.escape(alt)}'></p>"
+
+
+__all__ = ["ReportError", "best_agent", "load_runs", "write_report"]
