@@ -22,17 +22,19 @@ from pathlib import Path
 
 from poet.analysis.comparisons import (
     DEFAULT_REFERENCE,
-    CompareError,
     available_test_sets,
     check_same_tests,
     compare,
     per_terrain,
     performance_profiles,
+    score_matrices,
 )
 from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.runs import FINAL_TEST, AnalysisError, find_runs, label_runs, read_run
 
 PAGE = "index.html"
+# The rollouts' GIFs: small and at 12 frames per second, since rendering them is most of a report's time.
+ROLLOUT_FPS, ROLLOUT_WIDTH = 12, 256
 METRICS = ("distance", "success", "falls")
 
 
@@ -91,30 +93,35 @@ def check_folder(out: Path) -> None:
 
 def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = True, reps: int | None = None,
                  seed: int = 0, workers: int = 2) -> Path:
-    """Write the report of the runs under ``paths`` into the folder ``out``; returns its page."""
+    """Write the report of the runs under ``paths`` into the folder ``out``; returns its page.
+
+    The comparisons (one per metric and test set) and the rollouts run side by side in ``workers`` processes
+    while this one draws the curves; each comparison is seeded, so the numbers do not depend on the order."""
+    from concurrent.futures import ProcessPoolExecutor
+
     from poet.analysis.statistics import IQM_REPS
 
     out = Path(out)
     check_folder(out)
     runs = load_runs(paths, across_inits=across_inits)
     at_steps, compared, note = comparison_point(runs)
+    finals = final_runs(compared)
     building = out.with_name(out.name + ".building")
     shutil.rmtree(building, ignore_errors=True)
     building.mkdir(parents=True)
     try:
-        sections = [_runs_section(runs)]
-        finals = final_runs(compared)
-        text, matrices = _comparison_section(compared, at_steps, building, final=False, note=note,
-                                             reps=reps or IQM_REPS, seed=seed)
-        sections.append(text)
-        if finals:
-            text, matrices = _comparison_section(finals, at_steps, building, final=True, note=note,
-                                                 reps=reps or IQM_REPS, seed=seed)
-            sections.append(text)
-        sections.append(_curves_section(runs, building))
-        sections.append(_archive_section(runs))
-        if rollouts:  # the agents as the last comparison scored them
-            sections.append(_rollout_section(finals or compared, at_steps, matrices, building, workers=workers))
+        with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
+            # The rollouts first (the longest jobs): the agents as the last comparison scores them.
+            rendering = _start_rollouts(pool, finals or compared, at_steps, building) if rollouts else None
+            own = _start_comparisons(pool, compared, at_steps, reps=reps or IQM_REPS, seed=seed)
+            final = _start_comparisons(pool, finals, at_steps, reps=reps or IQM_REPS, seed=seed) if finals else None
+            curves, archives = _curves_section(runs, building), _archive_section(runs)  # while the pool works
+            sections = [_runs_section(runs), _comparison_section(own, compared, at_steps, building, final=False,
+                                                                 note=note, reps=reps or IQM_REPS)]
+            if final:
+                sections.append(_comparison_section(final, finals, at_steps, building, final=True, note=note,
+                                                    reps=reps or IQM_REPS))
+            sections += [curves, archives] + ([_rollout_section(*rendering)] if rendering else [])
         (building / PAGE).write_text(_page(runs, sections))
     except BaseException:
         shutil.rmtree(building, ignore_errors=True)
@@ -123,6 +130,31 @@ def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = Tru
         shutil.rmtree(out)
     building.replace(out)
     return out / PAGE
+
+
+def compared_with_profiles(runs, *, metric: str, test_set: str, at_steps: int, reference: str, seed: int, reps: int):
+    """``poet compare``'s table and matrices of one metric on one test set, with the performance profiles of
+    its figure: (table, matrices, terrains, profiles, taus).  A job of the report's process pool."""
+    import numpy as np
+
+    table, matrices, terrains = compare(runs, metric=metric, test_set=test_set, at_steps=at_steps,
+                                        reference=reference, seed=seed, reps=reps)
+    top = max(float(np.max(m)) for m in matrices.values())
+    taus = np.linspace(0.0, 1.0 if metric != "distance" else max(top, 1e-9), 41)
+    return table, matrices, terrains, performance_profiles(matrices, taus, seed=seed), taus
+
+
+def _reference(runs) -> str:
+    labels = list(dict.fromkeys(run["label"] for run in runs))
+    return DEFAULT_REFERENCE if DEFAULT_REFERENCE in labels else labels[0]
+
+
+def _start_comparisons(pool, runs, at_steps, *, reps: int, seed: int) -> dict:
+    """{(metric, test set): future} of every comparison of ``runs``."""
+    runs = [{key: value for key, value in run.items() if key != "answers_at"} for run in runs]
+    return {(metric, test_set): pool.submit(compared_with_profiles, runs, metric=metric, test_set=test_set,
+                                            at_steps=at_steps, reference=_reference(runs), seed=seed, reps=reps)
+            for metric in METRICS for test_set in available_test_sets(runs)}
 
 
 # ---------------------------------------------------------------------------------------------- sections
@@ -154,34 +186,29 @@ def _runs_section(runs: list[dict]) -> str:
             + _table(table))
 
 
-def _comparison_section(runs, at_steps, folder: Path, *, final: bool, note: str, reps: int, seed: int):
-    """The comparisons on every shared test set and metric; returns (html, the distance matrices by test set)."""
-    import numpy as np
+def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: bool, note: str, reps: int) -> str:
+    """The comparisons on every shared test set and metric (``futures`` from ``_start_comparisons``)."""
     import pandas as pd
 
     from poet.analysis.plots import plot_comparison
 
     tag = "final" if final else "own"
     labels = list(dict.fromkeys(run["label"] for run in runs))
-    reference = DEFAULT_REFERENCE if DEFAULT_REFERENCE in labels else labels[0]
     title = "on the final tests (each run's agents at its budget, poet final-test)" if final else \
         "on the runs' own tests"
     parts = [f"<h2>Comparison at {at_steps:,} env steps, {title}</h2>"]
     if note and not final:
         parts.append(f"<p class=going>{html.escape(note)}</p>")
-    parts.append(f"<p>Reference: {html.escape(reference)}. Intervals: 95% stratified bootstrap ({reps:,} "
+    parts.append(f"<p>Reference: {html.escape(_reference(runs))}. Intervals: 95% stratified bootstrap ({reps:,} "
                  "replicates for the IQM).</p>")
     test_sets = available_test_sets(runs)
     found = {}
     for metric in METRICS:
         tables, figures = [], []
         for test_set in test_sets:
-            table, matrices, terrains = compare(runs, metric=metric, test_set=test_set, at_steps=at_steps,
-                                                reference=reference, seed=seed, reps=reps)
+            table, matrices, terrains, profiles, taus = futures[(metric, test_set)].result()
             tables.append(table)
-            top = max(float(np.max(m)) for m in matrices.values())
-            taus = np.linspace(0.0, 1.0 if metric != "distance" else max(top, 1e-9), 41)
-            figures.append((test_set, table, performance_profiles(matrices, taus, seed=seed), taus))
+            figures.append((test_set, table, profiles, taus))
             if metric == "distance":
                 found[test_set] = (matrices, terrains)
         pngs = plot_comparison(figures, folder / f"{tag}_{metric}.png", metric=metric)
@@ -193,12 +220,13 @@ def _comparison_section(runs, at_steps, folder: Path, *, final: bool, note: str,
                                    "update_share", "improvement", "improvement_low", "improvement_high"]
                                   if "improvement" in table else ["test_set", "algorithm", "runs", "iqm"]]))
     for test_set, (matrices, terrains) in found.items():
-        place = per_terrain(matrices, terrains, reference)
+        place = per_terrain(matrices, terrains, _reference(runs))
         place.to_csv(folder / f"{tag}_distance_per_terrain_{test_set}.csv", index=False)
         wide = place.pivot(index="terrain", columns="algorithm", values="mean").reindex(terrains)[labels]
+        wide.columns.name = None
         parts.append(f"<h3>Distance per {html.escape(test_set)} test terrain (mean over runs, m)</h3>")
         parts.append(_table(wide.reset_index()))
-    return "\n".join(parts), found
+    return "\n".join(parts)
 
 
 def _curves_section(runs: list[dict], folder: Path) -> str:
@@ -240,34 +268,36 @@ def _archive_section(runs: list[dict]) -> str:
             "an algorithm's runs (<code>poet archive RUN --by-type</code>).</p>" + _table(mean))
 
 
-def _rollout_section(runs, at_steps, matrices, folder: Path, *, workers: int) -> str:
-    from concurrent.futures import ProcessPoolExecutor
-
+def _start_rollouts(pool, runs, at_steps, folder: Path):
+    """Start rendering each algorithm's best agent on the hardest hand-made terrain; returns what
+    ``_rollout_section`` needs, or None without a hand-made test set."""
     from poet.render import render_gif
 
-    if "handmade" not in matrices:
-        return ""
-    scores, terrains = matrices["handmade"]
+    if "handmade" not in available_test_sets(runs):
+        return None
+    scores, terrains, _ = score_matrices(runs, metric="distance", test_set="handmade", at_steps=at_steps)
     means = {terrain: sum(float(m[:, t].mean()) for m in scores.values()) / len(scores)
              for t, terrain in enumerate(terrains)}
     hardest = min(means, key=means.get)
     listed = {t["name"]: t for t in runs[0]["info"].get("test_set", [])}
     if hardest not in listed:
-        return ""
+        return None
     terrain = listed[hardest]
     jobs = {label: best_agent(runs, label, at_steps) for label in dict.fromkeys(run["label"] for run in runs)}
     names = {label: f"rollout_{index}.gif" for index, label in enumerate(jobs)}
-    with ProcessPoolExecutor(max_workers=max(1, min(workers, len(jobs)))) as pool:
-        done = {label: pool.submit(render_gif, path, terrain["encoding"], folder / names[label], seed=0,
-                                   terrain_seed=int(terrain["seed"]), fps=15, width=320)
-                for label, (path, _) in jobs.items()}
-        results = {label: future.result() for label, future in done.items()}
+    futures = {label: pool.submit(render_gif, path, terrain["encoding"], folder / names[label], seed=0,
+                                  terrain_seed=int(terrain["seed"]), fps=ROLLOUT_FPS, width=ROLLOUT_WIDTH)
+               for label, (path, _) in jobs.items()}
+    return hardest, terrain, jobs, names, futures
+
+
+def _rollout_section(hardest, terrain, jobs, names, futures) -> str:
     parts = [f"<h2>The best agent of each algorithm on the hardest hand-made terrain</h2><p>{html.escape(hardest)} "
              f"(the lowest mean distance over the algorithms), terrain seed {int(terrain['seed'])}, one episode "
              "(seed 0) without pushes; each algorithm's agent with the best mean distance on the hand-made set.</p>"
              "<div class=gifs>"]
     for label, (path, description) in jobs.items():
-        result = results[label]
+        result = futures[label].result()
         caption = (f"{label}: {description}; {result['distance']:.2f} m" + (", fell" if result["fell"] else ""))
         parts.append(f"<figure><img src='{names[label]}' alt='{html.escape(label)}'><figcaption>"
                      f"{html.escape(caption)}</figcaption></figure>")
@@ -311,7 +341,7 @@ td, th { border: 1px solid #ddd; padding: .25em .5em; text-align: right; }
 th { background: #f3f3f3; } td:first-child, th:first-child { text-align: left; }
 img { max-width: 100%; border: 1px solid #eee; margin: .5em 0; }
 .going { color: #a60; } .gifs { display: flex; flex-wrap: wrap; gap: 1em; }
-figure { margin: 0; } figcaption { font-size: .8em; max-width: 320px; }
+figure { margin: 0; } figcaption { font-size: .8em; max-width: 256px; }
 """
 
 

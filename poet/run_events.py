@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from pathlib import Path
 
 
@@ -29,8 +30,10 @@ class RunEvents:
     def __init__(self, run_dir, *, resumed_at_step: int | None = None):
         from tensorboardX.event_file_writer import EventsWriter
 
-        # The process id in the name: an attempt resumed within the second of a killed one gets its own file.
-        self.writer = EventsWriter(str(Path(run_dir) / "events"), filename_suffix=f".{os.getpid()}")
+        # The name holds the second it was opened (tensorboardX's part); the nanoseconds and the process id
+        # after it give an attempt resumed within that second its own file, which sorts after the first.
+        self.writer = EventsWriter(str(Path(run_dir) / "events"),
+                                   filename_suffix=f".{time.time_ns()}.{os.getpid()}")
         if resumed_at_step is not None:  # readers drop the events at and past this step written before it
             from tensorboardX.proto.event_pb2 import Event, SessionLog
 
@@ -38,8 +41,6 @@ class RunEvents:
         self.flush()
 
     def _write(self, event) -> None:
-        import time
-
         event.wall_time = time.time()
         self.writer.write_event(event)
 
@@ -96,17 +97,53 @@ def run_events(run_dir, *, enabled: bool = True, resumed_at_step: int | None = N
     return RunEvents(run_dir, resumed_at_step=resumed_at_step) if enabled else NoEvents()
 
 
+# The spread picture's panels: each terrain type's two parameters (x, y) in the encoding's order.
+SPREAD_PANEL = 150  # pixels per side of a panel's plot area
+SPREAD_MARGIN = 24
+
+
 def archive_spread_image(archive_csv):
-    """The archive's spread picture (``poet plot archive-spread``), small, as an (height, width, 3) array."""
-    import matplotlib.pyplot as plt
+    """The archive's spread over the encoding space as a small picture, an (height, width, 3) uint8 array: one
+    panel per terrain type, its two parameters on [0, 1] (the first across, the second up), an env as a dot
+    coloured by the iteration it was created at (viridis, dark the first), retired envs hollow.
+
+    Drawn with Pillow, not matplotlib: a run draws it at every test, and a matplotlib figure of the archive costs
+    more than a tiny run's training."""
+    import matplotlib
     import numpy as np
     import pandas as pd
+    from PIL import Image, ImageDraw
 
-    from poet.analysis.plots import archive_spread_figure
+    from terrains import ENCODING_NAMES
 
-    figure = archive_spread_figure(pd.read_csv(archive_csv), size=(8.0, 6.5))
-    figure.set_dpi(72)
-    figure.canvas.draw()
-    image = np.asarray(figure.canvas.buffer_rgba())[..., :3].copy()
-    plt.close(figure)
-    return image
+    archive = pd.read_csv(archive_csv)
+    encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float) if len(archive) else np.zeros((0, 8))
+    created = archive["created"].to_numpy(dtype=float) if len(archive) else np.zeros(0)
+    retired = (archive["status"] == "retired").to_numpy() if "status" in archive and len(archive) else \
+        np.zeros(len(archive), bool)
+    span = max(float(created.max() - created.min()), 1.0) if len(created) else 1.0
+    colours = matplotlib.colormaps["viridis"]((created - (created.min() if len(created) else 0)) / span)
+    side, margin = SPREAD_PANEL, SPREAD_MARGIN
+    width, height = 4 * (side + 2 * margin), side + 3 * margin
+    image = Image.new("RGB", (width, height), "white")
+    draw = ImageDraw.Draw(image)
+    draw.text((margin, 2), f"the archive: {len(archive)} envs (colour: created at iteration "
+              f"{int(created.min()) if len(created) else 0} to {int(created.max()) if len(created) else 0})",
+              fill="black")
+    for panel in range(4):
+        left, top = panel * (side + 2 * margin) + margin, 2 * margin
+        x_name, y_name = ENCODING_NAMES[2 * panel], ENCODING_NAMES[2 * panel + 1]
+        draw.rectangle((left, top, left + side, top + side), outline=(120, 120, 120))
+        for tick in (0.25, 0.5, 0.75):
+            offset = int(tick * side)
+            draw.line((left + offset, top, left + offset, top + side), fill=(230, 230, 230))
+            draw.line((left, top + offset, left + side, top + offset), fill=(230, 230, 230))
+        kind = x_name.split("_")[0]
+        draw.text((left, top - 12), f"{kind}: x {x_name[len(kind) + 1:]}, y {y_name[len(kind) + 1:]}", fill="black")
+        for point in np.argsort(created, kind="stable"):  # the newest on top
+            x = left + int(round(np.clip(encodings[point, 2 * panel], 0, 1) * side))
+            y = top + side - int(round(np.clip(encodings[point, 2 * panel + 1], 0, 1) * side))
+            colour = tuple(int(255 * c) for c in colours[point][:3])
+            box = (x - 3, y - 3, x + 3, y + 3)
+            draw.ellipse(box, outline=colour, fill=None if retired[point] else colour)
+    return np.asarray(image, dtype=np.uint8).copy()

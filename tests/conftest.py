@@ -24,3 +24,10 @@ def flat_env():
     env = A1TerrainEnv()
     yield env
     env.close()
+
+
+def pytest_collection_modifyitems(config, items):
+    """The slow tests first, each folder and module in its order otherwise: spread over test processes
+    (pytest-xdist), the long ones then start early and the session does not end with one process busy on
+    them while the others are idle."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)

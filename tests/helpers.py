@@ -30,6 +30,45 @@ def run_poet(*args, cwd=None, timeout=300, env=None):
     )
 
 
+@contextlib.contextmanager
+def made_once(path: Path):
+    """Hold an exclusive lock on ``path``'s ``.lock`` file while the caller makes ``path`` if it is missing:
+    with the tests spread over processes (pytest-xdist), a shared run is made by the first that needs it and
+    read by the others."""
+    import fcntl
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(f"{path}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def shared_folder(tmp_path_factory, name: str) -> Path:
+    """A temporary folder that every test process of this session shares (one per session, not per worker)."""
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    return root / name
+
+
+def shared_fixture(tmp_path_factory, name: str, make) -> Path:
+    """The folder ``name`` that ``make(folder)`` fills, made once in the session by whichever test process
+    needs it first and shared by the others (the fixture of a module whose tests are spread over processes)."""
+    import shutil
+
+    folder = shared_folder(tmp_path_factory, name)
+    made = folder.with_name(f"{name}.made")
+    with made_once(made):
+        if not made.is_file():
+            shutil.rmtree(folder, ignore_errors=True)
+            folder.mkdir(parents=True)
+            make(folder)
+            made.write_text("")
+    return folder
+
+
 def run_tiny(folder, algorithm, *extra):
     """``poet run ALGORITHM`` at the tiny test budget (``test_curricula_runs.TINY``) into ``folder/ALGORITHM``,
     in a subprocess without Ray; fails the test if it does not finish.  Returns the run directory."""

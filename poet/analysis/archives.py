@@ -26,14 +26,12 @@ def read_archive(run_dir):
     return archive
 
 
-
 def _with_status(archive, status):
     if status is None:
         return archive
     if status not in ("active", "retired"):
         raise AnalysisError(f"unknown status {status!r}; choose from active, retired")
     return archive[archive["status"] == status]
-
 
 
 def archive_table(archive, *, sort: str = "created", status: str | None = None):
@@ -49,7 +47,6 @@ def archive_table(archive, *, sort: str = "created", status: str | None = None):
     columns = ["env_id", "name", "encoding", "dominant_type", "parent", "created", "novelty", "criterion_score",
                "status", "best_agent", "best_score"]
     return table[columns].reset_index(drop=True)
-
 
 
 def archive_by_type(archive, *, status: str | None = None):
@@ -75,7 +72,6 @@ def archive_by_type(archive, *, status: str | None = None):
         rows.append({"dominant_type": kind, "envs": len(part), "share": len(part) / len(archive),
                      **{kind_: float(part[column].mean()) for kind_, column in heights.items()}})
     return pd.DataFrame(rows, columns=["dominant_type", "envs", "share", *heights])
-
 
 
 def lineage(archive, env_id: int) -> list[dict]:

@@ -37,26 +37,34 @@ from poet.analysis.runs import (
     listed_terrains,
     read_run,
 )
-from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, probability_of_improvement
+from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, iqm, probability_of_improvement
 from poet.curricula.engine.heldout import answers
 
 DEFAULT_REFERENCE = "random"
 
+
 class CompareError(AnalysisError):
     """Runs that cannot be compared; the message is one line."""
-
 
 
 def _fingerprint(document) -> str:
     return hashlib.sha256(json.dumps(document, sort_keys=True).encode()).hexdigest()[:12]
 
 
-
 def scores_at(run: dict, *, test_set: str, at_steps: int):
     """One run's per-terrain answer at the last test at or before ``at_steps`` on ``test_set``.
 
-    Returns (DataFrame with terrain, distance_m, fell, success; the test's env steps).
+    Returns (DataFrame with terrain, distance_m, fell, success; the test's env steps), kept in the run's dict
+    (``answers_at``), since every metric of a comparison asks for the same answers.
     """
+    cache = run.setdefault("answers_at", {})
+    if (test_set, at_steps) not in cache:
+        cache[(test_set, at_steps)] = _scores_at(run, test_set=test_set, at_steps=at_steps)
+    table, steps = cache[(test_set, at_steps)]
+    return table.copy(), steps
+
+
+def _scores_at(run: dict, *, test_set: str, at_steps: int):
     test = run["test"]
     test = test[(test["test_set"] == test_set) & (test["env_steps"] <= at_steps)]
     if test.empty:
@@ -65,7 +73,6 @@ def scores_at(run: dict, *, test_set: str, at_steps: int):
     chosen = test[test["iteration"] == iteration]
     table = answers(chosen)
     return table[["terrain", "distance_m", "fell", "success"]], int(chosen["env_steps"].iloc[0])
-
 
 
 def check_same_tests(runs: list[dict], *, test_set: str, across_inits: bool = False) -> None:
@@ -123,7 +130,6 @@ def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
     return names
 
 
-
 def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: int, keep: set | None = None):
     """Per label, the scores (runs, terrains) on the terrains every run was tested on (those in ``keep`` if
     given), and the env steps used.
@@ -146,7 +152,6 @@ def score_matrices(runs: list[dict], *, metric: str, test_set: str, at_steps: in
     return matrices, common, steps
 
 
-
 def update_shares(runs: list[dict], *, at_steps: int) -> dict:
     """``{label: mean over its runs of the share of charged env steps that went into ARS updates}``, at each
     run's last iteration at or before ``at_steps`` (``metrics.csv``'s ``steps_optimisation`` over
@@ -164,20 +169,15 @@ def update_shares(runs: list[dict], *, at_steps: int) -> dict:
     return {label: float(np.mean(values)) for label, values in shares.items()}
 
 
-
 def _signed(matrices: dict, higher_is_better: bool) -> dict:
     return matrices if higher_is_better else {k: -v for k, v in matrices.items()}
-
 
 
 def interval_estimates(matrices: dict, *, reps: int = IQM_REPS, seed: int = 0) -> dict:
     """``{label: (IQM, low, high)}``: the interquartile mean of each (runs, terrains) matrix and its 95%
     stratified bootstrap interval."""
-    from rliable import metrics
-
-    points, intervals = bootstrap(matrices, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps, seed=seed)
+    points, intervals = bootstrap(matrices, lambda x: np.array([iqm(x)]), reps=reps, seed=seed)
     return {k: (float(points[k][0]), float(intervals[k][0][0]), float(intervals[k][1][0])) for k in matrices}
-
 
 
 def improvement(matrices: dict, reference: str, *, higher_is_better: bool = True, reps: int = IMPROVEMENT_REPS,
@@ -192,17 +192,16 @@ def improvement(matrices: dict, reference: str, *, higher_is_better: bool = True
     return {k: (float(points[k]), *(float(v) for v in np.ravel(intervals[k]))) for k in pairs}
 
 
-
 def performance_profiles(matrices: dict, taus, *, reps: int = IMPROVEMENT_REPS, seed: int = 0) -> dict:
     """``{label: (share above each tau, low, high)}`` over (run, terrain) scores, each an array (len(taus),)."""
     taus = np.asarray(taus, dtype=np.float64)
 
-    def share_above(scores):
-        return np.array([np.mean(scores > tau) for tau in taus])
+    def share_above(scores):  # every tau at once: the same counts over the same total as one mean per tau
+        scores = np.asarray(scores)
+        return (scores[..., None] > taus).mean(axis=tuple(range(scores.ndim)))
 
     points, intervals = bootstrap(matrices, share_above, reps=reps, seed=seed)
     return {k: (points[k], intervals[k][0], intervals[k][1]) for k in matrices}
-
 
 
 def per_terrain(matrices: dict, terrains: list[str], reference: str, *, higher_is_better: bool = True):
@@ -221,7 +220,6 @@ def per_terrain(matrices: dict, terrains: list[str], reference: str, *, higher_i
                                                                 signed[reference][:, t:t + 1])
             rows.append(row)
     return pd.DataFrame(rows)
-
 
 
 def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False, final: bool = False):
@@ -248,12 +246,10 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
     return runs, at_steps
 
 
-
 def available_test_sets(runs: list[dict]) -> list[str]:
     """The test sets every run was tested on, hand-made first."""
     return [name for name in ("handmade", "broad", "hard") if all((run["test"]["test_set"] == name).any()
                                                                   for run in runs)]
-
 
 
 def compare(runs: list[dict], *, metric: str, test_set: str, at_steps: int, reference: str | None = None,

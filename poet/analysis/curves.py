@@ -64,7 +64,6 @@ def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False
     return curve.sort_values("iteration").reset_index(drop=True)
 
 
-
 # Bootstrap replicates for the bands of ``aggregate`` (one replicate draws an IQM at every grid point).
 BAND_REPS = 500
 
@@ -120,7 +119,6 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
             rows.append({x: point, "iqm": float(trim_mean(own, 0.25, axis=None)), "low": low[p], "high": high[p],
                          "mean": float(own.mean()), "n": int(n[p])})
     return pd.DataFrame(rows)
-
 
 
 def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,

@@ -38,7 +38,6 @@ class FinalTestError(RunDirectoryError):
     """A run that cannot be scored, or whose final test was taken with other settings; one line."""
 
 
-
 @dataclasses.dataclass(frozen=True)
 class FinalTestSettings:
     handmade_seeds: int = 8  # terrain seeds per hand-made terrain
@@ -51,7 +50,6 @@ class FinalTestSettings:
             least = 0 if key == "hard_seeds" else 1
             if int(value) < least:
                 raise ConfigError(f"{key.replace('_', '-')} must be at least {least}, got {value}")
-
 
 
 def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
@@ -76,14 +74,12 @@ def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
     return agents, iteration, env_steps
 
 
-
 def settings_of(rows) -> FinalTestSettings:
     """The settings a final test's rows (a DataFrame with ``TEST_COLUMNS``) were taken with; ValueError or
     KeyError if they do not say."""
     seeds = rows.groupby(["test_set", "terrain"])["terrain_seed"].nunique().groupby("test_set").max()
     return FinalTestSettings(handmade_seeds=int(seeds.get("handmade", 0)), broad_seeds=int(seeds.get("broad", 0)),
                              episodes=int(rows["episode"].max()) + 1, hard_seeds=int(seeds.get("hard", 0)))
-
 
 
 def taken_settings(path) -> FinalTestSettings | None:
@@ -97,7 +93,6 @@ def taken_settings(path) -> FinalTestSettings | None:
         return settings_of(pd.read_csv(path))
     except (OSError, ValueError, KeyError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
         raise FinalTestError(f"{path} is unreadable ({error}); delete it to score the run again") from None
-
 
 
 def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings()) -> dict:

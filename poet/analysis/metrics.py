@@ -15,7 +15,6 @@ def success(distance_m, fell):
     return ((np.asarray(fell) == 0) & (np.asarray(distance_m, dtype=np.float64) >= SUCCESS_DISTANCE_M)).astype(np.float64)
 
 
-
 X_AXES = {"env_steps": "env steps (charged)", "update_steps": "env steps in ARS updates",
           "iteration": "iteration", "wall_time": "wall time (s)"}
 

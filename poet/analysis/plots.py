@@ -31,7 +31,6 @@ def read_metrics(spec: str):
     return frame
 
 
-
 def chain_metrics(specs):
     """Phases of one training, each started from the policy the one before it stopped at.
 
@@ -54,7 +53,6 @@ def chain_metrics(specs):
     return pd.concat(frames, ignore_index=True)
 
 
-
 def plot_pretrain_curve(metrics_csv, out_png, *, window: int = 10) -> Path:
     """Evaluation distance and reward against wall time and env steps, from one ``metrics.csv`` or a chain.
 
@@ -62,7 +60,6 @@ def plot_pretrain_curve(metrics_csv, out_png, *, window: int = 10) -> Path:
     """
     specs = [str(metrics_csv)] if isinstance(metrics_csv, (str, Path)) else [str(s) for s in metrics_csv]
     return plot_metrics_frame(chain_metrics(specs), out_png, window=window)
-
 
 
 def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
@@ -106,7 +103,6 @@ def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
     return out_png
 
 
-
 def _pyplot():
     import matplotlib
 
@@ -114,7 +110,6 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
-
 
 
 def _save(figure, out_png) -> Path:
@@ -125,13 +120,11 @@ def _save(figure, out_png) -> Path:
     return out_png
 
 
-
 def _in_progress_note(summaries, algorithm: str) -> str:
     own = [s for s in summaries if s["algorithm"] == algorithm]
     running = sum(not s["finished"] for s in own)
     return f"{algorithm} ({len(own)} seed{'s' if len(own) != 1 else ''}" + (
         f", {running} in progress)" if running else ")")
-
 
 
 def _all_seeds_and_tail(rows):
@@ -145,7 +138,6 @@ def _all_seeds_and_tail(rows):
     return rows.iloc[: last + 1], rows.iloc[last:]
 
 
-
 def _draw_iqm_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2):
     """The IQM and its 95% interval where all seeds count, and the fewer-seed tail dotted. True if it drew a tail."""
     full, tail = _all_seeds_and_tail(rows)
@@ -156,12 +148,10 @@ def _draw_iqm_and_band(axis, rows, *, x: str, colour=None, label=None, alpha=0.2
     return len(tail) > 1
 
 
-
 def _notes(tails, summaries) -> list[str]:
     """What the title must say about how the curves were drawn."""
     return (["dotted: beyond a seed's end, fewer seeds"] if any(tails) else []) + (
         ["runs in progress drawn as far as they got"] if any(not s["finished"] for s in summaries) else [])
-
 
 
 def _log_x(axes, table, x: str) -> None:
@@ -173,7 +163,6 @@ def _log_x(axes, table, x: str) -> None:
     if shortest > 0:
         for axis in axes:
             axis.set_xscale("symlog", linthresh=shortest / 10)
-
 
 
 def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
@@ -201,7 +190,6 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
     axis.legend(fontsize=8)
     figure.tight_layout()
     return _save(figure, out_png)
-
 
 
 def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, log_x: bool = False,
@@ -237,7 +225,6 @@ def plot_compare_per_terrain(table, summaries, out_png, *, x: str, metric: str, 
                     fontsize=10)
     figure.tight_layout()
     return _save(figure, out_png)
-
 
 
 def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
@@ -305,7 +292,6 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
     return paths
 
 
-
 def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
     """Top views of archive envs (``rows``: dicts with env_id, name, the encoding columns), in a grid."""
     from terrains import CELL_SIZE, COLS, ENCODING_NAMES, ROWS, heightfield
@@ -327,7 +313,6 @@ def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
         axis.axis("off")
     figure.tight_layout()
     return _save(figure, out_png)
-
 
 
 def plot_archive_spread(archive, out_png) -> Path:

@@ -18,7 +18,6 @@ class AnalysisError(ValueError):
     """Input that cannot be analysed; the message is one line."""
 
 
-
 FINAL_TEST = "final_test.csv"
 
 def _has_a_test(run: Path) -> bool:
@@ -30,7 +29,6 @@ def _has_a_test(run: Path) -> bool:
             return bool(stream.readline()) and bool(stream.readline())
     except OSError:
         return False
-
 
 
 def find_runs(paths) -> list[Path]:
@@ -55,7 +53,6 @@ def find_runs(paths) -> list[Path]:
     if not runs:
         raise AnalysisError("no run has started in the given directories")
     return runs
-
 
 
 def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
@@ -86,7 +83,6 @@ def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
             "finished": finished, "test": test, "metrics": metrics}
 
 
-
 def _settings(config: dict, algorithm) -> dict:
     """A stored config as one flat dict: the engine's keys and the run's own section's keys side by side (as
     runs from before the sections stored them), other algorithms' sections left out."""
@@ -99,7 +95,6 @@ def _settings(config: dict, algorithm) -> dict:
     return {**_flat({k: v for k, v in config.items() if k not in TEACHERS}), **own}
 
 
-
 def _flat(config, prefix: str = "") -> dict:
     """``{"ars": {"noise": 0.01}}`` -> ``{"ars.noise": 0.01}``."""
     out = {}
@@ -109,7 +104,6 @@ def _flat(config, prefix: str = "") -> dict:
         else:
             out[f"{prefix}{key}"] = value
     return out
-
 
 
 def label_runs(runs: list[dict]) -> list[str]:
@@ -132,7 +126,6 @@ def label_runs(runs: list[dict]) -> list[str]:
     return labels
 
 
-
 def _budget_preset(name, algorithm) -> dict:
     """The flat config of budget ``name`` for ``algorithm``, or {} for a name this version does not know."""
     from poet.config import to_dict
@@ -144,7 +137,6 @@ def _budget_preset(name, algorithm) -> dict:
     if algorithm not in settings:  # an algorithm this version does not know: the engine's settings only
         return _flat(to_dict(config))
     return _settings(stored_config(config, algorithm, settings[algorithm]), algorithm)
-
 
 
 # Where run.json lists each test set a run is tested on; the hard set is the package's, scored by poet final-test.

@@ -10,6 +10,7 @@ IQM_REPS = 10_000  # rliable's default is 50000; 10000 moves a bound by about 0.
 
 IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per terrain
 
+
 def bootstrap(score_dict: dict, func, *, reps: int, seed: int):
     """``rliable.library.get_interval_estimates`` (95% percentile intervals, runs resampled within each
     terrain), seeded.
@@ -32,7 +33,6 @@ def bootstrap(score_dict: dict, func, *, reps: int, seed: int):
         np.random.set_state(saved)
 
 
-
 def probability_of_improvement(scores_x, scores_y) -> float:
     """P(X > Y) + P(X = Y) / 2 over pairs of runs, averaged over terrains: rliable's
     ``metrics.probability_of_improvement`` (the Mann-Whitney U over runs per terrain), vectorised, since the
@@ -40,6 +40,14 @@ def probability_of_improvement(scores_x, scores_y) -> float:
     x, y = np.asarray(scores_x)[:, None, :], np.asarray(scores_y)[None, :, :]
     return float(np.mean((x > y) + 0.5 * (x == y)))
 
+
+def iqm(scores) -> float:
+    """The interquartile mean of all of ``scores``: rliable's ``metrics.aggregate_iqm`` (SciPy's
+    ``trim_mean(scores, 0.25, axis=None)``), the same partition and the same mean, without SciPy's per-call
+    checks, which cost more than the mean itself when the bootstrap calls it 10,000 times per algorithm."""
+    flat = np.asarray(scores, dtype=np.float64).ravel()
+    cut = int(0.25 * flat.size)
+    return float(np.mean(np.partition(flat, (cut, flat.size - cut - 1))[cut:flat.size - cut]))
 
 
 def iqm_per_point(scores):

@@ -7,7 +7,7 @@ import os
 import sys
 
 from poet.cli import archive, bench, compare, episodes, policy, pretrain, report, robustness, runs, terrain
-from poet.cli.common import OneLineParser, UserError
+from poet.cli.common import OneLineParser
 
 # Bad input (a file, a flag, a config, a run directory, a policy, an encoding) is printed as one line with exit
 # status 2; these are the classes that say so.  Any other exception is a bug and keeps its traceback.  They are

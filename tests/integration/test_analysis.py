@@ -9,7 +9,7 @@ import pytest
 from poet.analysis.archives import archive_by_type, archive_table, lineage, read_archive
 from poet.analysis.curves import aggregate, compare_table
 from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
-from tests.helpers import ROOT, run_poet, run_tiny
+from tests.helpers import ROOT, run_poet, run_tiny, shared_fixture
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
                 "final_heading_deg"]
@@ -179,7 +179,8 @@ def test_bad_directories_are_one_line(tmp_path, two_algorithms):
 
 @pytest.fixture(scope="module")
 def open_poet_run(tmp_path_factory):
-    return run_tiny(tmp_path_factory.mktemp("archive"), "open-poet")
+    """A tiny open-POET run, made once in the session; the tests only read it."""
+    return shared_fixture(tmp_path_factory, "archive", lambda folder: run_tiny(folder, "open-poet")) / "open-poet"
 
 
 def test_archive_table_sorts_filters_and_traces_lineage(open_poet_run):

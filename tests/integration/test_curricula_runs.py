@@ -2,6 +2,7 @@
 
 import csv
 import json
+import subprocess
 import sys
 import time
 
@@ -18,9 +19,11 @@ from tests.helpers import (
     event_scalars,
     fingerprint,
     kill_after_two_iterations,
+    made_once,
     rows,
     run_outcome,
     run_poet,
+    shared_folder,
 )
 
 # Settings that change what a teacher does (a region, scoring from the training rollouts, training on new
@@ -39,29 +42,28 @@ def tiny_config(tmp_path):
     return path
 
 
-
-
-
-
-
-
-
-
 @pytest.fixture(scope="module")
 def seed_3_runs(tmp_path_factory):
-    """Each algorithm's tiny run at seed 3, made once for the tests that read it: returns a function of the
-    algorithm giving (its run directory, the finished command)."""
-    folder = tmp_path_factory.mktemp("seed_3_runs")
+    """Each algorithm's tiny run at seed 3, made once in the session (by whichever test process needs it first)
+    for the tests that read it: returns a function of the algorithm giving (its run directory, the finished
+    command)."""
+    folder = shared_folder(tmp_path_factory, "seed_3_runs")
+    folder.mkdir(parents=True, exist_ok=True)
     config = folder / "tiny.json"
-    config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
-    made = {}
+    with made_once(config):
+        if not config.is_file():
+            config.write_text(json.dumps({**TINY, **TINY_SECTIONS}))
 
     def run(algorithm):
-        if algorithm not in made:
-            out = folder / algorithm
-            made[algorithm] = (out, run_poet("run", algorithm, "--out", str(out), "--config", str(config), "--local",
-                                             "--no-progress", "--seed", "3"))
-        return made[algorithm]
+        out, outcome = folder / algorithm, folder / f"{algorithm}.command.json"
+        with made_once(outcome):
+            if not outcome.is_file():
+                done = run_poet("run", algorithm, "--out", str(out), "--config", str(config), "--local",
+                                "--no-progress", "--seed", "3")
+                outcome.write_text(json.dumps({"args": done.args, "returncode": done.returncode,
+                                               "stdout": done.stdout, "stderr": done.stderr}))
+        done = json.loads(outcome.read_text())
+        return out, subprocess.CompletedProcess(done["args"], done["returncode"], done["stdout"], done["stderr"])
 
     return run
 
@@ -178,8 +180,6 @@ def test_each_algorithm_runs_and_leaves_its_run_directory(seed_3_runs, algorithm
     _, _, metadata = load_policy(out / "agents" / f"{agents[0]}.npz")
     assert metadata["trained_by"] == f"poet run {algorithm}" and metadata["init_policy"]["metadata"]["kind"]
     assert fingerprint(out) == json.loads(FINGERPRINTS.read_text())[algorithm], "the run files changed (parts above)"
-
-
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
@@ -382,6 +382,7 @@ def test_a_run_selects_the_energy_reward_from_its_config(tmp_path):
     assert result.returncode == 2 and "reward" in result.stderr and not (tmp_path / "bad").exists()
 
 
+@pytest.mark.slow
 def test_the_open_generalist_steps_sequentially_by_default_and_batched_on_request(tmp_path, tiny_config):
     outcomes = {}
     for step in ("sequential", "batched"):
@@ -424,11 +425,11 @@ def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
     test = rows(out / "test.csv")
     first = [r for r in test if r["iteration"] == "0"]
     by_seed = {}
-    for row in first:  # plain stairs: one height map on every terrain seed
-        if row["terrain"] in ("stairs", "steep_stairs", "tall_stairs"):
+    for row in first:  # plain stairs (the tiny test set's): one height map on every terrain seed
+        if row["terrain"] == "stairs" and row["test_set"] == "handmade":
             by_seed.setdefault(row["terrain"], []).append((row["reward"], row["distance_m"]))
     copies = [outcomes[0] == outcomes[1] for outcomes in by_seed.values()]
-    assert len(copies) == 3
+    assert len(copies) == 1 and len(by_seed["stairs"]) == 2  # the stairs on two terrain seeds
     # Shared episode seeds run each stairs episode twice; per-terrain-seed ones run distinct episodes.
     assert all(copies) if episode_seeds == "shared" else not any(copies)
 
@@ -457,6 +458,7 @@ def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
     assert [(r["iteration"], r["at_budget"]) for r in rows(tmp_path / "test.csv")] == [("3", "0"), ("3", "1"), ("4", "0")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", sorted(VARIANTS))
 def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, variant):
     algorithm, section = VARIANTS[variant]

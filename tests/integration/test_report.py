@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from tests.helpers import TINY, kill_after_two_iterations, run_poet
+from tests.helpers import TINY, kill_after_two_iterations, run_poet, shared_fixture
 
 # A shorter run than TINY's: the page needs runs with tests, not learning.
 REPORT_TINY = {**TINY, "budget_env_steps": 1200}
@@ -18,19 +18,24 @@ REPORT_TINY = {**TINY, "budget_env_steps": 1200}
 
 @pytest.fixture(scope="module")
 def tiny_sweep(tmp_path_factory):
-    """A finished sweep of two algorithms x two seeds, and one run killed before its budget."""
-    folder = tmp_path_factory.mktemp("report")
-    config = folder / "tiny.json"
-    config.write_text(json.dumps(REPORT_TINY))
-    sweep = folder / "sweep"
-    done = run_poet("sweep", "--algorithms", "random,levels", "--seeds", "0,1", "--budget", "quick", "--config",
-                    str(config), "--out", str(sweep), "--local", "--no-progress", timeout=900)
-    assert done.returncode == 0, done.stderr
-    going = folder / "going" / "random"
-    going.parent.mkdir()
-    kill_after_two_iterations([sys.executable, "-m", "poet", "run", "random", "--out", str(going), "--config",
-                               str(config), "--local", "--no-progress", "--seed", "5"], going)
-    return sweep, going
+    """A finished sweep of two algorithms x two seeds, and one run killed before its budget (made once in the
+    session; the tests only read them)."""
+    def make(folder):
+        config = folder / "tiny.json"
+        config.write_text(json.dumps(REPORT_TINY))
+        sweep = folder / "sweep"
+        done = run_poet("sweep", "--algorithms", "random,levels", "--seeds", "0,1", "--budget", "quick", "--config",
+                        str(config), "--out", str(sweep), "--local", "--no-progress", timeout=900)
+        assert done.returncode == 0, done.stderr
+        made = sorted(sweep.glob("*/seed_*"))
+        assert len(made) == 4 and all(list(run.glob("events.out.tfevents.*")) for run in made)  # each run's events
+        going = folder / "going" / "random"
+        going.parent.mkdir()
+        kill_after_two_iterations([sys.executable, "-m", "poet", "run", "random", "--out", str(going), "--config",
+                                   str(config), "--local", "--no-progress", "--seed", "5"], going)
+
+    folder = shared_fixture(tmp_path_factory, "report", make)
+    return folder / "sweep", folder / "going" / "random"
 
 
 def chromium():
@@ -76,6 +81,7 @@ def open_in_browser(page, tmp_path):
     return dom.stdout, np.asarray(Image.open(shot).convert("RGB"))
 
 
+@pytest.mark.slow
 def test_the_report_of_a_sweep_opens_in_a_browser_with_every_image(tiny_sweep, tmp_path):
     import re
 
@@ -101,6 +107,7 @@ def test_the_report_of_a_sweep_opens_in_a_browser_with_every_image(tiny_sweep, t
     assert screenshot.std() > 20 and len(np.unique(screenshot.reshape(-1, 3), axis=0)) > 200
 
 
+@pytest.mark.slow
 def test_a_report_again_replaces_the_earlier_one(tiny_sweep, tmp_path):
     sweep, _ = tiny_sweep
     out = tmp_path / "page"

@@ -43,6 +43,7 @@ def test_policies_with_the_same_file_name_get_distinct_labels(tmp_path):
         policy_labels([first / "generalist.npz", first / ".." / "agents" / "generalist.npz"])
 
 
+@pytest.mark.slow
 def test_a_tiny_suite_gives_the_same_rows_on_one_and_two_workers(tmp_path):
     copy = tmp_path / "other.npz"
     copy.write_bytes(PRETRAINED_FLAT.read_bytes())

@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from tests.helpers import ROOT, TINY, kill_after_two_iterations, rows, run_outcome, run_poet
+from tests.helpers import ROOT, TINY, kill_after_two_iterations, rows, run_outcome, run_poet, shared_fixture
 
 EXAMPLE = ROOT / "docs" / "examples" / "teacher-package"
 
@@ -25,8 +25,11 @@ def pip_install(source, target) -> None:
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
     """A folder with the example package and two broken ones installed: one whose module fails to import, one
-    whose entry point names a class that is not a teacher."""
-    root = tmp_path_factory.mktemp("packages")
+    whose entry point names a class that is not a teacher (made once in the session; the tests only read it)."""
+    return shared_fixture(tmp_path_factory, "packages", install_packages) / "site"
+
+
+def install_packages(root) -> None:
     target = root / "site"
     source = root / "example"
     shutil.copytree(EXAMPLE, source)  # setuptools writes build files beside the sources
@@ -52,7 +55,6 @@ py-modules = ["{module_name}"]
 {name} = "{module_name}:{'Teacher' if name == 'broken-import' else 'NotATeacher'}"
 """)
         pip_install(package, target / name)
-    return target
 
 
 def with_packages(site, *, broken: bool = False) -> dict:

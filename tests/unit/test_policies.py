@@ -122,8 +122,6 @@ def test_a_json_string_is_stored_compressed_not_four_bytes_a_character(tmp_path)
         assert str(data["state"]) == document
 
 
-
-
 @pytest.mark.parametrize(
     "damage,message",
     [

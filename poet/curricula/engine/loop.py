@@ -47,6 +47,7 @@ from poet.curricula.interface.teacher import ScoresAgents
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
+from poet.run_events import NoEvents, archive_spread_image, run_events
 from poet.rundir import (
     RunDirectoryError,
     append_csv,
@@ -61,7 +62,6 @@ from poet.rundir import (
     write_checkpoint,
     write_run_json,
 )
-from poet.run_events import NoEvents, archive_spread_image, run_events
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
