@@ -95,12 +95,13 @@ def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = Tru
                  seed: int = 0, workers: int = 2) -> Path:
     """Write the report of the runs under ``paths`` into the folder ``out``; returns its page.
 
-    The comparisons (one per metric and test set) and the rollouts run side by side in ``workers`` processes
+    The comparisons (a job per test set) and the rollouts run side by side in ``workers`` processes
     while this one draws the curves; each comparison is seeded, so the numbers do not depend on the order."""
     from concurrent.futures import ProcessPoolExecutor
 
     from poet.analysis.statistics import IQM_REPS
 
+    reps = reps or IQM_REPS
     out = Path(out)
     check_folder(out)
     runs = load_runs(paths, across_inits=across_inits)
@@ -113,14 +114,14 @@ def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = Tru
         with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
             # The rollouts first (the longest jobs): the agents as the last comparison scores them.
             rendering = _start_rollouts(pool, finals or compared, at_steps, building) if rollouts else None
-            own = _start_comparisons(pool, compared, at_steps, reps=reps or IQM_REPS, seed=seed)
-            final = _start_comparisons(pool, finals, at_steps, reps=reps or IQM_REPS, seed=seed) if finals else None
+            own = _start_comparisons(pool, compared, at_steps, reps=reps, seed=seed)
+            final = _start_comparisons(pool, finals, at_steps, reps=reps, seed=seed) if finals else None
             curves, archives = _curves_section(runs, building), _archive_section(runs)  # while the pool works
             sections = [_runs_section(runs), _comparison_section(own, compared, at_steps, building, final=False,
-                                                                 note=note, reps=reps or IQM_REPS)]
+                                                                 note=note, reps=reps)]
             if final:
                 sections.append(_comparison_section(final, finals, at_steps, building, final=True, note=note,
-                                                    reps=reps or IQM_REPS))
+                                                    reps=reps))
             sections += [curves, archives] + ([_rollout_section(*rendering)] if rendering else [])
         (building / PAGE).write_text(_page(runs, sections))
     except BaseException:
@@ -132,16 +133,20 @@ def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = Tru
     return out / PAGE
 
 
-def compared_with_profiles(runs, *, metric: str, test_set: str, at_steps: int, reference: str, seed: int, reps: int):
-    """``poet compare``'s table and matrices of one metric on one test set, with the performance profiles of
-    its figure: (table, matrices, terrains, profiles, taus).  A job of the report's process pool."""
+def compared_with_profiles(runs, *, test_set: str, at_steps: int, reference: str, seed: int, reps: int) -> dict:
+    """``{metric: (table, matrices, terrains, profiles, taus)}``: ``poet compare``'s table and matrices of each
+    metric on one test set, with the performance profiles of its figure.  A job of the report's process pool;
+    the metrics share the runs' answers (``scores_at``'s), made once in the job."""
     import numpy as np
 
-    table, matrices, terrains = compare(runs, metric=metric, test_set=test_set, at_steps=at_steps,
-                                        reference=reference, seed=seed, reps=reps)
-    top = max(float(np.max(m)) for m in matrices.values())
-    taus = np.linspace(0.0, 1.0 if metric != "distance" else max(top, 1e-9), 41)
-    return table, matrices, terrains, performance_profiles(matrices, taus, seed=seed), taus
+    out = {}
+    for metric in METRICS:
+        table, matrices, terrains = compare(runs, metric=metric, test_set=test_set, at_steps=at_steps,
+                                            reference=reference, seed=seed, reps=reps)
+        top = max(float(np.max(m)) for m in matrices.values())
+        taus = np.linspace(0.0, 1.0 if metric != "distance" else max(top, 1e-9), 41)
+        out[metric] = (table, matrices, terrains, performance_profiles(matrices, taus, seed=seed), taus)
+    return out
 
 
 def _reference(runs) -> str:
@@ -150,11 +155,11 @@ def _reference(runs) -> str:
 
 
 def _start_comparisons(pool, runs, at_steps, *, reps: int, seed: int) -> dict:
-    """{(metric, test set): future} of every comparison of ``runs``."""
-    runs = [{key: value for key, value in run.items() if key != "answers_at"} for run in runs]
-    return {(metric, test_set): pool.submit(compared_with_profiles, runs, metric=metric, test_set=test_set,
-                                            at_steps=at_steps, reference=_reference(runs), seed=seed, reps=reps)
-            for metric in METRICS for test_set in available_test_sets(runs)}
+    """{test set: future} of the comparisons of ``runs`` on each test set they share."""
+    runs = [{key: value for key, value in run.items() if key != "answers_at"} for run in runs]  # rebuilt there
+    return {test_set: pool.submit(compared_with_profiles, runs, test_set=test_set, at_steps=at_steps,
+                                  reference=_reference(runs), seed=seed, reps=reps)
+            for test_set in available_test_sets(runs)}
 
 
 # ---------------------------------------------------------------------------------------------- sections
@@ -188,6 +193,7 @@ def _runs_section(runs: list[dict]) -> str:
 
 def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: bool, note: str, reps: int) -> str:
     """The comparisons on every shared test set and metric (``futures`` from ``_start_comparisons``)."""
+    reference = _reference(runs)
     import pandas as pd
 
     from poet.analysis.plots import plot_comparison
@@ -199,14 +205,14 @@ def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: b
     parts = [f"<h2>Comparison at {at_steps:,} env steps, {title}</h2>"]
     if note and not final:
         parts.append(f"<p class=going>{html.escape(note)}</p>")
-    parts.append(f"<p>Reference: {html.escape(_reference(runs))}. Intervals: 95% stratified bootstrap ({reps:,} "
+    parts.append(f"<p>Reference: {html.escape(reference)}. Intervals: 95% stratified bootstrap ({reps:,} "
                  "replicates for the IQM).</p>")
     test_sets = available_test_sets(runs)
     found = {}
     for metric in METRICS:
         tables, figures = [], []
         for test_set in test_sets:
-            table, matrices, terrains, profiles, taus = futures[(metric, test_set)].result()
+            table, matrices, terrains, profiles, taus = futures[test_set].result()[metric]
             tables.append(table)
             figures.append((test_set, table, profiles, taus))
             if metric == "distance":
@@ -220,7 +226,7 @@ def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: b
                                    "update_share", "improvement", "improvement_low", "improvement_high"]
                                   if "improvement" in table else ["test_set", "algorithm", "runs", "iqm"]]))
     for test_set, (matrices, terrains) in found.items():
-        place = per_terrain(matrices, terrains, _reference(runs))
+        place = per_terrain(matrices, terrains, reference)
         place.to_csv(folder / f"{tag}_distance_per_terrain_{test_set}.csv", index=False)
         wide = place.pivot(index="terrain", columns="algorithm", values="mean").reindex(terrains)[labels]
         wide.columns.name = None

@@ -117,18 +117,16 @@ def archive_spread_image(archive_csv):
     from terrains import ENCODING_NAMES
 
     archive = pd.read_csv(archive_csv)
-    encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float) if len(archive) else np.zeros((0, 8))
-    created = archive["created"].to_numpy(dtype=float) if len(archive) else np.zeros(0)
-    retired = (archive["status"] == "retired").to_numpy() if "status" in archive and len(archive) else \
-        np.zeros(len(archive), bool)
-    span = max(float(created.max() - created.min()), 1.0) if len(created) else 1.0
-    colours = matplotlib.colormaps["viridis"]((created - (created.min() if len(created) else 0)) / span)
+    encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float)
+    created = archive["created"].to_numpy(dtype=float)
+    retired = (archive["status"] == "retired").to_numpy()
+    first, last = (int(created.min()), int(created.max())) if len(created) else (0, 0)
+    colours = matplotlib.colormaps["viridis"]((created - first) / max(last - first, 1))
     side, margin = SPREAD_PANEL, SPREAD_MARGIN
     width, height = 4 * (side + 2 * margin), side + 3 * margin
     image = Image.new("RGB", (width, height), "white")
     draw = ImageDraw.Draw(image)
-    draw.text((margin, 2), f"the archive: {len(archive)} envs (colour: created at iteration "
-              f"{int(created.min()) if len(created) else 0} to {int(created.max()) if len(created) else 0})",
+    draw.text((margin, 2), f"the archive: {len(archive)} envs (colour: created at iteration {first} to {last})",
               fill="black")
     for panel in range(4):
         left, top = panel * (side + 2 * margin) + margin, 2 * margin

@@ -7,7 +7,7 @@ import numpy as np
 
 from poet.analysis.metrics import _VALUE_COLUMNS, METRICS, X_AXES
 from poet.analysis.runs import AnalysisError, label_runs, read_run
-from poet.analysis.statistics import bootstrap, iqm_per_point
+from poet.analysis.statistics import bootstrap, iqm, iqm_per_point
 from poet.curricula.engine.heldout import answers
 
 
@@ -80,7 +80,6 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
     mean, n.
     """
     import pandas as pd
-    from scipy.stats import trim_mean
 
     if x not in X_AXES:
         raise AnalysisError(f"unknown x axis {x!r}; choose from {', '.join(X_AXES)}")
@@ -116,7 +115,7 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
     for p, point in enumerate(grid):
         if n[p]:
             own = values[counted[:, p], :, p]
-            rows.append({x: point, "iqm": float(trim_mean(own, 0.25, axis=None)), "low": low[p], "high": high[p],
+            rows.append({x: point, "iqm": iqm(own), "low": low[p], "high": high[p],
                          "mean": float(own.mean()), "n": int(n[p])})
     return pd.DataFrame(rows)
 

@@ -320,7 +320,7 @@ def plot_archive_spread(archive, out_png) -> Path:
     return _save(archive_spread_figure(archive), out_png)
 
 
-def archive_spread_figure(archive, *, size=(11.0, 9.0)):
+def archive_spread_figure(archive):
     """How the archive spread over the encoding space: each parameter against the iteration an env was
     created, and a 2-D projection (principal components) of the encodings, coloured by creation time."""
     import numpy as np
@@ -328,7 +328,7 @@ def archive_spread_figure(archive, *, size=(11.0, 9.0)):
     from terrains import ENCODING_NAMES
 
     plt = _pyplot()
-    figure, axes = plt.subplots(3, 3, figsize=size)
+    figure, axes = plt.subplots(3, 3, figsize=(11, 9))
     created = archive["created"].to_numpy(dtype=float)
     encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float)
     for index, (axis, name) in enumerate(zip(axes.ravel(), ENCODING_NAMES)):
