@@ -32,6 +32,8 @@ SELECTIONS = {
     "all-older": {"OPENBLAS_CORETYPE": "Prescott", "NPY_DISABLE_CPU_FEATURES": "X86_V3",
                   "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"},
 }
+# Variables by which a machine forces a kernel choice instead of letting the library detect its CPU.
+KERNEL_CHOICES = ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES", "NPY_ENABLE_CPU_FEATURES", "GLIBC_TUNABLES")
 EVALUATE = ["evaluate", "--policy", "policies/pretrained/a1_flat.npz", "--encoding", "0.5,0.5,0.3,0.4,0.4,0.5,0.2,0.5",
             "--episodes", "2", "--pushes", "--json"]
 
@@ -244,9 +246,10 @@ def test_an_emulated_cpu_without_avx_and_fma_prints_the_same_evaluation():
     native = run_clean(*args, selection="default")
     assert native.returncode == 0, native.stderr
     site = [path for path in sys.path if path.endswith("site-packages")]
-    # Pinned from the start: a re-exec would leave the emulator and run natively.
-    env = dict(selection_env("default"), GLIBC_TUNABLES=libm.PINNED_TUNABLE,
-               PYTHONPATH=os.pathsep.join([str(ROOT), *site]))
+    # Pinned from the start: a re-exec would leave the emulator and run natively. Without the machine's own kernel
+    # choices (a CI machine may set OPENBLAS_CORETYPE=Haswell), so that each library detects the emulated CPU itself.
+    env = {k: v for k, v in selection_env("default").items() if k not in KERNEL_CHOICES}
+    env.update(GLIBC_TUNABLES=libm.PINNED_TUNABLE, PYTHONPATH=os.pathsep.join([str(ROOT), *site]))
     emulated = subprocess.run(["qemu-x86_64", "-cpu", "Nehalem", os.path.realpath(sys.executable), "-m", "poet", *args],
                               capture_output=True, text=True, cwd=ROOT, env=env, timeout=900)
     assert emulated.returncode == 0, emulated.stderr
