@@ -7,8 +7,8 @@
 #   experiments/hard_comparison/run.sh VARIANT SEED [BUDGET]  one run, started or resumed
 #   experiments/hard_comparison/run.sh prepare             the pinned worktree only
 # BUDGET is quick (default) or medium; runs go to results/hard_comparison/BUDGET/VARIANT/seed_SEED with
-# their log beside them. A lane claims a run by a folder under outputs/ (git-ignored), so a new machine
-# starts with no claims and resumes the runs that were going. VARIANTS and SEEDS change the plan.
+# their log beside them. A lane claims a run by a folder under outputs/ (git-ignored) holding its pid, so a
+# new machine, or a lane started after the others stopped, resumes the runs that were going. VARIANTS and SEEDS change the plan.
 . "$(dirname "$0")/../pinned_worktree.sh"
 commit=d325882
 pin=$root/outputs/pinned/$commit
@@ -39,6 +39,15 @@ run_one() {
   )
 }
 
+claim() {  # take the run whose claim folder is $1 unless a live lane has it; a dead lane's claim is taken over
+  (
+    flock 9
+    # a live lane: its pid still runs this script (not another process given the pid since)
+    if [ -f "$1/lane" ] && grep -qs hard_comparison/run.sh "/proc/$(cat "$1/lane")/cmdline"; then exit 1; fi
+    mkdir -p "$1" && echo $$ > "$1/lane"
+  ) 9> "$(dirname "$1")/.lock"
+}
+
 case ${1:-} in
   prepare) exit 0 ;;
   lane)
@@ -49,7 +58,7 @@ case ${1:-} in
       for variant in $plan_variants; do
         out=$root/results/hard_comparison/$budget/$variant/seed_$seed
         finished "$out" && continue
-        mkdir "$claims/${variant}_$seed" 2>/dev/null || continue  # another lane has it
+        claim "$claims/${variant}_$seed" || continue  # another lane has it
         echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed ($budget)"
         run_one "$variant" "$seed" "$budget" || echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed failed, see $out.log"
       done
