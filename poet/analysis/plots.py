@@ -267,7 +267,7 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
                 {f"{a},{reference}": np.array([lo, hi]) for a, lo, hi in
                  zip(others["algorithm"], others["improvement_low"], others["improvement_high"])},
                 ax=axis, colors=[colours[a] for a in others["algorithm"]],
-                xticks=[0, 0.25, 0.5, 0.75, 1], xlabel="P(X better than Y)")
+                xticks=[0, 0.25, 0.5, 0.75, 1], xlabel="P(X better than Y)", labelsize=9, ticklabelsize=8)
             # a probability's whole scale, the same in every panel, with room for a zero-width interval at 0
             # or 1 (one run); 0.5 is "neither better"
             axis.set_xlim(-0.04, 1.04)

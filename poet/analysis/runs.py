@@ -119,11 +119,16 @@ def label_runs(runs: list[dict]) -> list[str]:
         # A key that an older run lacks (added to the config since) does not tell variants apart.
         keys = sorted({k for s in same for k in s if any(k in o and o[k] != s[k] for o in same)} - {"seed"})
         budgets = {r["budget"] for r in runs if r["algorithm"] == run["algorithm"]}
-        parts = [f"{k.split('.')[-1] if k.count('.') else k}={run['config'].get(k)}" for k in keys]
+        parts = [f"{k.split('.')[-1] if k.count('.') else k}={_shown(run['config'].get(k))}" for k in keys]
         if len(budgets) > 1:
             parts.insert(0, f"budget={run['budget']}")
         labels.append(run["algorithm"] + (f" ({', '.join(parts)})" if parts else ""))
     return labels
+
+
+def _shown(value) -> str:
+    """A setting's value in a label; an empty one (a setting left unset, such as no ``region``) as ``none``."""
+    return "none" if value in ("", None) else str(value)
 
 
 def _budget_preset(name, algorithm) -> dict:

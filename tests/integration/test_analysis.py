@@ -339,6 +339,14 @@ def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_
                                 "open-generalist (budget=long, ars_steps=5)"]
 
 
+def test_a_setting_left_unset_in_one_variant_is_labelled_none(tmp_path):
+    tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}}
+    for name, region in [("box", ""), ("target", "hard")]:
+        write_run(tmp_path / name, algorithm="random", seed=0, tests=tests, config={"random": {"region": region}})
+    runs = [read_run(tmp_path / name) for name in ("box", "target")]
+    assert label_runs(runs) == ["random (region=none)", "random (region=hard)"]
+
+
 def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
     from poet.analysis.runs import read_run
     from poet.curricula.engine.heldout import answers
