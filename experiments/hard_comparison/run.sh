@@ -48,20 +48,29 @@ claim() {  # take the run whose claim folder is $1 unless a live lane has it; a 
   ) 9> "$(dirname "$1")/.lock"
 }
 
+next_run() {  # "VARIANT SEED" of the plan's first run neither finished nor held by a live lane, claimed for this lane
+  local budget=$1 claims=$2 seed variant
+  for seed in $plan_seeds; do
+    for variant in $plan_variants; do
+      finished "$root/results/hard_comparison/$budget/$variant/seed_$seed" && continue
+      claim "$claims/${variant}_$seed" || continue  # another lane has it, or this lane tried it and it failed
+      echo "$variant $seed"; return 0
+    done
+  done
+  return 1
+}
+
 case ${1:-} in
   prepare) exit 0 ;;
   lane)
     budget=${2:-quick}
     claims=$root/outputs/hard_comparison_claims/$budget
     mkdir -p "$claims"
-    for seed in $plan_seeds; do
-      for variant in $plan_variants; do
-        out=$root/results/hard_comparison/$budget/$variant/seed_$seed
-        finished "$out" && continue
-        claim "$claims/${variant}_$seed" || continue  # another lane has it
-        echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed ($budget)"
-        run_one "$variant" "$seed" "$budget" || echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed failed, see $out.log"
-      done
+    # the plan is read from its start after each run, so a run a stopped lane left is taken up
+    while taken=$(next_run "$budget" "$claims"); do
+      read -r variant seed <<< "$taken"
+      echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed ($budget)"
+      run_one "$variant" "$seed" "$budget" || echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed failed, see its log"
     done
     echo "$(date -u +%FT%TZ) lane $$: nothing left to take" ;;
   ""|-h|--help) sed -n '2,13p' "$0"; exit 2 ;;
