@@ -1,4 +1,5 @@
-"""A run's terrain archive (``archive.csv``) as tables: sorted, by dominant type, the lineage of one env.
+"""A run's terrain archive (``archive.csv``) as tables: sorted, by dominant type, inside a region of the
+encoding space, the lineage of one env.
 """
 
 from __future__ import annotations
@@ -32,6 +33,17 @@ def _with_status(archive, status):
     if status not in ("active", "retired"):
         raise AnalysisError(f"unknown status {status!r}; choose from active, retired")
     return archive[archive["status"] == status]
+
+
+def in_region(archive, region):
+    """The archive's entries whose encoding lies inside ``region`` (a ``Region``, bounds included)."""
+    import numpy as np
+
+    from terrains import ENCODING_NAMES
+
+    encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=np.float64)
+    inside = np.all((encodings >= np.asarray(region.low)) & (encodings <= np.asarray(region.high)), axis=1)
+    return archive[inside]
 
 
 def archive_table(archive, *, sort: str = "created", status: str | None = None):

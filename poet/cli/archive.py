@@ -22,14 +22,28 @@ def _archive_options_conflict(args) -> str | None:
                                       ("--render", bool(args.render))) if given]
     if len(views) > 1:
         return f"{views[0]} and {views[1]} are different views; give one"
-    ignored = {"--lineage": ("--sort", "--status", "--csv", "--top"), "--by-type": ("--sort", "--top"),
+    ignored = {"--lineage": ("--sort", "--status", "--csv", "--top", "--region"), "--by-type": ("--sort", "--top"),
                "--render": ("--csv",)}.get(views[0] if views else None, ("--top",))
     given = {"--sort": args.sort != "created", "--status": args.status is not None, "--csv": bool(args.csv),
-             "--top": args.top is not None}
+             "--top": args.top is not None, "--region": bool(args.region)}
     for flag in ignored:
         if given[flag]:
             return f"{flag} has no effect " + (f"with {views[0]}" if views else "without --render")
     return None
+
+
+def _in_region(archive, spec: str):
+    """The archive's entries inside the region ``spec`` names, said on stderr as a share of all of them."""
+    import sys
+
+    from poet.analysis.archives import in_region
+    from poet.curricula.parts.sources import load_region
+
+    region = load_region(spec)
+    inside = in_region(archive, region)
+    print(f"{len(inside)} of {len(archive)} archive entries ({len(inside) / max(len(archive), 1):.0%}) lie in region "
+          f"{region.name}", file=sys.stderr)
+    return inside
 
 
 def cmd_archive(args) -> int:
@@ -42,6 +56,8 @@ def cmd_archive(args) -> int:
     if conflict:
         raise UserError(conflict)
     archive, run_seed, info = _archive_run(args.run)
+    if args.region:
+        archive = _in_region(archive, args.region)
     if args.lineage is not None:
         chain = lineage(archive, args.lineage)
         table = archive_table(archive.set_index("env_id").loc[[int(r["env_id"]) for r in chain]].reset_index())
@@ -107,6 +123,9 @@ def add_parsers(commands, plots) -> None:
     archive.add_argument("--lineage", type=int, metavar="ENV", help="the env's ancestors back to the first env")
     archive.add_argument("--by-type", action="store_true",
                          help="what the run trained on: entries per dominant type and each type's mean height")
+    archive.add_argument("--region", metavar="NAME|FILE",
+                         help="only the envs inside this region of the encoding space (a shipped region's name, "
+                              "such as hard, or a region file), with their share of the archive")
     archive.set_defaults(handler=cmd_archive)
 
     spread = plots.add_parser("archive", help="how a run's terrain archive spread over the encoding space")

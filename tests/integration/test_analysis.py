@@ -223,6 +223,21 @@ def test_the_archive_by_type_counts_entries_and_averages_each_types_height():
         archive_by_type(archive, status="asleep")
 
 
+def test_the_archive_in_a_region_keeps_the_entries_inside_its_bounds_included():
+    import pandas as pd
+
+    from poet.analysis.archives import in_region
+    from poet.curricula.parts.sources import Region
+    from terrains import ENCODING_NAMES
+
+    region = Region((0, 0, 0, 0, 0.6, 0, 0, 0), (1, 1, 0.5, 1, 1, 1, 0.5, 1), "hard")
+    encodings = [[0] * 8, [0.3, 0.2, 0.5, 0.1, 0.6, 0.4, 0.0, 0.9], [0, 0, 0.51, 0, 0.9, 0, 0, 0],
+                 [0, 0, 0, 0, 1.0, 0, 0.5, 0], [0, 0, 0, 0, 0.59, 0, 0, 0]]
+    archive = pd.DataFrame(encodings, columns=list(ENCODING_NAMES))
+    archive["env_id"] = range(5)
+    assert in_region(archive, region)["env_id"].tolist() == [1, 3]  # 2: steps too high; 4: hills too low
+
+
 def test_a_runs_csvs_without_its_checkpoint_say_whether_it_finished(open_poet_run, tmp_path):
     import shutil
 
@@ -271,6 +286,13 @@ def test_archive_commands(open_poet_run, tmp_path):
     with open(summary, newline="") as stream:
         by_type = {row["dominant_type"]: row for row in csv.DictReader(stream)}
     assert int(by_type["all"]["envs"]) == len(rows)
+    everywhere = tmp_path / "everywhere.json"
+    everywhere.write_text(json.dumps({"name": "everywhere", "low": [0] * 8, "high": [1] * 8}))
+    result = run_poet("archive", str(open_poet_run), "--region", str(everywhere), "--csv", str(tmp_path / "in.csv"))
+    assert result.returncode == 0, result.stderr
+    assert f"{len(rows)} of {len(rows)} archive entries (100%) lie in region everywhere" in result.stderr
+    with open(tmp_path / "in.csv", newline="") as stream:
+        assert len(list(csv.DictReader(stream))) == len(rows)
     spread = tmp_path / "spread.png"
     result = run_poet("plot", "archive", str(open_poet_run), "--out", str(spread))
     assert result.returncode == 0 and spread.stat().st_size > 20_000, result.stderr
@@ -279,7 +301,9 @@ def test_archive_commands(open_poet_run, tmp_path):
                           (["--by-type", "--lineage", "0"], "--lineage and --by-type are different views"),
                           (["--by-type", "--sort", "score"], "--sort has no effect with --by-type"),
                           (["--lineage", "0", "--csv", str(tmp_path / "x.csv")], "--csv has no effect with --lineage"),
-                          (["--top", "2"], "--top has no effect without --render")]:
+                          (["--top", "2"], "--top has no effect without --render"),
+                          (["--lineage", "0", "--region", "hard"], "--region has no effect with --lineage"),
+                          (["--region", "nowhere"], "region file")]:
         result = run_poet("archive", str(open_poet_run), *args)
         assert result.returncode == 2 and message in result.stderr, result.stderr
     assert not (tmp_path / "x.csv").exists()
