@@ -2,8 +2,8 @@
 # The tables of issue 42's comparison from its finished runs, with main's poet: the final agents scored again
 # (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
 # each test set against domain randomisation on the target (random_target), with each terrain of the hard set
-# alone, into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while
-# the comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
+# alone, and how many of each run's training terrains lie in the hard region, into tables/BUDGET/. Unfinished
+# runs are left out (named on stderr), so a report can be made while the comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
 set -euo pipefail
 root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
 here=$root/results/hard_comparison  # the runs, and where the tables go
@@ -29,4 +29,10 @@ for metric in distance success falls; do
 done
 poet compare "${dirs[@]}" --final --test-set hard --per-terrain --reference "$reference" \
   --csv "$out/final_distance_hard_vs_random_target.csv"
+# where each run trained: its archive entries inside the hard region (entries, not steps)
+echo "variant,seed,entries,in_hard_region" > "$out/training_in_hard_region.csv"
+for run in "${dirs[@]}"; do
+  seed=${run##*/seed_}; variant=$(basename "$(dirname "$run")")
+  poet archive "$run" --region hard 2>&1 >/dev/null | awk -v v="$variant" -v s="$seed" '/lie in region/ {print v "," s "," $3 "," $1}'
+done >> "$out/training_in_hard_region.csv"
 poet status "$here/$budget" > "$out/status.txt"
