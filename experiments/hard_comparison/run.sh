@@ -2,13 +2,16 @@
 # Issue 42's comparison: domain randomisation on the hard region (random_target) and on the whole box
 # (random), and five curricula on the whole box, 5 seeds each at quick, from a worktree pinned at one commit
 # of main, each run on one core without Ray (two lanes run side by side on a 2-core machine).
-#   experiments/hard_comparison/run.sh lane [BUDGET]       take the next run of the plan that is neither finished nor
-#                                                      taken by another lane, run or resume it, and so on
+#   experiments/hard_comparison/run.sh lane [BUDGET]       take the plan's next job that no live lane holds and do
+#                                                      it, and so on: train a run (started or resumed) that is
+#                                                      not finished, or final-test a finished one
 #   experiments/hard_comparison/run.sh VARIANT SEED [BUDGET]  one run, started or resumed
 #   experiments/hard_comparison/run.sh prepare             the pinned worktree only
 # BUDGET is quick (default) or medium; runs go to results/hard_comparison/BUDGET/VARIANT/seed_SEED with
-# their log beside them. A lane claims a run by a folder under outputs/ (git-ignored) holding its pid, so a
-# new machine, or a lane started after the others stopped, resumes the runs that were going. VARIANTS and SEEDS change the plan.
+# their log beside them. The final test (poet final-test, its default episodes, the pinned package) goes into
+# the run's final_test.csv, which report.sh then reads instead of scoring the run again. A lane claims a job
+# by a folder under outputs/ (git-ignored) holding its pid, so a new machine, or a lane started after the
+# others stopped, resumes the jobs that were going. VARIANTS and SEEDS change the plan.
 . "$(dirname "$0")/../pinned_worktree.sh"
 commit=d325882
 pin=$root/outputs/pinned/$commit
@@ -48,13 +51,23 @@ claim() {  # take the run whose claim folder is $1 unless a live lane has it; a 
   ) 9> "$(dirname "$1")/.lock"
 }
 
-next_run() {  # "VARIANT SEED" of the plan's first run neither finished nor held by a live lane, claimed for this lane
-  local budget=$1 claims=$2 seed variant
+score_one() {  # the final test of one finished run
+  local out=$root/results/hard_comparison/$3/$1/seed_$2
+  (cd "$pin" && . .venv/bin/activate && poet final-test "$out" --local >> "$out.log" 2>&1)
+}
+
+next_job() {  # "train|score VARIANT SEED": the plan's first job that no live lane holds, claimed for this lane
+  local budget=$1 claims=$2 seed variant out
   for seed in $plan_seeds; do
     for variant in $plan_variants; do
-      finished "$root/results/hard_comparison/$budget/$variant/seed_$seed" && continue
-      claim "$claims/${variant}_$seed" || continue  # another lane has it, or this lane tried it and it failed
-      echo "$variant $seed"; return 0
+      out=$root/results/hard_comparison/$budget/$variant/seed_$seed
+      if ! finished "$out"; then
+        claim "$claims/${variant}_$seed" || continue  # another lane has it, or this lane tried it and it failed
+        echo "train $variant $seed"; return 0
+      elif [ ! -f "$out/final_test.csv" ]; then
+        claim "$claims/score_${variant}_$seed" || continue
+        echo "score $variant $seed"; return 0
+      fi
     done
   done
   return 1
@@ -66,13 +79,14 @@ case ${1:-} in
     budget=${2:-quick}
     claims=$root/outputs/hard_comparison_claims/$budget
     mkdir -p "$claims"
-    # the plan is read from its start after each run, so a run a stopped lane left is taken up
-    while taken=$(next_run "$budget" "$claims"); do
-      read -r variant seed <<< "$taken"
-      echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed ($budget)"
-      run_one "$variant" "$seed" "$budget" || echo "$(date -u +%FT%TZ) lane $$: $variant seed $seed failed, see its log"
+    # the plan is read from its start after each job, so a job a stopped lane left is taken up
+    while taken=$(next_job "$budget" "$claims"); do
+      read -r job variant seed <<< "$taken"
+      echo "$(date -u +%FT%TZ) lane $$: $job $variant seed $seed ($budget)"
+      "${job/train/run}_one" "$variant" "$seed" "$budget" \
+        || echo "$(date -u +%FT%TZ) lane $$: $job $variant seed $seed failed, see its log"
     done
     echo "$(date -u +%FT%TZ) lane $$: nothing left to take" ;;
-  ""|-h|--help) sed -n '2,13p' "$0"; exit 2 ;;
+  ""|-h|--help) sed -n '2,15p' "$0"; exit 2 ;;
   *) run_one "$1" "${2:?usage: $0 VARIANT SEED [BUDGET]}" "${3:-quick}" ;;
 esac
