@@ -30,7 +30,8 @@ from poet.analysis.comparisons import (
     score_matrices,
 )
 from poet.analysis.metrics import COMPARE_METRICS
-from poet.analysis.runs import FINAL_TEST, AnalysisError, find_runs, label_runs, read_run
+from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
+from poet.rundir import FINAL_TEST
 
 PAGE = "index.html"
 # The rollouts' GIFs: small and at 12 frames per second, since rendering them is most of a report's time.

@@ -211,18 +211,22 @@ def run_status(run_dir: Path) -> dict:
             "budget": budget.limit}
 
 
+FINAL_TEST = "final_test.csv"  # the final agents' scores, written by poet final-test (poet.analysis.final_tests)
+
+
 def run_progress(run_dir: Path) -> dict:
     """``run_status`` and what ``metrics.csv`` says so far: ``iterations`` (rows), ``loop_s`` (the last row's
     ``wall_time_s``, the run's own loop time summed over its sessions) and ``last_test_m``, the mean hand-made
     test distance at the last iteration tested (NaN before the first test), and ``train_share``, the share of
     the charged steps that went into ARS updates (the last row's ``steps_optimisation`` over its charged
     ``steps_*`` columns, ``budget.CHARGED``; the rest went to the minimal criterion, evaluations and transfers;
-    NaN without those columns)."""
+    NaN without those columns), and ``final_tested``, whether ``poet final-test`` has scored it
+    (``FINAL_TEST``)."""
     from poet.curricula.engine.budget import CHARGED
 
     run_dir = Path(run_dir)
     out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan"),
-           "train_share": float("nan")}
+           "train_share": float("nan"), "final_tested": (run_dir / FINAL_TEST).is_file()}
     try:
         with open(run_dir / "metrics.csv", newline="") as stream:
             rows = list(csv.DictReader(stream))

@@ -29,7 +29,6 @@ import numpy as np
 from poet.analysis.final_tests import settings_of
 from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.runs import (
-    FINAL_TEST,
     TEST_SET_KEYS,
     AnalysisError,
     find_runs,
@@ -39,6 +38,7 @@ from poet.analysis.runs import (
 )
 from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, iqm, probability_of_improvement
 from poet.curricula.engine.heldout import answers
+from poet.rundir import FINAL_TEST
 
 DEFAULT_REFERENCE = "random"
 

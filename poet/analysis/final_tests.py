@@ -26,11 +26,10 @@ import os
 from pathlib import Path
 
 from poet.analysis.metrics import success
-from poet.analysis.runs import FINAL_TEST
 from poet.config import ConfigError
 from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
 from poet.curricula.parts.population import Agent
-from poet.rundir import RunDirectoryError, read_run_json, start_csv
+from poet.rundir import FINAL_TEST, RunDirectoryError, read_run_json, start_csv
 
 AGENTS_AT_BUDGET = "agents_at_budget"
 

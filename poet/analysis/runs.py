@@ -18,7 +18,6 @@ class AnalysisError(ValueError):
     """Input that cannot be analysed; the message is one line."""
 
 
-FINAL_TEST = "final_test.csv"
 
 def _has_a_test(run: Path) -> bool:
     """A run (``run.json``) whose ``test.csv`` has a row under its header."""

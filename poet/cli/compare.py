@@ -60,7 +60,8 @@ def cmd_compare(args) -> int:
 
 def cmd_final_test(args) -> int:
     from poet.analysis.final_tests import FinalTestSettings, final_test, taken_settings
-    from poet.analysis.runs import FINAL_TEST, find_runs
+    from poet.analysis.runs import find_runs
+    from poet.rundir import FINAL_TEST
     from poet.workers import make_pool
 
     try:

@@ -82,12 +82,12 @@ def cmd_status(args) -> int:
                         "a folder of runs")
     width = max([17] + [len(str(row["algorithm"])) + 2 for row in rows])
     print(f"{'algorithm':<{width}}{'seed':>5}  {'status':<12}{'iterations':>11}{'charged':>12}{'budget':>12}"
-          f"{'loop_min':>10}{'last_test_m':>13}{'train_%':>9}")
+          f"{'loop_min':>10}{'last_test_m':>13}{'train_%':>9}{'final_test':>12}")
     for row in rows:
         budget = f"{row['budget']:,}" if row["budget"] else "-"
         print(f"{row['algorithm']:<{width}}{row['seed']!s:>5}  {row['status']:<12}{row['iterations']:>11}"
               f"{row['charged']:>12,}{budget:>12}{row['loop_s'] / 60:>10.1f}{row['last_test_m']:>13.2f}"
-              f"{100 * row['train_share']:>9.1f}")
+              f"{100 * row['train_share']:>9.1f}{'scored' if row['final_tested'] else '-':>12}")
     counts = {status: sum(r["status"] == status for r in rows) for status in ("finished", "in progress", "pending")}
     if counts["finished"] == len(rows):
         print(f"all {len(rows)} run(s) finished")

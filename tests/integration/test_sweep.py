@@ -197,12 +197,14 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "2 of 4 finished, 1 in progress, 1 pending; about 0.1 h of loop time left" in result.stdout
     assert "random               1  in progress           1         400       1,000       0.6" in result.stdout
-    assert "       0.6         4.00     75.0" in result.stdout
+    assert "       0.6         4.00     75.0           -" in result.stdout
     assert "1.50     80.0" in result.stdout and "1.50     81.8" in result.stdout
     assert "0.0          nan      nan" in result.stdout
     one = run_poet("status", str(out / "levels/seed_0"))
     assert one.returncode == 0 and "all 1 run(s) finished" in one.stdout and "5.5" in one.stdout
     assert {path: path.read_bytes() for path in out.rglob("*") if path.is_file()} == files
+    (out / "levels/seed_0/final_test.csv").write_text("iteration\n")  # as poet final-test leaves a run
+    assert "       5.5         1.50     81.8      scored" in run_poet("status", str(out)).stdout
     # A folder of runs that is no sweep (an experiment's lanes): every run under it, named by its folder.
     lanes = run_poet("status", str(tmp_path))
     assert lanes.returncode == 0, lanes.stderr
