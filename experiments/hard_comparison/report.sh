@@ -29,6 +29,11 @@ for metric in distance success falls; do
 done
 poet compare "${dirs[@]}" --final --test-set hard --per-terrain --reference "$reference" \
   --csv "$out/final_distance_hard_vs_random_target.csv"
+# and against domain randomisation on the whole box, the other plain baseline
+for metric in distance falls; do
+  poet compare "${dirs[@]}" --final --test-set hard --metric "$metric" --reference "random (region=none)" \
+    --csv "$out/final_${metric}_hard_vs_random_box.csv"
+done
 # where each run trained: its archive entries inside the hard region (entries, not steps)
 echo "variant,seed,entries,in_hard_region" > "$out/training_in_hard_region.csv"
 for run in "${dirs[@]}"; do
