@@ -4,20 +4,51 @@
 # of main, each run on one core without Ray (two lanes run side by side on a 2-core machine).
 #   experiments/hard_comparison/run.sh lane [BUDGET]       take the plan's next job that no live lane holds and do
 #                                                      it, and so on: train a run (started or resumed) that is
-#                                                      not finished, or final-test a finished one
+#                                                      not finished, or final-test a finished one; after quick,
+#                                                      the medium round: random_target and, once every quick
+#                                                      run is scored, the curriculum the README's rule picks
 #   experiments/hard_comparison/run.sh VARIANT SEED [BUDGET]  one run, started or resumed
 #   experiments/hard_comparison/run.sh prepare             the pinned worktree only
 # BUDGET is quick (default) or medium; runs go to results/hard_comparison/BUDGET/VARIANT/seed_SEED with
 # their log beside them. The final test (poet final-test, its default episodes, the pinned package) goes into
 # the run's final_test.csv, which report.sh then reads instead of scoring the run again. A lane claims a job
 # by a folder under outputs/ (git-ignored) holding its pid, so a new machine, or a lane started after the
-# others stopped, resumes the jobs that were going. VARIANTS and SEEDS change the plan.
+# others stopped, resumes the jobs that were going. VARIANTS and SEEDS change the plan (and keep a lane at its
+# BUDGET).
 . "$(dirname "$0")/../pinned_worktree.sh"
 commit=d325882
 pin=$root/outputs/pinned/$commit
 pinned_worktree $commit "$pin" || exit 1
-plan_variants=${VARIANTS:-random_target random sfl accel levels adr open-generalist}
+quick_variants="random_target random sfl accel levels adr open-generalist"
+curricula="sfl accel levels adr open-generalist"
 plan_seeds=${SEEDS:-0 1 2 3 4}
+
+medium_curriculum() {  # the README's rule, once every quick run has its final test: the curriculum with the
+  # highest P(improvement) over random_target in distance on the hard set; nothing (status 1) before that
+  local quick=$root/results/hard_comparison/quick dirs=() variant seed table
+  for variant in $quick_variants; do
+    for seed in $plan_seeds; do
+      [ -f "$quick/$variant/seed_$seed/final_test.csv" ] || return 1
+      dirs+=("$quick/$variant/seed_$seed")
+    done
+  done
+  table=$(mktemp)
+  (cd "$pin" && . .venv/bin/activate && poet compare "${dirs[@]}" --final --test-set hard \
+    --reference "random (region=hard)" --csv "$table" > /dev/null 2>&1) || { rm -f "$table"; return 1; }
+  python3 - "$table" $curricula <<'PICK'
+import csv, sys
+rows = [row for row in csv.DictReader(open(sys.argv[1])) if row["algorithm"] in sys.argv[2:] and row["improvement"]]
+print(max(rows, key=lambda row: float(row["improvement"]))["algorithm"])
+PICK
+  local picked=$?; rm -f "$table"; return $picked
+}
+
+plan_variants() {  # the variants of budget $1's plan: VARIANTS if set; at medium, random_target and the chosen
+  # curriculum (random_target alone until the quick round is scored); else all seven arms
+  if [ -n "${VARIANTS:-}" ]; then echo "$VARIANTS"
+  elif [ "$1" = medium ]; then echo "random_target $(medium_curriculum)"
+  else echo "$quick_variants"; fi
+}
 
 algorithm_of() { case $1 in random_target) echo random ;; *) echo "$1" ;; esac; }
 config_of() { case $1 in random_target) echo "$root/runs/hard_comparison/random_on_target.json" ;; esac; }
@@ -57,9 +88,10 @@ score_one() {  # the final test of one finished run
 }
 
 next_job() {  # "train|score VARIANT SEED": the plan's first job that no live lane holds, claimed for this lane
-  local budget=$1 claims=$2 seed variant out
+  local budget=$1 claims=$2 seed variant out variants
+  variants=$(plan_variants "$budget")  # read again at each job: the medium curriculum is chosen on the way
   for seed in $plan_seeds; do
-    for variant in $plan_variants; do
+    for variant in $variants; do
       out=$root/results/hard_comparison/$budget/$variant/seed_$seed
       if ! finished "$out"; then
         claim "$claims/${variant}_$seed" || continue  # another lane has it, or this lane tried it and it failed
@@ -86,7 +118,9 @@ case ${1:-} in
       "${job/train/run}_one" "$variant" "$seed" "$budget" \
         || echo "$(date -u +%FT%TZ) lane $$: $job $variant seed $seed failed, see its log"
     done
-    echo "$(date -u +%FT%TZ) lane $$: nothing left to take" ;;
-  ""|-h|--help) sed -n '2,15p' "$0"; exit 2 ;;
+    echo "$(date -u +%FT%TZ) lane $$: nothing left to take at $budget"
+    # the quick round done (or held by the other lane), a lane goes on to the medium round
+    if [ "$budget" = quick ] && [ -z "${VARIANTS:-}" ]; then exec "$0" lane medium; fi ;;
+  ""|-h|--help) sed -n '2,17p' "$0"; exit 2 ;;
   *) run_one "$1" "${2:?usage: $0 VARIANT SEED [BUDGET]}" "${3:-quick}" ;;
 esac
