@@ -22,8 +22,8 @@ FIGURES = {
         "plot", "compare", Q, "--exclude-terrain", "stairs", "--exclude-terrain", "steep_stairs",
         "--exclude-terrain", "tall_stairs", "--csv", f"{Q}/quick_comparison_without_plain_stairs.csv"],
     "docs/generalist_step_comparison.png": [
-        "plot", "compare", "results/cmp/batched", f"{Q}/open-generalist/seed_0", "results/cmp/batched_s1",
-        f"{Q}/open-generalist/seed_1", "--csv", "results/cmp/generalist_step_comparison.csv"],
+        "plot", "compare", "results/generalist_step/batched", f"{Q}/open-generalist/seed_0", "results/generalist_step/batched_s1",
+        f"{Q}/open-generalist/seed_1", "--csv", "results/generalist_step/generalist_step_comparison.csv"],
     "docs/tutorial/grid.png": ["plot", "compare", f"{Q}/specialists", f"{Q}/generalist"],
     "docs/tutorial/poet.png": ["plot", "compare", f"{Q}/close-poet", f"{Q}/open-poet"],
     "docs/tutorial/open_generalist.png": ["plot", "compare", *[f"{Q}/{a}" for a in (
