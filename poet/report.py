@@ -194,10 +194,11 @@ def _runs_section(runs: list[dict]) -> str:
 
 def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: bool, note: str, reps: int) -> str:
     """The comparisons on every shared test set and metric (``futures`` from ``_start_comparisons``)."""
-    reference = _reference(runs)
     import pandas as pd
 
     from poet.analysis.plots import plot_comparison
+
+    reference = _reference(runs)
 
     tag = "final" if final else "own"
     labels = list(dict.fromkeys(run["label"] for run in runs))

@@ -36,14 +36,13 @@ def _with_status(archive, status):
 
 
 def in_region(archive, region):
-    """The archive's entries whose encoding lies inside ``region`` (a ``Region``, bounds included)."""
+    """The archive's entries whose encoding lies inside ``region`` (``Region.contains``: bounds included)."""
     import numpy as np
 
     from terrains import ENCODING_NAMES
 
-    encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=np.float64)
-    inside = np.all((encodings >= np.asarray(region.low)) & (encodings <= np.asarray(region.high)), axis=1)
-    return archive[inside]
+    inside = [region.contains(encoding) for encoding in archive[list(ENCODING_NAMES)].to_numpy()]
+    return archive[np.array(inside, dtype=bool)]  # a mask even when empty (a bare [] would select columns)
 
 
 def archive_table(archive, *, sort: str = "created", status: str | None = None):
