@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The tables of issue 42's comparison from its finished runs, with main's poet: the final agents scored again
 # (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
-# each test set against domain randomisation on the target (random_target), with each terrain of the hard set
-# alone, and how many of each run's training terrains lie in the hard region, into tables/BUDGET/. Unfinished
-# runs are left out (named on stderr), so a report can be made while the comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
+# each test set against domain randomisation on the target (random_target), each terrain of the hard set alone,
+# learning curves on the hand-made set, and how many of each run's training terrains lie in the hard region,
+# into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while the
+# comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
 set -euo pipefail
 root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
 here=$root/results/hard_comparison  # the runs, and where the tables go
@@ -27,12 +28,19 @@ for metric in distance success falls; do
   poet compare "${dirs[@]}" --final --metric "$metric" --reference "$reference" \
     --csv "$out/final_$metric.csv" --out "$out/final_$metric.png"
 done
-poet compare "${dirs[@]}" --final --test-set hard --per-terrain --reference "$reference" \
-  --csv "$out/final_distance_hard_vs_random_target.csv"
+for metric in distance falls; do
+  poet compare "${dirs[@]}" --final --test-set hard --per-terrain --metric "$metric" --reference "$reference" \
+    --csv "$out/final_${metric}_hard_vs_random_target.csv"
+done
 # and against domain randomisation on the whole box, the other plain baseline
 for metric in distance falls; do
   poet compare "${dirs[@]}" --final --test-set hard --metric "$metric" --reference "random (region=none)" \
     --csv "$out/final_${metric}_hard_vs_random_box.csv"
+done
+# how they got there: the periodic hand-made tests over charged env steps (the runs do not test on the hard set
+# while they train)
+for metric in distance falls; do
+  poet plot compare "${dirs[@]}" --metric "$metric" --out "$out/curves_$metric.png" --csv "$out/curves_$metric.csv"
 done
 # where each run trained: its archive entries inside the hard region (entries, not steps)
 echo "variant,seed,entries,in_hard_region" > "$out/training_in_hard_region.csv"
