@@ -2,7 +2,8 @@
 # The tables of issue 42's comparison from its finished runs, with main's poet: the final agents scored again
 # (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
 # each test set against domain randomisation on the target (random_target), each terrain of the hard set alone,
-# learning curves on the hand-made set, and how many of each run's training terrains lie in the hard region,
+# learning curves on the hand-made set, how many of each run's training terrains lie in the hard region and
+# why.py's tables (which terrain features the differences follow, the two random arms' training),
 # into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while the
 # comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
 set -euo pipefail
@@ -49,3 +50,9 @@ for run in "${dirs[@]}"; do
   poet archive "$run" --region hard 2>&1 >/dev/null | awk -v v="$variant" -v s="$seed" '/lie in region/ {print v "," s "," $3 "," $1}'
 done >> "$out/training_in_hard_region.csv"
 poet status "$here/$budget" > "$out/status.txt"
+# where every arm started: the pre-trained policy on the hard set, 3 terrain seeds x 2 episodes per terrain as in
+# the final test (its own episode seeds)
+poet evaluate --policy policies/pretrained/a1_flat.npz --test-set hard --terrain-seeds 3 --episodes 2 \
+  > "$out/pretrained_on_hard.txt"
+# where the arms differ on the hard set and why (terrain features, the baselines' training, the levels reached)
+python "$root/experiments/hard_comparison/why.py" "$budget"

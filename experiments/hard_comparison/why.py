@@ -1,0 +1,113 @@
+"""Where and why, from issue 42's runs and report.sh's tables: which hard terrains separate the arms, what the
+runs trained on, and how domain randomisation on the target changed while it trained.
+
+usage: python experiments/hard_comparison/why.py [BUDGET]   (after report.sh BUDGET; quick by default)
+
+Writes into results/hard_comparison/tables/BUDGET/:
+- hard_terrains.csv: each hard-set terrain's encoding, every arm's mean distance and falls over its runs,
+  and the curricula's mean and random on the box, each minus random_target;
+- hard_terrain_correlations.csv: Spearman correlation over the 24 terrains of each encoding parameter with
+  those columns (which terrain features the differences follow);
+- training_drift.csv: per run of the two `random` arms, falls of the training rollouts per iteration (same
+  rollouts per iteration in both) and the periodic hand-made test distance, at the start and at the end;
+- levels_reached.csv: per `levels` run and ladder, the level at the end and the highest reached
+  (hills level 5 and up, amplitude 0.625 and up, lies in the hard region);
+- archive_hills.csv: per run, its archive's steepest hills and the share of its entries with hills as steep
+  as the hard region's (amplitude 0.6 and up), whatever the other parameters.
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import sys
+
+import pandas as pd
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+PARAMETERS = ["mountains_amplitude", "mountains_persistence", "steps_height", "steps_side", "hills_amplitude",
+              "hills_feature_size", "stairs_height", "stairs_width"]
+TARGET = "random (region=hard)"  # random_target's label in poet compare's tables
+BOX = "random (region=none)"
+CURRICULA = ["sfl", "accel", "levels", "adr", "open-generalist"]
+EDGE = 3  # iterations averaged at the start and at the end of a run
+
+
+def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
+    terrains = json.loads((ROOT / "runs" / "test_set_hard.json").read_text())["terrains"]
+    encodings = pd.DataFrame([t["encoding"] for t in terrains], index=[t["name"] for t in terrains],
+                             columns=PARAMETERS)
+    means = {}
+    for metric in ("distance", "falls"):
+        table = pd.read_csv(tables / f"final_{metric}_hard_vs_random_target_per_terrain.csv")
+        means[metric] = table.pivot(index="terrain", columns="algorithm", values="mean")
+    distance, falls = means["distance"], means["falls"]
+    out = encodings.copy()
+    out["distance_all_arms"] = distance.mean(axis=1)
+    out["distance_curricula_minus_target"] = distance[CURRICULA].mean(axis=1) - distance[TARGET]
+    out["distance_box_minus_target"] = distance[BOX] - distance[TARGET]
+    out["falls_curricula_minus_target"] = falls[CURRICULA].mean(axis=1) - falls[TARGET]
+    out["falls_box_minus_target"] = falls[BOX] - falls[TARGET]
+    for metric, table in means.items():
+        out = out.join(table.add_prefix(f"{metric} "))
+    out.index.name = "terrain"
+    return out
+
+
+def training_drift(runs: pathlib.Path) -> pd.DataFrame:
+    rows = []
+    for variant in ("random_target", "random"):
+        for run in sorted((runs / variant).glob("seed_*")):
+            if not run.is_dir():
+                continue
+            metrics = pd.read_csv(run / "metrics.csv")
+            rows.append({"variant": variant, "seed": int(run.name.removeprefix("seed_")), "iterations": len(metrics),
+                         "rollout_falls_start": metrics.rollout_falls.head(EDGE).mean(),
+                         "rollout_falls_end": metrics.rollout_falls.tail(EDGE).mean(),
+                         "test_distance_start": metrics.test_distance_m.iloc[0],
+                         "test_distance_min": metrics.test_distance_m.min(),
+                         "test_distance_end": metrics.test_distance_m.iloc[-1]})
+    return pd.DataFrame(rows)
+
+
+def levels_reached(runs: pathlib.Path) -> pd.DataFrame:
+    rows = []
+    for run in sorted((runs / "levels").glob("seed_*")):
+        if not run.is_dir():
+            continue
+        progress = pd.read_csv(run / "progress.csv")
+        for name, ladder in progress[progress.name.str.startswith("level_")].groupby("name"):
+            rows.append({"seed": int(run.name.removeprefix("seed_")), "ladder": name.removeprefix("level_"),
+                         "level_end": int(ladder.value.iloc[-1]), "level_highest": int(ladder.value.max())})
+    return pd.DataFrame(rows)
+
+
+def archive_hills(runs: pathlib.Path, steep: float = 0.6) -> pd.DataFrame:
+    rows = []
+    for run in sorted(runs.glob("*/seed_*")):
+        if run.is_dir() and (run / "archive.csv").exists():
+            hills = pd.read_csv(run / "archive.csv").hills_amplitude
+            rows.append({"variant": run.parent.name, "seed": int(run.name.removeprefix("seed_")), "entries": len(hills),
+                         "hills_amplitude_max": hills.max(), "share_steep_hills": (hills >= steep).mean()})
+    return pd.DataFrame(rows)
+
+
+def main(budget: str) -> None:
+    runs = ROOT / "results" / "hard_comparison" / budget
+    tables = ROOT / "results" / "hard_comparison" / "tables" / budget
+    terrains = hard_terrains(tables)
+    terrains.round(4).to_csv(tables / "hard_terrains.csv")
+    differences = [c for c in terrains.columns[len(PARAMETERS):] if c.startswith(("distance_", "falls_"))]
+    correlations = terrains[PARAMETERS + differences].corr(method="spearman").loc[PARAMETERS, differences]
+    correlations.index.name = "parameter"
+    correlations.round(2).to_csv(tables / "hard_terrain_correlations.csv")
+    training_drift(runs).round(4).to_csv(tables / "training_drift.csv", index=False)
+    levels_reached(runs).to_csv(tables / "levels_reached.csv", index=False)
+    archive_hills(runs).round(4).to_csv(tables / "archive_hills.csv", index=False)
+    print(f"wrote hard_terrains.csv, hard_terrain_correlations.csv, training_drift.csv, levels_reached.csv, "
+          f"archive_hills.csv in {tables}")
+    print(correlations.round(2).to_string())
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "quick")
