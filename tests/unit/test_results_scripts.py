@@ -51,3 +51,30 @@ def test_why_measures_how_alike_one_iterations_levels_are():
     archive.loc[[3, 4], "created"] = 0  # now one batch of five
     assert why.batch_spread(archive) > 4 / 3
     assert pd.isna(why.batch_spread(archive[archive["created"] > 0]))
+
+
+def test_hard_comparison_why_reads_the_runs_edges_ladders_and_steep_hills(tmp_path):
+    why = load(ROOT / "experiments/hard_comparison/why.py")
+    assert why.EDGE == 3
+    run = tmp_path / "random_target" / "seed_2"
+    run.mkdir(parents=True)
+    (tmp_path / "random_target" / "seed_2.log").write_text("a log beside the run, not a run\n")
+    pd.DataFrame({"rollout_falls": [90, 80, 70, 60, 50, 40, 30],
+                  "test_distance_m": [1.1, 1.0, 0.4, 0.9, 0.8, 0.7, 0.6]}).to_csv(run / "metrics.csv", index=False)
+    drift = why.training_drift(tmp_path)
+    assert drift.to_dict("records") == [{"variant": "random_target", "seed": 2, "iterations": 7,
+                                         "rollout_falls_start": 80.0, "rollout_falls_end": 40.0,
+                                         "test_distance_start": 1.1, "test_distance_min": 0.4,
+                                         "test_distance_end": 0.6}]
+    levels = tmp_path / "levels" / "seed_0"
+    levels.mkdir(parents=True)
+    pd.DataFrame({"iteration": [0, 0, 1, 1, 2], "env_steps": [5, 5, 9, 9, 12],
+                  "name": ["level_hills", "buffer_levels", "level_hills", "level_steps", "level_hills"],
+                  "value": [2.0, 7.0, 6.0, 3.0, 5.0]}).to_csv(levels / "progress.csv", index=False)
+    reached = why.levels_reached(tmp_path).set_index("ladder")
+    assert reached.loc["hills", "level_end"] == 5 and reached.loc["hills", "level_highest"] == 6
+    assert reached.loc["steps", "level_end"] == 3 and "buffer_levels" not in reached.index
+    pd.DataFrame({"hills_amplitude": [0.0, 0.59, 0.6, 1.0]}).to_csv(levels / "archive.csv", index=False)
+    hills = why.archive_hills(tmp_path)
+    assert hills.to_dict("records") == [{"variant": "levels", "seed": 0, "entries": 4, "hills_amplitude_max": 1.0,
+                                         "share_steep_hills": 0.5}]
