@@ -33,11 +33,13 @@ for metric in distance falls; do
   poet compare "${dirs[@]}" --final --test-set hard --per-terrain --metric "$metric" --reference "$reference" \
     --csv "$out/final_${metric}_hard_vs_random_target.csv"
 done
-# and against domain randomisation on the whole box, the other plain baseline
-for metric in distance falls; do
-  poet compare "${dirs[@]}" --final --test-set hard --metric "$metric" --reference "random (region=none)" \
-    --csv "$out/final_${metric}_hard_vs_random_box.csv"
-done
+# and against domain randomisation on the whole box, the other plain baseline, where it ran (not at medium)
+if printf '%s\n' "${dirs[@]}" | grep -q "/random/seed_"; then
+  for metric in distance falls; do
+    poet compare "${dirs[@]}" --final --test-set hard --metric "$metric" --reference "random (region=none)" \
+      --csv "$out/final_${metric}_hard_vs_random_box.csv"
+  done
+fi
 # how they got there: the periodic hand-made tests over charged env steps (the runs do not test on the hard set
 # while they train)
 for metric in distance falls; do

@@ -5,7 +5,7 @@ usage: python experiments/hard_comparison/why.py [BUDGET]   (after report.sh BUD
 
 Writes into results/hard_comparison/tables/BUDGET/:
 - hard_terrains.csv: each hard-set terrain's encoding, every arm's mean distance and falls over its runs,
-  and the curricula's mean and random on the box, each minus random_target;
+  and the curricula's mean and random on the box (where it ran), each minus random_target;
 - hard_terrain_correlations.csv: Spearman correlation over the 24 terrains of each encoding parameter with
   those columns (which terrain features the differences follow);
 - training_drift.csv: per run of the two `random` arms, falls of the training rollouts per iteration (same
@@ -42,12 +42,14 @@ def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
         table = pd.read_csv(tables / f"final_{metric}_hard_vs_random_target_per_terrain.csv")
         means[metric] = table.pivot(index="terrain", columns="algorithm", values="mean")
     distance, falls = means["distance"], means["falls"]
+    curricula = [name for name in CURRICULA if name in distance]  # at medium, one
     out = encodings.copy()
     out["distance_all_arms"] = distance.mean(axis=1)
-    out["distance_curricula_minus_target"] = distance[CURRICULA].mean(axis=1) - distance[TARGET]
-    out["distance_box_minus_target"] = distance[BOX] - distance[TARGET]
-    out["falls_curricula_minus_target"] = falls[CURRICULA].mean(axis=1) - falls[TARGET]
-    out["falls_box_minus_target"] = falls[BOX] - falls[TARGET]
+    out["distance_curricula_minus_target"] = distance[curricula].mean(axis=1) - distance[TARGET]
+    out["falls_curricula_minus_target"] = falls[curricula].mean(axis=1) - falls[TARGET]
+    if BOX in distance:
+        out["distance_box_minus_target"] = distance[BOX] - distance[TARGET]
+        out["falls_box_minus_target"] = falls[BOX] - falls[TARGET]
     for metric, table in means.items():
         out = out.join(table.add_prefix(f"{metric} "))
     out.index.name = "terrain"
