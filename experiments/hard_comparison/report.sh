@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The tables of issue 42's comparison from its finished runs, with main's poet: the final agents scored again
 # (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
-# each test set against domain randomisation on the target (random_target), each terrain of the hard set alone,
+# each test set against domain randomisation on the target (random_target), each terrain of each set alone,
 # learning curves on the hand-made set, how many of each run's training terrains lie in the hard region and
 # why.py's tables (which terrain features the differences follow, the two random arms' training),
 # into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while the
@@ -25,13 +25,9 @@ cd "$root"  # runs/ and the pre-trained policy
 poet final-test "${dirs[@]}" --workers 2
 # random_target and random are both `random`; poet compare labels them by the config they differ in (region)
 reference="random (region=hard)"
-for metric in distance success falls; do
-  poet compare "${dirs[@]}" --final --metric "$metric" --reference "$reference" \
+for metric in distance success falls; do  # with each terrain alone: final_METRIC_per_terrain.csv
+  poet compare "${dirs[@]}" --final --per-terrain --metric "$metric" --reference "$reference" \
     --csv "$out/final_$metric.csv" --out "$out/final_$metric.png"
-done
-for metric in distance falls; do
-  poet compare "${dirs[@]}" --final --test-set hard --per-terrain --metric "$metric" --reference "$reference" \
-    --csv "$out/final_${metric}_hard_vs_random_target.csv"
 done
 # and against domain randomisation on the whole box, the other plain baseline, where it ran (not at medium)
 if printf '%s\n' "${dirs[@]}" | grep -q "/random/seed_"; then

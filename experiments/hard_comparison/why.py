@@ -39,7 +39,7 @@ def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
                              columns=PARAMETERS)
     means = {}
     for metric in ("distance", "falls"):
-        table = pd.read_csv(tables / f"final_{metric}_hard_vs_random_target_per_terrain.csv")
+        table = pd.read_csv(tables / f"final_{metric}_per_terrain.csv").query("test_set == 'hard'")
         means[metric] = table.pivot(index="terrain", columns="algorithm", values="mean")
     distance, falls = means["distance"], means["falls"]
     curricula = [name for name in CURRICULA if name in distance]  # at medium, one
@@ -56,14 +56,20 @@ def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
     return out
 
 
+def run_folders(runs: pathlib.Path, variant: str = "*", holding: str = ""):
+    """(variant, seed, folder) of each run under ``runs`` (VARIANT/seed_SEED; not the logs beside them) that
+    holds the file ``holding`` (any, without it), in order."""
+    for run in sorted(runs.glob(f"{variant}/seed_*")):
+        if run.is_dir() and (run / holding).exists():
+            yield run.parent.name, int(run.name.removeprefix("seed_")), run
+
+
 def training_drift(runs: pathlib.Path) -> pd.DataFrame:
     rows = []
     for variant in ("random_target", "random"):
-        for run in sorted((runs / variant).glob("seed_*")):
-            if not run.is_dir():
-                continue
+        for _, seed, run in run_folders(runs, variant):
             metrics = pd.read_csv(run / "metrics.csv")
-            rows.append({"variant": variant, "seed": int(run.name.removeprefix("seed_")), "iterations": len(metrics),
+            rows.append({"variant": variant, "seed": seed, "iterations": len(metrics),
                          "rollout_falls_start": metrics.rollout_falls.head(EDGE).mean(),
                          "rollout_falls_end": metrics.rollout_falls.tail(EDGE).mean(),
                          "test_distance_start": metrics.test_distance_m.iloc[0],
@@ -74,23 +80,20 @@ def training_drift(runs: pathlib.Path) -> pd.DataFrame:
 
 def levels_reached(runs: pathlib.Path) -> pd.DataFrame:
     rows = []
-    for run in sorted((runs / "levels").glob("seed_*")):
-        if not run.is_dir():
-            continue
+    for _, seed, run in run_folders(runs, "levels"):
         progress = pd.read_csv(run / "progress.csv")
         for name, ladder in progress[progress.name.str.startswith("level_")].groupby("name"):
-            rows.append({"seed": int(run.name.removeprefix("seed_")), "ladder": name.removeprefix("level_"),
+            rows.append({"seed": seed, "ladder": name.removeprefix("level_"),
                          "level_end": int(ladder.value.iloc[-1]), "level_highest": int(ladder.value.max())})
     return pd.DataFrame(rows)
 
 
 def archive_hills(runs: pathlib.Path, steep: float = 0.6) -> pd.DataFrame:
     rows = []
-    for run in sorted(runs.glob("*/seed_*")):
-        if run.is_dir() and (run / "archive.csv").exists():
-            hills = pd.read_csv(run / "archive.csv").hills_amplitude
-            rows.append({"variant": run.parent.name, "seed": int(run.name.removeprefix("seed_")), "entries": len(hills),
-                         "hills_amplitude_max": hills.max(), "share_steep_hills": (hills >= steep).mean()})
+    for variant, seed, run in run_folders(runs, holding="archive.csv"):
+        hills = pd.read_csv(run / "archive.csv").hills_amplitude
+        rows.append({"variant": variant, "seed": seed, "entries": len(hills),
+                     "hills_amplitude_max": hills.max(), "share_steep_hills": (hills >= steep).mean()})
     return pd.DataFrame(rows)
 
 
