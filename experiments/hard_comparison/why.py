@@ -18,15 +18,15 @@ Writes into results/hard_comparison/tables/BUDGET/:
 
 from __future__ import annotations
 
-import json
 import pathlib
 import sys
 
 import pandas as pd
 
+from terrains import ENCODING_NAMES, named_test_set
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PARAMETERS = ["mountains_amplitude", "mountains_persistence", "steps_height", "steps_side", "hills_amplitude",
-              "hills_feature_size", "stairs_height", "stairs_width"]
+PARAMETERS = list(ENCODING_NAMES)
 TARGET = "random (region=hard)"  # random_target's label in poet compare's tables
 BOX = "random (region=none)"
 CURRICULA = ["sfl", "accel", "levels", "adr", "open-generalist"]
@@ -34,7 +34,7 @@ EDGE = 3  # iterations averaged at the start and at the end of a run
 
 
 def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
-    terrains = json.loads((ROOT / "runs" / "test_set_hard.json").read_text())["terrains"]
+    terrains = named_test_set("hard")
     encodings = pd.DataFrame([t["encoding"] for t in terrains], index=[t["name"] for t in terrains],
                              columns=PARAMETERS)
     means = {}
