@@ -23,8 +23,9 @@ out=$here/tables/$budget
 mkdir -p "$out"
 cd "$root"  # runs/ and the pre-trained policy
 poet final-test "${dirs[@]}" --workers 2
-# random_target and random are both `random`; poet compare labels them by the config they differ in (region)
-reference="random (region=hard)"
+# random_target and random are both `random`; poet compare labels them by the config they differ in (region),
+# and random_target plainly `random` where it is the only one (medium)
+if printf '%s\n' "${dirs[@]}" | grep -q "/random/seed_"; then reference="random (region=hard)"; else reference=random; fi
 for metric in distance success falls; do  # with each terrain alone: final_METRIC_per_terrain.csv
   poet compare "${dirs[@]}" --final --per-terrain --metric "$metric" --reference "$reference" \
     --csv "$out/final_$metric.csv" --out "$out/final_$metric.png"
@@ -53,4 +54,4 @@ poet status "$here/$budget" > "$out/status.txt"
 poet evaluate --policy policies/pretrained/a1_flat.npz --test-set hard --terrain-seeds 3 --episodes 2 \
   > "$out/pretrained_on_hard.txt"
 # where the arms differ on the hard set and why (terrain features, the baselines' training, the levels reached)
-python "$root/experiments/hard_comparison/why.py" "$budget"
+python "$root/experiments/hard_comparison/why.py" "$budget" "$reference"

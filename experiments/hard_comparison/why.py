@@ -1,7 +1,8 @@
 """Where and why, from issue 42's runs and report.sh's tables: which hard terrains separate the arms, what the
 runs trained on, and how domain randomisation on the target changed while it trained.
 
-usage: python experiments/hard_comparison/why.py [BUDGET]   (after report.sh BUDGET; quick by default)
+usage: python experiments/hard_comparison/why.py [BUDGET [TARGET]]   (after report.sh BUDGET, which passes
+TARGET: random_target's label in its tables; quick and "random (region=hard)" by default)
 
 Writes into results/hard_comparison/tables/BUDGET/:
 - hard_terrains.csv: each hard-set terrain's encoding, every arm's mean distance and falls over its runs,
@@ -27,13 +28,15 @@ from terrains import ENCODING_NAMES, named_test_set
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 PARAMETERS = list(ENCODING_NAMES)
-TARGET = "random (region=hard)"  # random_target's label in poet compare's tables
+# random_target's label in poet compare's tables beside random on the box; alone with a curriculum (medium) it is
+# plain "random", as nothing tells it apart from another run of `random`
+TARGET = "random (region=hard)"
 BOX = "random (region=none)"
 CURRICULA = ["sfl", "accel", "levels", "adr", "open-generalist"]
 EDGE = 3  # iterations averaged at the start and at the end of a run
 
 
-def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
+def hard_terrains(tables: pathlib.Path, target: str = TARGET) -> pd.DataFrame:
     terrains = named_test_set("hard")
     encodings = pd.DataFrame([t["encoding"] for t in terrains], index=[t["name"] for t in terrains],
                              columns=PARAMETERS)
@@ -45,11 +48,11 @@ def hard_terrains(tables: pathlib.Path) -> pd.DataFrame:
     curricula = [name for name in CURRICULA if name in distance]  # at medium, one
     out = encodings.copy()
     out["distance_all_arms"] = distance.mean(axis=1)
-    out["distance_curricula_minus_target"] = distance[curricula].mean(axis=1) - distance[TARGET]
-    out["falls_curricula_minus_target"] = falls[curricula].mean(axis=1) - falls[TARGET]
+    out["distance_curricula_minus_target"] = distance[curricula].mean(axis=1) - distance[target]
+    out["falls_curricula_minus_target"] = falls[curricula].mean(axis=1) - falls[target]
     if BOX in distance:
-        out["distance_box_minus_target"] = distance[BOX] - distance[TARGET]
-        out["falls_box_minus_target"] = falls[BOX] - falls[TARGET]
+        out["distance_box_minus_target"] = distance[BOX] - distance[target]
+        out["falls_box_minus_target"] = falls[BOX] - falls[target]
     for metric, table in means.items():
         out = out.join(table.add_prefix(f"{metric} "))
     out.index.name = "terrain"
@@ -97,10 +100,10 @@ def archive_hills(runs: pathlib.Path, steep: float = 0.6) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def main(budget: str) -> None:
+def main(budget: str = "quick", target: str = TARGET) -> None:
     runs = ROOT / "results" / "hard_comparison" / budget
     tables = ROOT / "results" / "hard_comparison" / "tables" / budget
-    terrains = hard_terrains(tables)
+    terrains = hard_terrains(tables, target)
     terrains.round(4).to_csv(tables / "hard_terrains.csv")
     differences = [c for c in terrains.columns[len(PARAMETERS):] if c.startswith(("distance_", "falls_"))]
     correlations = terrains[PARAMETERS + differences].corr(method="spearman").loc[PARAMETERS, differences]
@@ -115,4 +118,4 @@ def main(budget: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "quick")
+    main(*sys.argv[1:3])
