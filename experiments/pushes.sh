@@ -12,15 +12,18 @@ cd "$root"
 mkdir -p "$out"
 table=$out/pushes.csv
 echo "policy,seed,episodes,falls,mean_distance_m" > "$table.tmp"
+pids=()
 for policy in "$@"; do
   for seed in 12 13; do
-    poet evaluate --policy "$policy" --pushes --seed "$seed" --episodes 25 --json 2>/dev/null | python -c '
+    poet evaluate --policy "$policy" --pushes --seed "$seed" --episodes 25 --json | python -c '
 import json, sys
 summary = json.load(sys.stdin)["summary"]
 print(",".join(sys.argv[1:3] + [str(summary[key]) for key in ("episodes", "falls", "mean_distance_m")]))
 ' "${policy#"$PWD/"}" "$seed" >> "$table.tmp" &
+    pids+=($!)
   done
-  wait
+  for pid in "${pids[@]}"; do wait "$pid"; done  # a bare wait would hide a failed evaluation (a missing row)
+  pids=()
 done
 { head -n 1 "$table.tmp"; tail -n +2 "$table.tmp" | sort; } > "$table" && rm "$table.tmp"  # rows in a fixed order
 scratch=$root/outputs/pushes_robustness
