@@ -2,8 +2,8 @@
 # The tables of issue 42's comparison from its finished runs, with main's poet: the final agents scored again
 # (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
 # each test set against domain randomisation on the target (random_target), each terrain of each set alone,
-# learning curves on the hand-made set, how many of each run's training terrains lie in the hard region and
-# why.py's tables (which terrain features the differences follow, the two random arms' training),
+# beyond quick the same arms' quick runs beside them on the hard set (final_*_hard_by_budget.csv), learning
+# curves on the hand-made set, how many of each run's training terrains lie in the hard region and why.py's tables (which terrain features the differences follow, the two random arms' training),
 # into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while the
 # comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
 set -euo pipefail
@@ -35,6 +35,18 @@ if printf '%s\n' "${dirs[@]}" | grep -q "/random/seed_"; then
   for metric in distance falls; do
     poet compare "${dirs[@]}" --final --test-set hard --metric "$metric" --reference "random (region=none)" \
       --csv "$out/final_${metric}_hard_vs_random_box.csv"
+  done
+fi
+# beyond quick, what the larger budget bought: the same arms' quick runs beside them, each at its own budget
+if [ "$budget" != quick ]; then
+  quick_runs=()
+  for run in "${dirs[@]}"; do
+    quick_runs+=("$here/quick/$(basename "$(dirname "$run")")"/seed_*/)
+  done
+  quick_runs=($(printf '%s\n' "${quick_runs[@]%/}" | sort -u))
+  for metric in distance falls; do
+    poet compare "${dirs[@]}" "${quick_runs[@]}" --final --test-set hard --metric "$metric" \
+      --reference "random (budget=$budget)" --csv "$out/final_${metric}_hard_by_budget.csv"
   done
 fi
 # how they got there: the periodic hand-made tests over charged env steps (the runs do not test on the hard set

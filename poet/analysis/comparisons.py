@@ -102,11 +102,12 @@ def check_same_tests(runs: list[dict], *, test_set: str, across_inits: bool = Fa
 
 def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_inits: bool = False) -> None:
     """CompareError unless the runs pass ``check_same_tests`` and each has a budget that reaches ``at_steps``
-    (and, if unfinished, has got there)."""
+    (and, if unfinished, has got there); a run scored by its final test at its own budget (``at_own_budget``,
+    ``load_comparison``) need not reach it."""
     check_same_tests(runs, test_set=test_set, across_inits=across_inits)
     for run in runs:
         budget = int(run["config"].get("budget_env_steps", 0))
-        if budget < at_steps:
+        if budget < at_steps and not run.get("at_own_budget"):
             raise CompareError(f"{run['path']} has a budget of {budget} env steps, which does not reach "
                                f"--at-steps {at_steps}")
         reached = int(run["metrics"]["env_steps"].max()) if not run["metrics"].empty else 0
@@ -226,7 +227,9 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
     """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
     (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
     run's init policy file, so that one algorithm from two inits compares as two.  ``final``: each run is
-    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.analysis.final_tests``)."""
+    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.analysis.final_tests``);
+    without ``at_steps`` each at its own budget, so that runs of two budgets compare as two labels (``label_runs``
+    names the budget where an algorithm's runs differ in it)."""
     runs = [read_run(path, test_file=FINAL_TEST if final else "test.csv") for path in find_runs(paths)]
     if final:
         first = settings_of(runs[0]["test"])
@@ -239,6 +242,10 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
         init = Path(str(run["info"].get("init_policy", {}).get("path", "?"))).name
         run["label"] = f"{label} from {init}" if across_inits else label
     budgets = [int(run["config"].get("budget_env_steps", 0)) for run in runs]
+    if at_steps is None and final:  # every run's final test, which lies at or before its own budget
+        at_steps = max(budgets)
+        for run in runs:
+            run["at_own_budget"] = True
     if at_steps is None:
         at_steps = min(budgets)
     if at_steps < 1:

@@ -39,7 +39,7 @@ def cmd_compare(args) -> int:
         top = max(float(np.max(m)) for m in matrices.values())
         taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
         figures.append((test_set, table, performance_profiles(matrices, taus, seed=args.seed), taus))
-        _print_comparison(table, len(terrains), final=args.final)
+        _print_comparison(table, len(terrains), final=args.final, own_budget=args.final and args.at_steps is None)
         if args.per_terrain:
             place = per_terrain(matrices, terrains, table["reference"].iloc[0],
                                 higher_is_better=COMPARE_METRICS[args.metric][1])
@@ -93,14 +93,14 @@ def cmd_final_test(args) -> int:
     return 0
 
 
-def _print_comparison(table, terrains: int, *, final: bool = False) -> None:
+def _print_comparison(table, terrains: int, *, final: bool = False, own_budget: bool = False) -> None:
     from poet.analysis.metrics import COMPARE_METRICS
 
     first = table.iloc[0]
     lower = "" if COMPARE_METRICS[first["metric"]][1] else ", lower is better"
     source = "the agents at the budget, by final_test.csv" if final else "each run's last test at or before them"
-    print(f"{first['test_set']} test set, {first['metric']}{lower}, at {int(first['at_steps'])} charged env steps "
-          f"({source}), {terrains} terrains"
+    at = "at each run's budget" if own_budget else f"at {int(first['at_steps'])} charged env steps"
+    print(f"{first['test_set']} test set, {first['metric']}{lower}, {at} ({source}), {terrains} terrains"
           f"{'' if first['types'] == 'all' else ' of ' + first['types'] + ' alone'}; IQM over runs x terrains and "
           f"P(algorithm better than {first['reference']}), 95% stratified bootstrap intervals; updates: the share "
           "of charged env steps that went into ARS updates")
@@ -184,7 +184,8 @@ def add_parsers(commands, plots) -> None:
     stats.add_argument("--per-terrain", action="store_true", help="also each terrain alone: every algorithm's "
                        "mean over runs and P(better than the reference) there (with --csv, FILE_per_terrain.csv)")
     stats.add_argument("--final", action="store_true", help="score each run by its final_test.csv (its agents at "
-                       "the budget on many test episodes: poet final-test) instead of its own tests")
+                       "the budget on many test episodes: poet final-test) instead of its own tests; runs of "
+                       "different budgets each at its own (labelled by budget) unless --at-steps")
     stats.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")
     stats.add_argument("--reps", type=int, default=10_000, help="bootstrap replicates of the IQM (default 10000; "
                        "the probability of improvement and the profiles take 2000)")

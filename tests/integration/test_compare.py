@@ -15,13 +15,13 @@ TERRAINS = [{"name": "t1", "encoding": [0.0] * 8, "seed": 1}, {"name": "t2", "en
 INIT = {"path": "policies/pretrained/a1_flat.npz", "metadata": {"kind": "snapshot", "iteration": 25}}
 
 
-def write_run(path, *, algorithm, seed, tests, budget=100, init=None, test_set=None):
+def write_run(path, *, algorithm, seed, tests, budget=100, init=None, test_set=None, budget_name="tiny"):
     """A finished run directory: ``tests`` maps env steps to {terrain: [(distance, fell), ...]} (one agent)."""
     from poet.curricula.engine.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({
-        "algorithm": algorithm, "seed": seed, "budget": "tiny", "config": {"budget_env_steps": budget},
+        "algorithm": algorithm, "seed": seed, "budget": budget_name, "config": {"budget_env_steps": budget},
         "init_policy": init or INIT, "test_set": test_set or TERRAINS, "broad_test_set": []}))
     with open(path / "test.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
@@ -172,6 +172,34 @@ def test_runs_that_cannot_be_compared_are_refused_in_one_line(sweep, tmp_path):
     with pytest.raises(CompareError, match="no test on the broad test set"):
         runs, _ = load_comparison([sweep / "good"])
         compare(runs, metric="distance", test_set="broad", at_steps=100)
+
+
+def test_final_agents_of_two_budgets_compare_each_at_its_own_budget(tmp_path):
+    for name, budget, distance in (("small", 100, 1.0), ("large", 400, 2.0)):
+        run = write_run(tmp_path / name / "seed_0", algorithm="good", seed=0, budget=budget, budget_name=name,
+                        tests={0: {"t1": [(0.5, 0)], "t2": [(0.5, 0)]},
+                               budget: {"t1": [(distance, 0)], "t2": [(distance, 0)]}})
+        with open(run / "test.csv", newline="") as stream:  # the test at the budget as its final test
+            rows = [r for r in csv.DictReader(stream) if int(r["env_steps"]) == budget]
+        with open(run / "final_test.csv", "w", newline="") as stream:
+            writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows({**r, "at_budget": 1, "test_set": test_set} for test_set in ("handmade", "broad")
+                             for r in rows)  # a final test holds both sets
+    dirs = [str(tmp_path / "small"), str(tmp_path / "large")]
+    result = run_poet("compare", *dirs, "--final", "--test-set", "handmade", "--reps", "100",
+                      "--csv", str(tmp_path / "budgets.csv"))
+    assert result.returncode == 0, result.stderr
+    assert "at each run's budget" in result.stdout
+    with open(tmp_path / "budgets.csv", newline="") as stream:
+        table = {row["algorithm"]: row for row in csv.DictReader(stream)}
+    small = next(row for label, row in table.items() if "budget=small" in label)
+    large = next(row for label, row in table.items() if "budget=large" in label)
+    assert (float(small["iqm"]), int(small["env_steps_max"])) == (1.0, 100)
+    assert (float(large["iqm"]), int(large["env_steps_max"])) == (2.0, 400)
+    # Held to one point of env steps, the smaller budget does not reach it: refused, as without --final.
+    result = run_poet("compare", *dirs, "--final", "--test-set", "handmade", "--at-steps", "400", "--reps", "100")
+    assert result.returncode == 2 and "does not reach --at-steps 400" in result.stderr
 
 
 def test_types_keep_the_terrains_made_of_those_types_alone(tmp_path):
