@@ -3,7 +3,8 @@
 # (poet final-test: 192 hand-made, 240 broad and 144 hard episodes each), then distance, success and falls on
 # each test set against domain randomisation on the target (random_target), each terrain of each set alone,
 # beyond quick the same arms' quick runs beside them on the hard set (final_*_hard_by_budget.csv), learning
-# curves on the hand-made set, how many of each run's training terrains lie in the hard region and why.py's tables (which terrain features the differences follow, the two random arms' training),
+# curves on the hand-made set, how many of each run's training terrains lie in the hard region and why.py's
+# tables (which terrain features the differences follow, the two random arms' training),
 # into tables/BUDGET/. Unfinished runs are left out (named on stderr), so a report can be made while the
 # comparison runs. usage: experiments/hard_comparison/report.sh [BUDGET] (quick by default)
 set -euo pipefail
@@ -25,13 +26,14 @@ cd "$root"  # runs/ and the pre-trained policy
 poet final-test "${dirs[@]}" --workers 2
 # random_target and random are both `random`; poet compare labels them by the config they differ in (region),
 # and random_target plainly `random` where it is the only one (medium)
-if printf '%s\n' "${dirs[@]}" | grep -q "/random/seed_"; then reference="random (region=hard)"; else reference=random; fi
+box=$(printf '%s\n' "${dirs[@]}" | grep -c "/random/seed_" || true)  # runs of random on the whole box
+if [ "$box" -gt 0 ]; then reference="random (region=hard)"; else reference=random; fi
 for metric in distance success falls; do  # with each terrain alone: final_METRIC_per_terrain.csv
   poet compare "${dirs[@]}" --final --per-terrain --metric "$metric" --reference "$reference" \
     --csv "$out/final_$metric.csv" --out "$out/final_$metric.png"
 done
 # and against domain randomisation on the whole box, the other plain baseline, where it ran (not at medium)
-if printf '%s\n' "${dirs[@]}" | grep -q "/random/seed_"; then
+if [ "$box" -gt 0 ]; then
   for metric in distance falls; do
     poet compare "${dirs[@]}" --final --test-set hard --metric "$metric" --reference "random (region=none)" \
       --csv "$out/final_${metric}_hard_vs_random_box.csv"

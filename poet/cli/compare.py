@@ -39,7 +39,7 @@ def cmd_compare(args) -> int:
         top = max(float(np.max(m)) for m in matrices.values())
         taus = np.linspace(0.0, 1.0 if args.metric != "distance" else max(top, 1e-9), 41)
         figures.append((test_set, table, performance_profiles(matrices, taus, seed=args.seed), taus))
-        _print_comparison(table, len(terrains), final=args.final, own_budget=args.final and args.at_steps is None)
+        _print_comparison(table, len(terrains), final=args.final, own_budget=bool(runs[0].get("at_own_budget")))
         if args.per_terrain:
             place = per_terrain(matrices, terrains, table["reference"].iloc[0],
                                 higher_is_better=COMPARE_METRICS[args.metric][1])
