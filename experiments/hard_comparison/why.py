@@ -14,7 +14,10 @@ Writes into results/hard_comparison/tables/BUDGET/:
 - levels_reached.csv: per `levels` run and ladder, the level at the end and the highest reached
   (hills level 5 and up, amplitude 0.625 and up, lies in the hard region);
 - archive_hills.csv: per run, its archive's steepest hills and the share of its entries with hills as steep
-  as the hard region's (amplitude 0.6 and up), whatever the other parameters.
+  as the hard region's (amplitude 0.6 and up), whatever the other parameters;
+- hard_outcomes.csv: per arm, how its final agents' hard-set episodes ended (final_test.csv): the share that
+  stayed upright, the share that stayed upright within 0.25 m of the start (stood rather than walked), and the
+  median distance of the upright and of the fallen ones.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ TARGET = "random (region=hard)"
 BOX = "random (region=none)"
 CURRICULA = ["sfl", "accel", "levels", "adr", "open-generalist"]
 EDGE = 3  # iterations averaged at the start and at the end of a run
+STOOD = 0.25  # m in a 7-s episode: an upright episode this short stood rather than walked
 
 
 def hard_terrains(tables: pathlib.Path, target: str = TARGET) -> pd.DataFrame:
@@ -100,6 +104,22 @@ def archive_hills(runs: pathlib.Path, steep: float = 0.6) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def hard_outcomes(runs: pathlib.Path) -> pd.DataFrame:
+    episodes = pd.concat([pd.read_csv(run / "final_test.csv").assign(variant=variant, seed=seed)
+                          for variant, seed, run in run_folders(runs, holding="final_test.csv")])
+    episodes = episodes[(episodes.test_set == "hard") & (episodes.at_budget == 1)]
+    rows = []
+    for variant, arm in episodes.groupby("variant"):
+        fell = arm.fell.astype(bool)
+        upright = arm[~fell]
+        rows.append({"variant": variant, "runs": arm.seed.nunique(), "episodes": len(arm),
+                     "share_upright": len(upright) / len(arm),
+                     "share_stood": (upright.distance_m < STOOD).sum() / len(arm),
+                     "median_distance_upright_m": upright.distance_m.median(),
+                     "median_distance_fallen_m": arm[fell].distance_m.median()})
+    return pd.DataFrame(rows)
+
+
 def main(budget: str = "quick", target: str = TARGET) -> None:
     runs = ROOT / "results" / "hard_comparison" / budget
     tables = ROOT / "results" / "hard_comparison" / "tables" / budget
@@ -112,8 +132,9 @@ def main(budget: str = "quick", target: str = TARGET) -> None:
     training_drift(runs).round(4).to_csv(tables / "training_drift.csv", index=False)
     levels_reached(runs).to_csv(tables / "levels_reached.csv", index=False)
     archive_hills(runs).round(4).to_csv(tables / "archive_hills.csv", index=False)
+    hard_outcomes(runs).round(4).to_csv(tables / "hard_outcomes.csv", index=False)
     print(f"wrote hard_terrains.csv, hard_terrain_correlations.csv, training_drift.csv, levels_reached.csv, "
-          f"archive_hills.csv in {tables}")
+          f"archive_hills.csv, hard_outcomes.csv in {tables}")
     print(correlations.round(2).to_string())
 
 

@@ -78,3 +78,21 @@ def test_hard_comparison_why_reads_the_runs_edges_ladders_and_steep_hills(tmp_pa
     hills = why.archive_hills(tmp_path)
     assert hills.to_dict("records") == [{"variant": "levels", "seed": 0, "entries": 4, "hills_amplitude_max": 1.0,
                                          "share_steep_hills": 0.5}]
+
+
+def test_hard_comparison_why_counts_how_hard_episodes_ended(tmp_path):
+    why = load(ROOT / "experiments/hard_comparison/why.py")
+    assert why.STOOD == 0.25
+    columns = ["test_set", "at_budget", "fell", "distance_m"]
+    for seed, rows in ((0, [("hard", 1, 0, 0.1), ("hard", 1, 0, 0.9), ("hard", 1, 1, 0.3),
+                            ("handmade", 1, 0, 0.05), ("hard", 0, 0, 0.05)]),
+                       (1, [("hard", 1, 1, 0.5)])):
+        run = tmp_path / "random_target" / f"seed_{seed}"
+        run.mkdir(parents=True)
+        pd.DataFrame(rows, columns=columns).to_csv(run / "final_test.csv", index=False)
+    # four hard episodes at the budget (the hand-made one and the one before the budget do not count): two
+    # upright, one of them within 0.25 m; the fallen ones went 0.3 and 0.5 m
+    outcomes = why.hard_outcomes(tmp_path)
+    assert outcomes.to_dict("records") == [{"variant": "random_target", "runs": 2, "episodes": 4,
+                                            "share_upright": 0.5, "share_stood": 0.25,
+                                            "median_distance_upright_m": 0.5, "median_distance_fallen_m": 0.4}]
