@@ -16,8 +16,8 @@ Writes into results/hard_comparison/tables/BUDGET/:
 - archive_hills.csv: per run, its archive's steepest hills and the share of its entries with hills as steep
   as the hard region's (amplitude 0.6 and up), whatever the other parameters;
 - hard_outcomes.csv: per arm, how its final agents' hard-set episodes ended (final_test.csv): the share that
-  stayed upright, the share that stayed upright within 0.25 m of the start (stood rather than walked), and the
-  median distance of the upright and of the fallen ones.
+  stayed upright, the share that stayed upright and went less than 0.25 m forward (stood rather than walked),
+  and the median distance of the upright and of the fallen ones.
 """
 
 from __future__ import annotations

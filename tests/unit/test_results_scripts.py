@@ -96,3 +96,26 @@ def test_hard_comparison_why_counts_how_hard_episodes_ended(tmp_path):
     assert outcomes.to_dict("records") == [{"variant": "random_target", "runs": 2, "episodes": 4,
                                             "share_upright": 0.5, "share_stood": 0.25,
                                             "median_distance_upright_m": 0.5, "median_distance_fallen_m": 0.4}]
+
+
+def test_hard_comparison_push_falls_sums_each_arm_and_band():
+    push_falls = load(ROOT / "experiments/hard_comparison/push_falls.py")
+    assert push_falls.arm("results/hard_comparison/medium/levels/seed_3/agents_at_budget/generalist.npz") == "levels"
+    assert push_falls.arm("random_target/seed_0/agents_at_budget/generalist") == "random_target"
+    assert push_falls.arm("policies/pretrained/a1_flat.npz") == "a1_flat"
+    pushes = pd.DataFrame({"policy": ["x/levels/seed_0/g.npz", "x/levels/seed_0/g.npz", "x/levels/seed_1/g.npz"],
+                           "seed": [12, 13, 12], "episodes": [25, 25, 50], "falls": [1, 2, 4],
+                           "mean_distance_m": [1.0, 2.0, 4.0]})
+    robustness = pd.DataFrame({"policy": ["levels/seed_0/g"] * 4 + ["a1_flat"] + ["levels/seed_0/g"],
+                               "test": ["push"] * 5 + ["payload"], "level": [0.0, 1000.0, 3000.0, 6000.0, 0.0, 0.0],
+                               "fell": [1, 0, 1, 1, 0, 1], "distance_m": [0.5, 1.0, 2.0, 3.0, 2.0, 9.0]})
+    table = push_falls.push_falls(pushes, robustness).set_index(["test", "arm"])
+    # the random pushes: 100 episodes of two policies, distance weighted by episodes: (25 + 50 + 200) / 100
+    assert table.loc[("random N(0, 30 N) pushes", "levels")].to_dict() == {
+        "policies": 2, "episodes": 100, "falls": 7, "mean_distance_m": 2.75}
+    # the one push in bands; the payload row is another test and does not count
+    assert table.loc[("one push, 0 N", "levels"), "falls"] == 1 and table.loc[("one push, 0 N", "a1_flat"), "falls"] == 0
+    assert table.loc[("one push, 1000-2000 N", "levels"), "episodes"] == 1
+    assert table.loc[("one push, 3000-6000 N", "levels")].to_dict() == {
+        "policies": 1, "episodes": 2, "falls": 2, "mean_distance_m": 2.5}
+    assert ("one push, 1000-2000 N", "a1_flat") not in table.index
