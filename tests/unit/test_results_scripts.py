@@ -91,7 +91,7 @@ def test_hard_comparison_why_counts_how_hard_episodes_ended(tmp_path):
         run.mkdir(parents=True)
         pd.DataFrame(rows, columns=columns).to_csv(run / "final_test.csv", index=False)
     # four hard episodes at the budget (the hand-made one and the one before the budget do not count): two
-    # upright, one of them within 0.25 m; the fallen ones went 0.3 and 0.5 m
+    # upright, one of them less than 0.25 m forward; the fallen ones went 0.3 and 0.5 m
     outcomes = why.hard_outcomes(tmp_path)
     assert outcomes.to_dict("records") == [{"variant": "random_target", "runs": 2, "episodes": 4,
                                             "share_upright": 0.5, "share_stood": 0.25,
