@@ -1,3 +1,36 @@
-"""poet: open-ended curriculum learning of legged locomotion (learning, curricula, CLI)."""
+"""poet: open-ended curriculum learning of legged locomotion (learning, curricula, CLI).
+
+The code is in one-way layers, each importing only from its own and the ones before it (``LAYERS``, lowest
+first; ``tests/unit/test_layout.py`` holds the code to it):
+
+* ``poet`` itself (this module: the version and the layers), ``terrains`` (the encoding and height maps),
+  ``envs`` (the A1 in PyBullet), ``policies`` (networks and policy files);
+* ``poet.records``: what a run writes and reads (settings from JSON, run directories, event files, the budget,
+  the success rule and test summaries);
+* ``poet.learner``: rollouts, workers, ARS and pre-training;
+* ``poet.curricula``: the teacher interface, the parts teachers are built from, the engine that runs them (and
+  the package's exports), the built-in teachers;
+* ``poet.analysis``: reading run directories (statistics, curves, comparisons, plots);
+* ``poet.commands``: the back-ends of the commands beyond training (evaluate, render, robustness, bench,
+  sweeps, final tests, the report);
+* ``poet.cli``: the ``poet`` command line.
+"""
 
 __version__ = "0.1.0"
+
+LAYERS = (
+    ("poet",),
+    ("terrains",),
+    ("envs",),
+    ("policies",),
+    ("poet.records",),
+    ("poet.learner",),
+    ("poet.curricula.interface",),
+    ("poet.curricula.parts",),
+    ("poet.curricula.engine",),
+    ("poet.curricula",),
+    ("poet.curricula.teachers",),
+    ("poet.analysis",),
+    ("poet.commands",),
+    ("poet.cli", "poet.__main__"),
+)

@@ -53,9 +53,18 @@ def atomic_save_npz(path, **arrays) -> None:
         raise
 
 
-def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -> None:
-    from poet import __version__
+def project_version() -> str:
+    """The installed toolkit's version (its package metadata: ``policies`` sits below ``poet`` and does not
+    import it), or ``"unknown"`` when the code runs uninstalled."""
+    from importlib import metadata
 
+    try:
+        return metadata.version("poet-locomotion")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -> None:
     params = np.asarray(params, dtype=np.float64)
     if params.shape != (NUM_PARAMETERS,):
         raise ValueError(f"policy parameters must have shape ({NUM_PARAMETERS},)")
@@ -63,7 +72,7 @@ def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -
         "format": FILE_FORMAT,
         "layout": layout_as_json(),
         "observation_version": OBSERVATION_VERSION,
-        "project_version": __version__,
+        "project_version": project_version(),
         **metadata,
     }
     atomic_save_npz(

@@ -104,7 +104,7 @@ def loopback_cluster(port: str, *, second_node: bool = False):
     import tempfile
 
     temp_dir = tempfile.mkdtemp(prefix="rayt", dir="/tmp")  # short: Ray's socket paths have a length limit
-    # poet.workers sets RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0 in this process (a local Ray then stays on
+    # poet.learner.workers sets RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0 in this process (a local Ray then stays on
     # 127.0.0.1); `ray start` of a second node refuses to run with it, so the cluster's nodes get 1.
     env = dict(os.environ, RAY_AUTH_MODE="disabled", RAY_USAGE_STATS_ENABLED="0", RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="1")
     try:

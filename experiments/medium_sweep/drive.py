@@ -11,8 +11,8 @@ import json
 import sys
 from pathlib import Path
 
-from poet.sweep import Sweep
-from poet.workers import make_pool
+from poet.commands.sweep import Sweep
+from poet.learner.workers import make_pool
 
 FIRST = ["open-generalist", "random", "levels"]  # issue 20's comparison
 
@@ -20,7 +20,7 @@ FIRST = ["open-generalist", "random", "levels"]  # issue 20's comparison
 def finished_without_checkpoint(run_dir: Path) -> bool:
     """A finished run whose checkpoint has left the tree: no checkpoint.npz and metrics.csv at the budget.
     The pinned package tells a finished run by its checkpoint only, and would start this one again. The same
-    rule as main's ``poet.rundir.charged_without_checkpoint``, written again because this file runs with the
+    rule as main's ``poet.records.rundir.charged_without_checkpoint``, written again because this file runs with the
     pinned package, which does not have it."""
     if (run_dir / "checkpoint.npz").exists() or not (run_dir / "metrics.csv").is_file():
         return False

@@ -28,7 +28,7 @@ done
 if [ ${#runs[@]} -gt 0 ]; then  # one python for all runs: the finished ones on stdout, the others on stderr
   mapfile -t finished < <(python -c '
 import sys
-from poet.rundir import run_status
+from poet.records.rundir import run_status
 for run in sys.argv[1:]:
     status = run_status(run)["status"]
     print(run) if status == "finished" else print(f"tables.sh: {run} left out ({status})", file=sys.stderr)

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 from poet.curricula import Agent, Archive, Budget, Lesson, School, Trainee, budget_config, level_numbers
-from poet.workers import LocalPool
+from poet.learner.workers import LocalPool
 from policies import PRETRAINED_FLAT, load_policy
 
 HEIGHTS = (0.0, 0.25, 0.5, 0.75, 1.0)

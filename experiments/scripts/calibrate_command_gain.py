@@ -34,7 +34,7 @@ def scaled(params, scale):
 
 def measure(args):
     source, scale = args
-    from poet.evaluate import evaluate_policy_file
+    from poet.commands.evaluate import evaluate_policy_file
     from policies import load_policy, save_policy
     from terrains import FLAT
     params, stats, meta = load_policy(source)

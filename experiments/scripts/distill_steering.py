@@ -24,7 +24,7 @@ from steering_primitive import primitive
 def collect(args):
     c, seed = args
     from envs import A1TerrainEnv
-    from poet.rollout import run_episode
+    from poet.learner.rollout import run_episode
     from policies import GRUPolicy, Normalizer
     env = A1TerrainEnv(heading_gain=2.0, randomize_friction=True, random_pushes=True, start_yaw_range=0.5,
                        turn_probability=0.5, loop_probability=0.25, max_turn_rate=0.6)

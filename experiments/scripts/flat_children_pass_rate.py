@@ -14,7 +14,7 @@ import tempfile
 import numpy as np
 
 from poet.curricula import PURPOSES, CurriculumRun, Environment, Mutation, score_agents, teacher
-from poet.workers import LocalPool
+from poet.learner.workers import LocalPool
 
 CHILDREN = 24
 

@@ -1,7 +1,7 @@
 """Remake the figures in docs/ from the evidence in results/ (issue 20), with this version's plots.
 
 Each figure is one `poet` command on a results/ folder (the commands the docs give, with the run directories
-that were in outputs/ now in results/), or, for the robustness suites, `poet.robustness.plot_test` on the
+that were in outputs/ now in results/), or, for the robustness suites, `poet.commands.robustness.plot_test` on the
 suite's `summary.csv`.  The comparison curves are this version's: the IQM over seeds x terrains with its
 95% stratified bootstrap band, each run up to its budget.  Run from the repository's root:
     python experiments/scripts/make_figures.py [NAME_FILTER] [--into DIR]
@@ -68,7 +68,7 @@ def command(out: str, args: list, into: str = "") -> list:
 if __name__ == "__main__":
     import pandas as pd
 
-    from poet.robustness import plot_test
+    from poet.commands.robustness import plot_test
 
     argv = sys.argv[1:]
     into = ""

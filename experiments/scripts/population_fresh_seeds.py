@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from poet.analysis.runs import read_run
-from poet.evaluate import evaluate_policy_file
+from poet.commands.evaluate import evaluate_policy_file
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("run", help="a run directory with test.csv and agents/")

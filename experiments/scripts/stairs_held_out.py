@@ -17,7 +17,7 @@ from pathlib import Path
 
 from poet.analysis.runs import read_run
 from poet.curricula import answers
-from poet.evaluate import evaluate_policy_file
+from poet.commands.evaluate import evaluate_policy_file
 from terrains import default_test_set
 
 PLAIN_STAIRS = ("stairs", "steep_stairs", "tall_stairs")

@@ -46,7 +46,7 @@ class Steered:
         return np.clip(a + (float(obs[42]) + self.c[0]) * primitive(self.c, obs), -1, 1)
 def episode(args):
     c, w, seed = args
-    from poet.rollout import run_episode
+    from poet.learner.rollout import run_episode
     _env.configure(yaw_rate_command=w)
     r = run_episode(_env, Steered(np.asarray(c)), seed=seed)
     return r.mean_yaw_rate, r.fell, r.distance

@@ -30,7 +30,7 @@ from poet.curricula import (
     load_grid,  # noqa: E402
     score_agents,  # noqa: E402
 )
-from poet.workers import LocalPool  # noqa: E402
+from poet.learner.workers import LocalPool  # noqa: E402
 from policies import load_policy  # noqa: E402
 
 parser = argparse.ArgumentParser()

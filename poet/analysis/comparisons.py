@@ -1,6 +1,6 @@
 """Comparisons of algorithms at equal charged env steps, with interval estimates (Agarwal et al. 2021).
 
-A run's score on one test terrain is its answer there (``poet.curricula.engine.heldout.answers``:
+A run's score on one test terrain is its answer there (``poet.records.scores.answers``:
 a generalist's own episodes, a population's agent chosen on held-out terrain
 seeds), averaged over the terrain's episodes, at the last test taken at or
 before ``at_steps`` charged env steps.  An algorithm's scores form a matrix
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.analysis.final_tests import settings_of
+from poet.records.scores import settings_of
 from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.runs import (
     TEST_SET_KEYS,
@@ -37,8 +37,8 @@ from poet.analysis.runs import (
     read_run,
 )
 from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, iqm, probability_of_improvement
-from poet.curricula.engine.heldout import answers
-from poet.rundir import FINAL_TEST
+from poet.records.scores import answers
+from poet.records.rundir import FINAL_TEST
 
 DEFAULT_REFERENCE = "random"
 
@@ -227,7 +227,7 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
     """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
     (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
     run's init policy file, so that one algorithm from two inits compares as two.  ``final``: each run is
-    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.analysis.final_tests``);
+    scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.commands.final_tests``);
     without ``at_steps`` each at its own budget, so that runs of two budgets compare as two labels (``label_runs``
     names the budget where an algorithm's runs differ in it)."""
     runs = [read_run(path, test_file=FINAL_TEST if final else "test.csv") for path in find_runs(paths)]

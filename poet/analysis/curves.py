@@ -8,7 +8,7 @@ import numpy as np
 from poet.analysis.metrics import _VALUE_COLUMNS, METRICS, X_AXES
 from poet.analysis.runs import AnalysisError, label_runs, read_run
 from poet.analysis.statistics import bootstrap, iqm, iqm_per_point
-from poet.curricula.engine.heldout import answers
+from poet.records.scores import answers
 
 
 def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False, exclude_terrains=(),

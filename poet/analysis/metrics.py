@@ -1,19 +1,10 @@
-"""What a test episode scores: distance, falls, reward, and the one success rule (no fall and at least
-``SUCCESS_DISTANCE_M`` in the 7-s episode), shared by the test sets, the comparisons and the teachers' level
-scores.
+"""What the analysis shows of a test episode: the x axes, the metrics and how each compares; the success rule
+itself is ``poet.records.scores``'s, shared by the test sets, the comparisons and the teachers' level scores.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
-SUCCESS_DISTANCE_M = 1.0  # m in the 7-s episode, without a fall
-
-
-def success(distance_m, fell):
-    """1.0 for an episode that did not fall and walked at least ``SUCCESS_DISTANCE_M``, else 0.0 (arrays too)."""
-    return ((np.asarray(fell) == 0) & (np.asarray(distance_m, dtype=np.float64) >= SUCCESS_DISTANCE_M)).astype(np.float64)
-
+from poet.records.scores import SUCCESS_DISTANCE_M, success  # noqa: F401 (the analysis's names)
 
 X_AXES = {"env_steps": "env steps (charged)", "update_steps": "env steps in ARS updates",
           "iteration": "iteration", "wall_time": "wall time (s)"}

@@ -57,10 +57,10 @@ def find_runs(paths) -> list[Path]:
 def read_run(run_dir, *, test_file: str = "test.csv") -> dict:
     """``{"path", "algorithm", "seed", "budget", "config", "info", "finished", "test", "metrics"}`` of one run
     (``info``: its run.json; ``test`` and ``metrics``: DataFrames; ``test`` read from ``test_file``, which
-    ``final_test.csv`` replaces for the final agents' scores, ``poet.analysis.final_tests``)."""
+    ``final_test.csv`` replaces for the final agents' scores, ``poet.commands.final_tests``)."""
     import pandas as pd
 
-    from poet.rundir import run_status
+    from poet.records.rundir import run_status
 
     run_dir = Path(run_dir)
     try:
@@ -132,7 +132,7 @@ def _shown(value) -> str:
 
 def _budget_preset(name, algorithm) -> dict:
     """The flat config of budget ``name`` for ``algorithm``, or {} for a name this version does not know."""
-    from poet.config import to_dict
+    from poet.records.config import to_dict
     from poet.curricula.engine.run_config import BUDGETS, resolve, stored_config
 
     if name not in BUDGETS:

@@ -9,7 +9,7 @@ from poet.cli.common import UserError, parent, print_report, read_config_object
 
 
 def cmd_bench_ars(args) -> int:
-    from poet.bench import bench_ars
+    from poet.commands.bench import bench_ars
 
     if args.rounds < 1 or args.directions < 1 or args.bare_episodes < 2:
         raise UserError("--rounds and --directions must be at least 1, --bare-episodes at least 2")
@@ -18,7 +18,7 @@ def cmd_bench_ars(args) -> int:
 
 
 def cmd_bench_policy(args) -> int:
-    from poet.bench import bench_policy
+    from poet.commands.bench import bench_policy
 
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
@@ -46,7 +46,7 @@ def cmd_bench_policy(args) -> int:
 
 
 def cmd_bench_gait(args) -> int:
-    from poet.bench import bench_gait
+    from poet.commands.bench import bench_gait
     from policies import PRETRAINED_FLAT
 
     if args.episodes < 1:
@@ -55,7 +55,7 @@ def cmd_bench_gait(args) -> int:
 
 
 def cmd_bench_curriculum(args) -> int:
-    from poet.bench import bench_curriculum
+    from poet.commands.bench import bench_curriculum
 
     if args.pairs < 1:
         raise UserError("--pairs must be at least 1")
@@ -63,7 +63,7 @@ def cmd_bench_curriculum(args) -> int:
 
 
 def cmd_bench_grid(args) -> int:
-    from poet.bench import bench_grid
+    from poet.commands.bench import bench_grid
 
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
@@ -82,7 +82,7 @@ def cmd_bench_grid(args) -> int:
 
 
 def cmd_bench_env(args) -> int:
-    from poet.bench import bench_env
+    from poet.commands.bench import bench_env
 
     return print_report(bench_env(steps=args.steps, rounds=args.rounds), args.json)
 

@@ -48,7 +48,7 @@ def cluster() -> argparse.ArgumentParser:
 
 
 def budget_names() -> list[str]:
-    from poet.curricula.engine.run_config import BUDGETS
+    from poet.records.budget import BUDGETS
 
     return list(BUDGETS)
 
@@ -73,7 +73,7 @@ def parse_encoding(text: str) -> list[float]:
 
 def read_config_object(path, what: str) -> dict:
     """A JSON object from the file ``path`` (a one-line error naming it as ``what`` otherwise)."""
-    from poet.config import read_config_file
+    from poet.records.config import read_config_file
 
     return read_config_file(path, what)
 

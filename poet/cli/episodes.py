@@ -10,7 +10,7 @@ from poet.cli.common import UserError, parent, parse_encoding
 
 def cmd_rollout(args) -> int:
     from envs import A1TerrainEnv
-    from poet.rollout import ZeroPolicy, run_episode
+    from poet.learner.rollout import ZeroPolicy, run_episode
 
     encoding = parse_encoding(args.encoding)
     env = A1TerrainEnv(encoding=encoding, terrain_seed=args.seed, reward=args.reward)
@@ -45,7 +45,7 @@ def _terrains_from_args(args) -> list[dict]:
 
 
 def cmd_evaluate(args) -> int:
-    from poet.evaluate import evaluate_policy_file
+    from poet.commands.evaluate import evaluate_policy_file
 
     if (args.push_force is None) != (args.push_time is None):
         raise UserError("--push-force and --push-time go together")
@@ -81,7 +81,7 @@ def cmd_evaluate(args) -> int:
 
 
 def cmd_render(args) -> int:
-    from poet.render import render_gif
+    from poet.commands.render import render_gif
 
     encoding = parse_encoding(args.encoding)
     summary = render_gif(args.policy, encoding, args.out, seed=args.seed, fps=args.fps, width=args.width,

@@ -6,7 +6,7 @@ from poet.cli.common import UserError
 
 
 def cmd_report(args) -> int:
-    from poet.report import write_report
+    from poet.commands.report import write_report
 
     if args.reps is not None and args.reps < 1:
         raise UserError("--reps must be at least 1")

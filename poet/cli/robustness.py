@@ -9,7 +9,7 @@ from poet.cli.common import UserError, cluster
 
 
 def cmd_robustness(args) -> int:
-    from poet.robustness import DEFAULT_LEVELS, check_levels, plot_test, policy_labels, run_suite, summarise, write_rows
+    from poet.commands.robustness import DEFAULT_LEVELS, check_levels, plot_test, policy_labels, run_suite, summarise, write_rows
     from policies.files import load_policy
 
     tests = [t.strip() for t in args.tests.split(",") if t.strip()]
@@ -33,7 +33,7 @@ def cmd_robustness(args) -> int:
     out = Path(args.out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise UserError(f"{out} is not empty; give a new --out")
-    from poet.workers import make_pool
+    from poet.learner.workers import make_pool
 
     pool = make_pool(workers=args.workers, address=args.address, local=args.local)
     try:

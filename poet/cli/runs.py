@@ -43,7 +43,7 @@ def cmd_run(args) -> int:
         if args.resume:
             raise UserError("a resumed run keeps its target; resume without --target")
         overrides = {**(overrides or {}), "ramp_target": args.target}
-    from poet.workers import make_pool
+    from poet.learner.workers import make_pool
 
     run = CurriculumRun(algorithm, args.out, budget=args.budget, config_overrides=overrides,
                         seed=args.seed, init_policy=args.init, resume=args.resume,
@@ -60,8 +60,8 @@ def cmd_run(args) -> int:
 
 
 def cmd_status(args) -> int:
-    from poet.rundir import RUN_FILE, run_progress
-    from poet.sweep import SWEEP_FILE, is_sweep, loop_time_left_s, sweep_progress
+    from poet.records.rundir import RUN_FILE, run_progress
+    from poet.commands.sweep import SWEEP_FILE, is_sweep, loop_time_left_s, sweep_progress
 
     where = Path(args.dir)
     if is_sweep(where):
@@ -101,7 +101,7 @@ def cmd_status(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from poet.sweep import Sweep, parse_seeds
+    from poet.commands.sweep import Sweep, parse_seeds
 
     config = {}
     if args.config:
@@ -113,7 +113,7 @@ def cmd_sweep(args) -> int:
         print(f"done: all {len(sweep.runs)} runs had already finished in {args.out}; nothing left to run")
         return 0
     if args.address:
-        from poet.workers import check_cluster_address, start_ray
+        from poet.learner.workers import check_cluster_address, start_ray
 
         check_cluster_address(args.address)
         cpus = start_ray(address=args.address)
@@ -123,7 +123,7 @@ def cmd_sweep(args) -> int:
         statuses = sweep.run_on_cluster(args.address, workers=args.workers, cpus=cpus, progress=not args.no_progress,
                                         tensorboard=not args.no_tensorboard)
     else:
-        from poet.workers import make_pool
+        from poet.learner.workers import make_pool
 
         pool = make_pool(workers=args.workers, local=args.local)
         try:

@@ -14,8 +14,8 @@ writes the smallest teacher out.  The names a teacher's module needs, and the en
 experiment scripts use, are importable from here.
 """
 
-from poet.curricula.engine.budget import PURPOSES, Budget
-from poet.curricula.engine.heldout import answers
+from poet.records.budget import PURPOSES, Budget
+from poet.records.scores import answers
 from poet.curricula.engine.loop import CurriculumRun
 from poet.curricula.engine.run_config import BUDGETS, CurriculumConfig, budget_config
 from poet.curricula.engine.school import School

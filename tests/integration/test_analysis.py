@@ -18,7 +18,7 @@ TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "e
 def write_run(path, *, algorithm, seed, tests, finished=True, config=None, budget_name="tiny", updates=None):
     """A run directory by hand: ``tests`` maps (iteration, env_steps) to {(agent, terrain): [(distance, fell)]};
     ``updates``: metrics.csv's ``steps_optimisation`` column, one value per row (no such column without it)."""
-    from poet.curricula.engine.budget import Budget
+    from poet.records.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed, "budget": budget_name,
@@ -347,7 +347,7 @@ def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_
 
 
 def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_path):
-    from poet.config import to_dict
+    from poet.records.config import to_dict
     from poet.curricula.engine.run_config import budget_config
 
     tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}}
@@ -373,7 +373,7 @@ def test_a_setting_left_unset_in_one_variant_is_labelled_none(tmp_path):
 
 def test_a_population_is_scored_by_an_agent_chosen_on_held_out_terrain_seeds(tmp_path):
     from poet.analysis.runs import read_run
-    from poet.curricula.engine.heldout import answers
+    from poet.records.scores import answers
 
     # a: lucky on terrain seed 1, nothing on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
     write_run(tmp_path / "run", algorithm="pop", seed=0, tests={

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from poet.ars import ARSConfig, Pair, ars_iteration, ars_step, episode_seed
-from poet.rollout import Shaping
-from poet.workers import LocalPool, perturbation
+from poet.learner.ars import ARSConfig, Pair, ars_iteration, ars_step, episode_seed
+from poet.learner.rollout import Shaping
+from poet.learner.workers import LocalPool, perturbation
 from policies import RunningStats
 from policies.network import NUM_PARAMETERS
 
@@ -75,7 +75,7 @@ def listening_sockets() -> set:
 def ray_session():
     import ray
 
-    from poet.workers import start_ray
+    from poet.learner.workers import start_ray
 
     before = listening_sockets()
     start_ray(num_workers=2)
@@ -86,7 +86,7 @@ def ray_session():
 
 @pytest.mark.slow
 def test_same_seed_same_parameters_with_one_and_two_workers(ray_session):
-    from poet.workers import RayPool
+    from poet.learner.workers import RayPool
 
     local = LocalPool()
     reference, updates = run_iterations(local)
@@ -103,7 +103,7 @@ def test_same_seed_same_parameters_with_one_and_two_workers(ray_session):
 
 @pytest.mark.slow
 def test_killed_worker_gives_the_same_iteration(ray_session):
-    from poet.workers import RayPool
+    from poet.learner.workers import RayPool
 
     ray, _ = ray_session
     pool = RayPool(2)
@@ -136,7 +136,7 @@ def test_ray_listens_on_loopback_only(ray_session):
 
 
 def test_an_episode_does_not_depend_on_what_its_worker_ran_before():
-    from poet.workers import EpisodeSpec, PolicyBatch, RolloutWorker
+    from poet.learner.workers import EpisodeSpec, PolicyBatch, RolloutWorker
 
     batch = PolicyBatch(params=(np.zeros(NUM_PARAMETERS),), stats=(RunningStats(),), noise=0.05)
     plain = EpisodeSpec(policy=0, seed=3, encoding=(0.0,) * 8, terrain_seed=0, direction=1, settings=(("max_steps", 40),))

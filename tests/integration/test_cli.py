@@ -188,7 +188,7 @@ def test_old_layout_policy_is_refused_by_every_command_and_migrates(tmp_path):
 
 
 def test_evaluate_gives_every_terrain_seed_its_own_episodes():
-    from poet.evaluate import evaluate_policy_file
+    from poet.commands.evaluate import evaluate_policy_file
     from policies import PRETRAINED_FLAT
 
     # Plain stairs have no randomness: their two "terrain seeds" are one height map, so reusing the episode
@@ -201,10 +201,10 @@ def test_evaluate_gives_every_terrain_seed_its_own_episodes():
 
 
 def test_every_shipped_config_in_runs_loads_as_what_it_is():
-    from poet.config import load_config
+    from poet.records.config import load_config
     from poet.curricula.engine.run_config import budget_config
     from poet.curricula.parts.sources import load_grid
-    from poet.pretrain import PretrainConfig
+    from poet.learner.pretrain import PretrainConfig
     from terrains import load_encodings
 
     runs = ROOT / "runs"
@@ -228,7 +228,7 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
     from poet.curricula.parts.sources import load_region
 
     assert regions and all(load_region(str(path)) for path in regions)
-    from poet.bench import policy_goals
+    from poet.commands.bench import policy_goals
 
     assert policy_goals() == json.loads(goals.read_text()) and policy_goals()["tracking_rates"] == [-0.5, 0.5]
 

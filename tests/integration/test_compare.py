@@ -17,7 +17,7 @@ INIT = {"path": "policies/pretrained/a1_flat.npz", "metadata": {"kind": "snapsho
 
 def write_run(path, *, algorithm, seed, tests, budget=100, init=None, test_set=None, budget_name="tiny"):
     """A finished run directory: ``tests`` maps env steps to {terrain: [(distance, fell), ...]} (one agent)."""
-    from poet.curricula.engine.budget import Budget
+    from poet.records.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({
@@ -120,7 +120,7 @@ def test_each_run_is_scored_by_its_last_test_at_or_before_the_steps(sweep):
 
 
 def test_success_counts_episodes_that_stand_and_walk_the_distance(tmp_path):
-    from poet.analysis.metrics import SUCCESS_DISTANCE_M
+    from poet.records.scores import SUCCESS_DISTANCE_M
 
     d = SUCCESS_DISTANCE_M
     write_run(tmp_path / "a" / "seed_0", algorithm="a", seed=0, tests={

@@ -198,7 +198,7 @@ def test_a_worker_that_computes_otherwise_is_refused():
         pytest.skip("this CPU has no FMA: an unpinned worker computes as a pinned one")
     script = (
         "import ray\n"
-        "from poet.workers import RayPool\n"
+        "from poet.learner.workers import RayPool\n"
         "from envs.libm import LibmMismatch\n"
         "ray.init(num_cpus=1, include_dashboard=False, _node_ip_address='127.0.0.1', log_to_driver=False,\n"
         "         runtime_env={'env_vars': {'GLIBC_TUNABLES': 'glibc.cpu.hwcaps=-AVX512F'}})\n"

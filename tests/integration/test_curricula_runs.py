@@ -203,7 +203,7 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, 
 def test_a_runs_event_files_hold_its_tests_steps_and_teacher_state(seed_3_runs):
     import pandas as pd
 
-    from poet.analysis.metrics import success
+    from poet.records.scores import success
     from poet.curricula import answers
 
     out, done = seed_3_runs("adr")
@@ -437,7 +437,7 @@ def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
 def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
     from types import SimpleNamespace
 
-    from poet.curricula.engine.heldout import TEST_COLUMNS
+    from poet.records.scores import TEST_COLUMNS
     from poet.curricula.engine.loop import METRICS_COLUMNS, CurriculumRun
 
     # The checkpoint is at iteration 3; iteration 4 crossed the budget and had written the budget test of

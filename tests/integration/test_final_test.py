@@ -1,4 +1,4 @@
-"""poet.analysis.final_tests and ``poet final-test``: a tiny run's agents at its budget scored again on more episodes."""
+"""poet.commands.final_tests and ``poet final-test``: a tiny run's agents at its budget scored again on more episodes."""
 
 import csv
 import json
@@ -133,7 +133,7 @@ def test_runs_that_cannot_be_scored_are_refused_in_one_line(tmp_path, tiny_run):
 
 
 def test_the_settings_are_read_back_off_the_file(tmp_path):
-    from poet.analysis.final_tests import FinalTestSettings, taken_settings
+    from poet.commands.final_tests import FinalTestSettings, taken_settings
 
     path = tmp_path / "final_test.csv"
     assert taken_settings(path) is None

@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from poet.robustness import RobustnessError, cases, check_levels, episode_draws, policy_labels
+from poet.commands.robustness import RobustnessError, cases, check_levels, episode_draws, policy_labels
 from policies import PRETRAINED_FLAT
 from tests.helpers import run_poet
 

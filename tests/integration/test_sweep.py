@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from poet.sweep import (
+from poet.commands.sweep import (
     Sweep,
     SweepError,
     loop_time_left_s,
@@ -152,7 +152,7 @@ def write_progress_run(path, *, algorithm, seed, rows, budget=1000, checkpoint_c
     charging 100 steps per row to the minimal criterion and the rest to ARS updates (its free test steps left
     out), a hand-made test of distances 1 and 2 m at the last row (and 5 m on the broad set, which the status
     leaves out)."""
-    from poet.curricula.engine.budget import Budget
+    from poet.records.budget import Budget
 
     path.mkdir(parents=True)
     (path / "run.json").write_text(json.dumps({"algorithm": algorithm, "seed": seed,

@@ -64,7 +64,7 @@ def test_draw_command_is_seeded_and_covers_every_mode():
 ])
 def test_bad_command_settings_are_refused_by_the_env_and_the_pretraining_config(settings, message):
     from envs import A1TerrainEnv
-    from poet.pretrain import PretrainConfig
+    from poet.learner.pretrain import PretrainConfig
 
     with pytest.raises(ValueError, match=message):
         PretrainConfig(**settings)

@@ -1,13 +1,13 @@
-"""The one layering rule of configs (poet.config.layered) and the three places that stack configs with it."""
+"""The one layering rule of configs (poet.records.config.layered) and the three places that stack configs with it."""
 
 import json
 
 import pytest
 
-from poet.config import ConfigError, layered, load_config
+from poet.records.config import ConfigError, layered, load_config
 from poet.curricula.engine.run_config import resolve
-from poet.pretrain import PretrainConfig
-from poet.sweep import split_config
+from poet.learner.pretrain import PretrainConfig
+from poet.commands.sweep import split_config
 
 
 def test_later_layers_win_and_objects_merge_key_by_key():

@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from poet.ars import center_per_env
-from poet.config import ConfigError, to_dict
-from poet.curricula.engine.budget import Budget
+from poet.learner.ars import center_per_env
+from poet.records.config import ConfigError, to_dict
+from poet.records.budget import Budget
 from poet.curricula.engine.run_config import BUDGETS, budget_config, resolve
 from poet.curricula.engine.scoring import ScoreTable
 from poet.curricula.parts.archive import Archive
@@ -275,7 +275,7 @@ def test_criterion_with_one_distinct_agent_needs_no_second_set():
 
 
 def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_seeds():
-    from poet.curricula.engine.heldout import test_summary
+    from poet.records.scores import test_summary
 
     # (iteration, env_steps, agent, terrain, terrain_seed, episode, reward, distance_m, fell, final_heading_deg,
     # test_set, at_budget); a: lucky on seed 1 and fell on seed 2 (mean 1.1); b: 1.0 on both (mean 1.0).
@@ -292,7 +292,7 @@ def test_the_run_reports_a_population_by_an_agent_chosen_on_held_out_terrain_see
 
 
 def test_a_copy_of_an_episode_on_the_next_terrain_seed_is_not_held_out():
-    from poet.curricula.engine.heldout import test_summary
+    from poet.records.scores import test_summary
 
     # Plain stairs: the map is the same on every terrain seed and the test reuses episode seeds, so each
     # episode comes twice. a: 3.0 m on episode 0, a fall at 0.0 m on episode 1 (mean 1.5); b: 1.0 m always.

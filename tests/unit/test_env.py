@@ -7,7 +7,7 @@ from envs import OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, PROP
 from envs.a1 import EPISODE_STEPS
 from envs.commands import HEADING_GAIN
 from envs.rewards import THESIS_WEIGHTS
-from poet.rollout import ZeroPolicy, run_episode
+from poet.learner.rollout import ZeroPolicy, run_episode
 
 ROUGH = [0.5, 0.5, 0.3, 0.4, 0.4, 0.5, 0.2, 0.5]
 

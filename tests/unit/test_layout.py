@@ -1,15 +1,22 @@
-"""The shape of the code: no import cycle among the project's modules (imports inside functions count), the
-analysis package's one-way chain, no function of the product code longer than 100 lines, and the parser's
-commands (each one's --help: tests/integration/test_cli.py)."""
+"""The shape of the code: no import cycle among the project's modules (imports inside functions count, and so
+does the parent package's ``__init__`` that importing a module runs), the one-way layers of ``poet.LAYERS``, the
+analysis package's one-way chain, every module importable first in a fresh interpreter, ``poet --help`` without
+PyBullet or Ray, no function of the product code longer than 100 lines, and the parser's commands (each one's
+--help: tests/integration/test_cli.py)."""
 
 import ast
+import os
+import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+import pytest
 
 from tests.helpers import ROOT
 
 PACKAGES = ("poet", "envs", "policies", "terrains")
-ANALYSIS_CHAIN = ("statistics", "metrics", "runs", "archives", "curves", "final_tests", "comparisons", "plots")
+ANALYSIS_CHAIN = ("statistics", "metrics", "runs", "archives", "curves", "comparisons", "plots")
 
 
 def project_modules() -> dict[str, Path]:
@@ -26,13 +33,25 @@ def project_modules() -> dict[str, Path]:
     return modules
 
 
+def runtime_nodes(tree: ast.AST):
+    """Every node of ``tree`` but those under ``if TYPE_CHECKING:`` (imports for annotations, never run)."""
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, ast.If) and getattr(node.test, "id", getattr(node.test, "attr", None)) == "TYPE_CHECKING":
+            yield from (n for child in node.orelse for n in [child, *runtime_nodes(child)])
+            continue
+        yield node
+        yield from runtime_nodes(node)
+
+
 def imports_of(name: str, path: Path, modules: dict) -> set[str]:
-    """The project modules that ``name`` imports anywhere in its file, inside functions too."""
+    """The project modules that ``name`` imports anywhere in its file, inside functions too, with the packages
+    above each (importing ``a.b.c`` runs ``a/__init__`` and ``a/b/__init__`` first), but for ``name``'s own."""
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    own = {".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)}
     found = set()
     if path.suffix != ".py":
         return found
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in runtime_nodes(ast.parse(path.read_text())):
         targets = []
         if isinstance(node, ast.Import):
             targets = [alias.name for alias in node.names]
@@ -44,8 +63,9 @@ def imports_of(name: str, path: Path, modules: dict) -> set[str]:
         for target in targets:
             while target and target not in modules:
                 target = target.rpartition(".")[0]
-            if target and target != name:
+            while target and target != name and target not in own:
                 found.add(target)
+                target = target.rpartition(".")[0]
     return found
 
 
@@ -86,11 +106,68 @@ def test_find_cycle_finds_one_and_only_one_that_is_there():
     assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
 
 
+def test_the_graph_counts_parent_packages_and_skips_annotation_imports(tmp_path):
+    (tmp_path / "a.py").write_text("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import p.q\n"
+                                   "import p.r.s\n")
+    modules = {"a": tmp_path / "a.py", "p": tmp_path, "p.q": tmp_path, "p.r": tmp_path, "p.r.s": tmp_path}
+    assert imports_of("a", tmp_path / "a.py", modules) == {"p", "p.r", "p.r.s"}
+
+
 def test_no_import_cycle_among_the_project_modules():
     graph = import_graph()
     assert len(graph) > 80 and "poet.curricula.engine.loop" in graph["poet.cli.runs"]  # the graph is read
+    assert {"poet.curricula", "poet.curricula.engine"} <= graph["poet.cli.runs"]  # parent packages are edges
     cycle = find_cycle(graph)
     assert cycle is None, " -> ".join(cycle)
+
+
+def layer_of(module: str) -> int:
+    """The index in ``poet.LAYERS`` of the longest layer name that is ``module`` or a package above it."""
+    from poet import LAYERS
+
+    best = None
+    for index, names in enumerate(LAYERS):
+        for name in names:
+            if (module == name or module.startswith(name + ".")) and (best is None or len(name) > len(best[1])):
+                best = (index, name)
+    assert best is not None, f"{module} is in no layer of poet.LAYERS"
+    return best[0]
+
+
+def test_layers_import_only_downwards():
+    upward = []
+    for name, imported in import_graph().items():
+        if name == "policies._forward":
+            continue
+        mine = layer_of(name)
+        upward += [f"{name} -> {other}" for other in sorted(imported) if layer_of(other) > mine]
+    assert not upward, upward
+
+
+def test_layer_of_takes_the_longest_name():
+    assert layer_of("poet.curricula.engine.loop") < layer_of("poet.curricula") < layer_of("poet.curricula.teachers")
+    assert layer_of("poet") < layer_of("terrains.generate") < layer_of("poet.cli.runs")
+
+
+@pytest.mark.slow
+def test_every_module_imports_first_in_a_fresh_interpreter():
+    names = sorted(n for n, p in project_modules().items() if p.suffix == ".py" and n != "poet.__main__")
+
+    def fresh(name):
+        done = subprocess.run([sys.executable, "-c", f"import {name}"], cwd=ROOT, capture_output=True, text=True,
+                              env={**os.environ, "PYTHONWARNINGS": "ignore"})
+        return name, done.returncode, (done.stderr.strip().splitlines() or [""])[-1]
+
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
+        failed = [f"{name}: {why}" for name, code, why in pool.map(fresh, names) if code != 0]
+    assert len(names) > 80 and not failed, failed
+
+
+def test_poet_help_loads_neither_pybullet_nor_ray():
+    script = ("import sys\nfrom poet.cli import main\ntry:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+              "print(sorted(m for m in ('pybullet', 'ray', 'envs', 'poet.learner') if m in sys.modules))")
+    done = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert done.stdout.strip().splitlines()[-1] == "[]"
 
 
 def test_the_analysis_package_is_a_one_way_chain():
@@ -98,10 +175,9 @@ def test_the_analysis_package_is_a_one_way_chain():
     for index, module in enumerate(ANALYSIS_CHAIN):
         later = {f"poet.analysis.{m}" for m in ANALYSIS_CHAIN[index + 1:]}
         assert not graph[f"poet.analysis.{module}"] & later, module
-    # The library below the analysis reads only its leaf (the success rule), never runs or comparisons.
-    for name, imported in graph.items():
-        if name.startswith(("poet.curricula", "envs", "terrains", "policies")):
-            assert {m for m in imported if m.startswith("poet.analysis")} <= {"poet.analysis.metrics"}, name
+    # The analysis reads run directories: it scores nothing itself and runs no episode.
+    for module in ANALYSIS_CHAIN:
+        assert not {m for m in graph[f"poet.analysis.{module}"] if m.startswith(("poet.learner", "envs"))}, module
 
 
 def test_no_function_of_the_product_code_is_longer_than_100_lines():
@@ -141,7 +217,7 @@ def test_the_parser_has_every_command():
 
 # What experiment scripts may import from the project: a package's exports (its __all__) and these modules,
 # whose functions the docs name.
-PUBLIC_MODULES = {"poet.evaluate", "poet.rollout", "poet.workers", "poet.sweep", "poet.robustness",
+PUBLIC_MODULES = {"poet.commands.evaluate", "poet.learner.rollout", "poet.learner.workers", "poet.commands.sweep", "poet.commands.robustness",
                   *(f"poet.analysis.{name}" for name in ANALYSIS_CHAIN)}
 PUBLIC_PACKAGES = {"poet", "poet.analysis", "poet.curricula", "envs", "policies", "terrains"}
 

@@ -27,7 +27,7 @@ def test_learnability_is_p_times_one_minus_p_of_the_success_rate():
 
 
 def test_the_success_distance_is_the_test_sets():
-    from poet.analysis.metrics import SUCCESS_DISTANCE_M
+    from poet.records.scores import SUCCESS_DISTANCE_M
 
     assert level_scores.SUCCESS_DISTANCE_M == SUCCESS_DISTANCE_M
 
@@ -62,8 +62,8 @@ def test_level_numbers_collect_each_levels_rollouts_and_update_share():
 
 def test_ars_reports_each_envs_share_of_the_update():
     """A pair on two envs: each env's share is update_size over its own directions at the step's scale."""
-    from poet.ars import ARSConfig, Pair, ars_iteration
-    from poet.workers import perturbation
+    from poet.learner.ars import ARSConfig, Pair, ars_iteration
+    from poet.learner.workers import perturbation
 
     class Pool:  # returns made-up outcomes: objective = direction index * sign
         def run(self, batch, specs):
@@ -85,7 +85,7 @@ def test_ars_reports_each_envs_share_of_the_update():
     minus = np.array([d.objective[1] for d in update.directions])
     deltas = np.stack([perturbation(5, 0, 0, d, config.trainable) for d in range(4)])
     # sigma_R of the kept rewards after centring per env, as ARS computes it
-    from poet.ars import center_per_env
+    from poet.learner.ars import center_per_env
 
     cp, cm = center_per_env(plus, minus, chosen)
     top = np.argsort(-np.maximum(cp, cm), kind="stable")[:2]
@@ -110,7 +110,7 @@ def test_kicked_rollouts_are_left_out_of_a_levels_numbers():
 
 
 def test_an_episode_knows_whether_the_strong_push_came(flat_env):
-    from poet.rollout import ZeroPolicy, run_episode
+    from poet.learner.rollout import ZeroPolicy, run_episode
 
     flat_env.configure(max_steps=60, push_force=None, push_time=None, strong_push_probability=0.0)
     assert not run_episode(flat_env, ZeroPolicy(), seed=0).kicked

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from poet.curricula.engine.budget import Budget
+from poet.records.budget import Budget
 from poet.curricula.engine.run_config import budget_config
 from poet.curricula.engine.school import School
 from poet.curricula.interface.teacher import Rollout, StepResult

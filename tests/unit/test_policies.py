@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from envs import OBSERVATION_SIZE
-from poet.rollout import run_episode
+from poet.learner.rollout import run_episode
 from policies import GRUPolicy, Normalizer, PolicyFileError, RunningStats, load_policy, save_policy
 from policies.files import atomic_save_npz
 from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, unflatten
@@ -199,7 +199,7 @@ def test_policy_before_steering_is_the_old_one_migrated_exactly():
 
 def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
     from envs import A1TerrainEnv
-    from poet.rollout import run_episode
+    from poet.learner.rollout import run_episode
     from policies import PRETRAINED_FLAT, PRETRAINED_FLAT_NO_STEERING, GRUPolicy, Normalizer, load_policy
 
     params, stats, metadata = load_policy(PRETRAINED_FLAT)
@@ -228,7 +228,7 @@ def test_shipped_pretrained_policy_loads_walks_and_turns_on_command():
 
 def test_shipped_open_generalist_comes_from_the_flagship_run_and_walks_on_stairs():
     from envs import A1TerrainEnv
-    from poet.rollout import run_episode
+    from poet.learner.rollout import run_episode
     from policies import PRETRAINED_FLAT_NO_STEERING, PRETRAINED_OPEN_GENERALIST, GRUPolicy, Normalizer, load_policy
     from terrains.test_set import default_test_set
 

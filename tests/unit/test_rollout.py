@@ -3,7 +3,7 @@ import pytest
 
 from envs.commands import HEADING_GAIN
 from envs.observation import OBSERVATION_SLICES
-from poet.rollout import TRACKING_SKIP_STEPS, Shaping, ZeroPolicy, run_episode
+from poet.learner.rollout import TRACKING_SKIP_STEPS, Shaping, ZeroPolicy, run_episode
 
 
 class SwayPolicy(ZeroPolicy):

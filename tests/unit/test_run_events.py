@@ -1,10 +1,10 @@
-"""poet.run_events: the event writer's resume rule and the archive's spread picture, on hand-made files."""
+"""poet.records.run_events: the event writer's resume rule and the archive's spread picture, on hand-made files."""
 
 import csv
 
 import numpy as np
 
-from poet.run_events import SPREAD_MARGIN, SPREAD_PANEL, NoEvents, RunEvents, archive_spread_image, run_events
+from poet.records.run_events import SPREAD_MARGIN, SPREAD_PANEL, NoEvents, RunEvents, archive_spread_image, run_events
 from terrains import ENCODING_NAMES
 from tests.helpers import event_scalars
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
-from poet.curricula.engine.budget import Budget
+from poet.records.budget import Budget
 from poet.curricula.engine.school import School, iteration_rng
 from poet.curricula.interface.teacher import Rollout, ScoresAgents, StepResult
 from poet.curricula.parts.archive import Archive

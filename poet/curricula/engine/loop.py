@@ -37,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.config import ConfigError
-from poet.curricula.engine.budget import PURPOSES, Budget
-from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests, test_scalars
+from poet.records.config import ConfigError
+from poet.records.budget import PURPOSES, Budget
+from poet.curricula.engine.heldout import HeldOutTests
+from poet.records.scores import TEST_COLUMNS, test_scalars
 from poet.curricula.engine.run_config import resolve, stored_config
 from poet.curricula.engine.school import School, iteration_rng, lesson_numbers
 from poet.curricula.engine.state import StateError, decode, encode
@@ -47,8 +48,8 @@ from poet.curricula.interface.teacher import ScoresAgents
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
-from poet.run_events import NoEvents, archive_spread_image, run_events
-from poet.rundir import (
+from poet.records.run_events import NoEvents, archive_spread_image, run_events
+from poet.records.rundir import (
     RunDirectoryError,
     append_csv,
     csv_header,

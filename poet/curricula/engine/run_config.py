@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import dataclasses
 
-from poet.ars import ARSConfig
-from poet.config import ConfigError, from_dict, layered, to_dict
-from poet.training_settings import TrainingSettings
+from poet.learner.ars import ARSConfig
+from poet.records.config import ConfigError, from_dict, layered, to_dict
+from poet.learner.training_settings import TrainingSettings
+from poet.records.budget import BUDGETS
 
 
 @dataclasses.dataclass
@@ -89,24 +90,6 @@ class CurriculumConfig(TrainingSettings):
         return {"reward": self.reward, "random_pushes": False, "randomize_friction": True,
                 "strong_push_probability": 0.0, "start_yaw_range": 0.0, "heading_gain": self.heading_gain,
                 "max_steps": self.episode_steps}
-
-
-# Budgets: what a run may spend, and the scale of the algorithms that fits it (keys as in a config).
-BUDGETS = {
-    "smoke": {"budget_env_steps": 60_000, "population": 2, "children": 4, "ars_steps": 1, "eval_episodes": 1,
-              "ars": {"directions": 4, "top_directions": 2}, "test_every": 2, "test_episodes": 1,
-              "test_terrain_seeds": 1, "transfer_every": 2},
-    "quick": {"budget_env_steps": 1_300_000},
-    # The long settings with a budget where the long runs' open generalist led domain randomisation by more than
-    # one test moves from the next (0.5 m over the last 1 M steps): experiments/scripts/medium_budget.py.
-    "medium": {"budget_env_steps": 4_000_000, "population": 16, "children": 16, "ars_steps": 3,
-               "test_every": 5, "test_episodes": 2},
-    "long": {"budget_env_steps": 20_000_000, "population": 16, "children": 16, "ars_steps": 3,
-             "test_every": 5, "test_episodes": 2},
-    "thesis": {"budget_env_steps": 900_000_000, "population": 32, "children": 32, "ars_steps": 10,
-               "ars": {"directions": 32, "top_directions": 16}, "test_every": 10, "test_episodes": 2,
-               "transfer_every": 1},
-}
 
 
 def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfig, dict]:

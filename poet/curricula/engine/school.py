@@ -4,7 +4,7 @@
 the rollout pool, the budget every episode is charged to, the archive of
 every env the run trained on, the hand-made grid, and the init policy.  A
 teacher makes envs, copies the init agent and scores agents through it;
-the engine runs lessons through ``School.train`` (ARS, ``poet.ars``).
+the engine runs lessons through ``School.train`` (ARS, ``poet.learner.ars``).
 
 Every random choice a teacher makes comes from the iteration's ``rng``
 (``poet.curricula.engine.loop``); evaluation episodes have fixed seeds
@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from poet.ars import Pair, ars_iteration
-from poet.curricula.engine.budget import PURPOSES, Budget
+from poet.learner.ars import Pair, ars_iteration
+from poet.records.budget import PURPOSES, Budget
 from poet.curricula.engine.scoring import EpisodeJob, ScoreTable, run_jobs, score_agents
 from poet.curricula.interface.teacher import Lesson, Rollout, StepResult
 from poet.curricula.parts.archive import Archive

@@ -13,9 +13,9 @@ import dataclasses
 
 import numpy as np
 
-from poet.ars import _settings_tuple
-from poet.rollout import Shaping
-from poet.workers import EpisodeSpec, PolicyBatch
+from poet.learner.ars import _settings_tuple
+from poet.learner.rollout import Shaping
+from poet.learner.workers import EpisodeSpec, PolicyBatch
 
 
 @dataclasses.dataclass

@@ -26,12 +26,13 @@ from __future__ import annotations
 
 import abc
 import dataclasses
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from poet.curricula.parts.environment import Environment
-from poet.curricula.parts.population import Agent
+if TYPE_CHECKING:  # the interface names the parts' types; the parts build on the interface
+    from poet.curricula.parts.environment import Environment
+    from poet.curricula.parts.population import Agent
 
 
 @dataclasses.dataclass

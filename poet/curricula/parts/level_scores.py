@@ -6,7 +6,7 @@ direction, so every level it touches gets a handful of perturbed episodes
 for free.  From them:
 
 * ``learnability``: p (1 - p), with p the level's success rate (no fall and
-  at least ``poet.analysis.metrics.SUCCESS_DISTANCE_M``), highest at p = 1/2: a
+  at least ``poet.records.scores.SUCCESS_DISTANCE_M``), highest at p = 1/2: a
   level the agent sometimes masters (Rutherford et al. 2024, "sampling for
   learnability");
 * ``regret``: the best return ever seen on the level minus its mean return
@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from envs import portable_math
-from poet.analysis.metrics import SUCCESS_DISTANCE_M  # noqa: F401 (the threshold, named in the docs)
-from poet.analysis.metrics import success as episode_success  # the one success rule, the test sets' too
+from poet.learner.ars import update_size  # noqa: F401 (a level score's arithmetic, named here for the teachers)
+from poet.records.scores import SUCCESS_DISTANCE_M  # noqa: F401 (the threshold, named in the docs)
+from poet.records.scores import success as episode_success  # the one success rule, the test sets' too
 
 LEVEL_SCORES = ("learnability", "regret", "update_norm")
 
@@ -51,11 +51,6 @@ def regret(best_return: float, mean_return: float) -> float:
     return float(best_return - mean_return)
 
 
-def update_size(deltas, plus, minus, *, scale: float) -> float:
-    """``scale`` |sum_k (plus_k - minus_k) deltas_k|: ``deltas`` (n, P), ``plus`` and ``minus`` (n,)."""
-    deltas = np.asarray(deltas, dtype=np.float64).reshape(len(plus), -1)
-    differences = np.asarray(plus, dtype=np.float64) - np.asarray(minus, dtype=np.float64)
-    return float(abs(scale) * portable_math.norm(portable_math.combine(differences, deltas)))
 
 
 def check_level_score(name: str) -> None:

@@ -3,7 +3,7 @@
 ``sequential`` (the thesis's way): each ARS step on one env of the list,
 the envs taken in turn across iterations (``turn`` counts the steps taken
 so far).  ``batched``: every step over the whole list, each direction on
-one of its envs, rewards centred per env (``poet.ars``).  Both spend the
+one of its envs, rewards centred per env (``poet.learner.ars``).  Both spend the
 same steps per iteration.
 """
 

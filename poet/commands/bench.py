@@ -102,7 +102,7 @@ def bench_env(*, steps: int = 1200, rounds: int = 5, seed: int = 0) -> dict:
 
 def _episodes_in_process(params, stats, seeds) -> None:
     from envs import A1TerrainEnv
-    from poet.rollout import run_episode
+    from poet.learner.rollout import run_episode
     from policies import GRUPolicy, Normalizer
 
     env = A1TerrainEnv(random_pushes=True, randomize_friction=True)
@@ -144,8 +144,8 @@ def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1, 
     """
     import timeit
 
-    from poet.ars import ARSConfig, Pair, ars_iteration
-    from poet.workers import LocalPool, RayPool, start_ray
+    from poet.learner.ars import ARSConfig, Pair, ars_iteration
+    from poet.learner.workers import LocalPool, RayPool, start_ray
     from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, RunningStats, load_policy
     from policies.network import NUM_PARAMETERS
 
@@ -226,7 +226,7 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0, heading_gain
     Choose a policy on other seeds than the ones it is reported on.
     """
     from envs.commands import HEADING_GAIN
-    from poet.evaluate import evaluate_policy_file
+    from poet.commands.evaluate import evaluate_policy_file
     from terrains import FLAT
 
     gain = HEADING_GAIN if heading_gain is None else heading_gain
@@ -307,7 +307,7 @@ def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float =
     """
     from envs import A1TerrainEnv
     from envs.a1 import POLICY_HZ
-    from poet.rollout import run_episode
+    from poet.learner.rollout import run_episode
     from policies import GRUPolicy, Normalizer, load_policy
 
     params, stats, _ = load_policy(policy_path)
@@ -362,13 +362,13 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
     """
     import tempfile
 
-    from poet.curricula.engine.budget import Budget
+    from poet.records.budget import Budget
     from poet.curricula.engine.loop import CurriculumRun
     from poet.curricula.parts.archive import Archive
     from poet.curricula.parts.population import Member, Population
     from poet.curricula.parts.sources import load_grid
     from poet.curricula.teachers.open_poet import OpenPoet, State
-    from poet.workers import make_pool
+    from poet.learner.workers import make_pool
 
     cells = [c for c in load_grid() if c["level"] in (3, 4)][:pairs]
     with tempfile.TemporaryDirectory() as folder:
@@ -431,7 +431,7 @@ def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = Non
     from poet.curricula.engine.scoring import score_agents
     from poet.curricula.parts.environment import Environment
     from poet.curricula.teachers.specialists import Specialists
-    from poet.workers import make_pool
+    from poet.learner.workers import make_pool
 
     with tempfile.TemporaryDirectory() as folder:
         overrides = {**(config_overrides or {}), **({"grid_file": str(grid_file)} if grid_file else {})}

@@ -31,7 +31,7 @@ from poet.analysis.comparisons import (
 )
 from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
-from poet.rundir import FINAL_TEST
+from poet.records.rundir import FINAL_TEST
 
 PAGE = "index.html"
 # The rollouts' GIFs: small and at 12 frames per second, since rendering them is most of a report's time.
@@ -73,7 +73,7 @@ def comparison_point(runs: list[dict]) -> tuple[int, list[dict], str]:
 
 def final_runs(compared: list[dict]) -> list[dict] | None:
     """The compared runs scored by their final test, if every one of them has taken it with one setting."""
-    from poet.analysis.final_tests import settings_of
+    from poet.records.scores import settings_of
 
     if not all((run["path"] / FINAL_TEST).is_file() for run in compared):
         return None
@@ -279,7 +279,7 @@ def _archive_section(runs: list[dict]) -> str:
 def _start_rollouts(pool, runs, at_steps, folder: Path):
     """Start rendering each algorithm's best agent on the hardest hand-made terrain; returns what
     ``_rollout_section`` needs, or None without a hand-made test set."""
-    from poet.render import render_gif
+    from poet.commands.render import render_gif
 
     if "handmade" not in available_test_sets(runs):
         return None

@@ -22,8 +22,8 @@ import sys
 import time
 from pathlib import Path
 
-from poet.config import layered
-from poet.rundir import run_progress, run_status
+from poet.records.config import layered
+from poet.records.rundir import run_progress, run_status
 
 SWEEP_FILE = "sweep.json"
 SWEEP_KIND = "poet-sweep"
@@ -243,7 +243,7 @@ def is_sweep(path) -> bool:
 
 def sweep_progress(out) -> list[dict]:
     """One row per run of the sweep in ``out`` (in ``sweep.json``'s order): ``algorithm``, ``seed`` and
-    ``poet.rundir.run_progress``'s numbers.  Reads only; SweepError if ``out`` holds no readable sweep."""
+    ``poet.records.rundir.run_progress``'s numbers.  Reads only; SweepError if ``out`` holds no readable sweep."""
     out = Path(out)
     try:
         stored = json.loads((out / SWEEP_FILE).read_text())

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from poet.rollout import NO_SHAPING, Shaping
+from poet.learner.rollout import NO_SHAPING, Shaping
 from policies.network import NUM_PARAMETERS, GRUPolicy
 from policies.normalizer import Normalizer, RunningStats
 
@@ -128,7 +128,7 @@ class RolloutWorker:
         return GRUPolicy(params, Normalizer(batch.stats[spec.policy]))
 
     def run(self, batch: PolicyBatch, spec: EpisodeSpec) -> EpisodeOutcome:
-        from poet.rollout import run_episode
+        from poet.learner.rollout import run_episode
 
         started = time.perf_counter()
         self.env.configure(**{**self._default_settings, **dict(spec.settings)})

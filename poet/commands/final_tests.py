@@ -25,30 +25,17 @@ import dataclasses
 import os
 from pathlib import Path
 
-from poet.analysis.metrics import success
-from poet.config import ConfigError
-from poet.curricula.engine.heldout import TEST_COLUMNS, HeldOutTests
+from poet.records.scores import success
+from poet.records.config import ConfigError
+from poet.curricula.engine.heldout import HeldOutTests
+from poet.records.scores import TEST_COLUMNS, FinalTestSettings, settings_of  # noqa: F401 (the command's names)
 from poet.curricula.parts.population import Agent
-from poet.rundir import FINAL_TEST, RunDirectoryError, read_run_json, start_csv
+from poet.records.rundir import FINAL_TEST, RunDirectoryError, read_run_json, start_csv
 
 AGENTS_AT_BUDGET = "agents_at_budget"
 
 class FinalTestError(RunDirectoryError):
     """A run that cannot be scored, or whose final test was taken with other settings; one line."""
-
-
-@dataclasses.dataclass(frozen=True)
-class FinalTestSettings:
-    handmade_seeds: int = 8  # terrain seeds per hand-made terrain
-    broad_seeds: int = 2  # terrain seeds per broad terrain
-    episodes: int = 2  # episodes per terrain seed
-    hard_seeds: int = 3  # terrain seeds per terrain of the hard set; 0 leaves it out
-
-    def __post_init__(self):
-        for key, value in dataclasses.asdict(self).items():
-            least = 0 if key == "hard_seeds" else 1
-            if int(value) < least:
-                raise ConfigError(f"{key.replace('_', '-')} must be at least {least}, got {value}")
 
 
 def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
@@ -73,14 +60,6 @@ def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
     return agents, iteration, env_steps
 
 
-def settings_of(rows) -> FinalTestSettings:
-    """The settings a final test's rows (a DataFrame with ``TEST_COLUMNS``) were taken with; ValueError or
-    KeyError if they do not say."""
-    seeds = rows.groupby(["test_set", "terrain"])["terrain_seed"].nunique().groupby("test_set").max()
-    return FinalTestSettings(handmade_seeds=int(seeds.get("handmade", 0)), broad_seeds=int(seeds.get("broad", 0)),
-                             episodes=int(rows["episode"].max()) + 1, hard_seeds=int(seeds.get("hard", 0)))
-
-
 def taken_settings(path) -> FinalTestSettings | None:
     """The settings a ``final_test.csv`` was taken with, read off its rows; None if it does not exist."""
     import pandas as pd
@@ -102,7 +81,7 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
 
     import pandas as pd
 
-    from poet.config import ConfigError
+    from poet.records.config import ConfigError
     from poet.curricula.engine.run_config import resolve
     from terrains.test_set import named_test_set
 

@@ -26,9 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from envs.commands import check_command_settings
-from poet.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
-from poet.config import ConfigError, from_dict, to_dict
-from poet.rundir import (
+from poet.learner.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
+from poet.records.config import ConfigError, from_dict, to_dict
+from poet.records.rundir import (
     RunDirectoryError,
     read_checkpoint,
     read_run_json,
@@ -39,8 +39,8 @@ from poet.rundir import (
     write_checkpoint,
     write_run_json,
 )
-from poet.training_settings import TrainingSettings
-from poet.workers import EpisodeSpec, PolicyBatch
+from poet.learner.training_settings import TrainingSettings
+from poet.learner.workers import EpisodeSpec, PolicyBatch
 from policies.files import load_policy, save_policy
 from policies.network import NUM_PARAMETERS
 from policies.normalizer import RunningStats
@@ -211,7 +211,7 @@ class Pretraining:
     def run(self, pool, *, progress: bool = True, tensorboard: bool = True) -> dict:
         from tqdm import tqdm
 
-        from poet.run_events import run_events
+        from poet.records.run_events import run_events
 
         state = self._load_checkpoint() if self.resume else self._start_fresh(pool)
         # Events past the checkpoint (an attempt killed before its next checkpoint) are hidden from readers.

@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.ars import _settings_tuple
-from poet.workers import EpisodeSpec, PolicyBatch
+from poet.learner.ars import _settings_tuple
+from poet.learner.workers import EpisodeSpec, PolicyBatch
 from terrains import FLAT
 
 ROUGHNESS_TYPES = {"mountains": 0, "steps": 2, "hills": 4, "stairs": 6}  # encoding index of the main parameter

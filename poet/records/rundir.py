@@ -195,7 +195,7 @@ def run_status(run_dir: Path) -> dict:
     A run without a checkpoint whose ``metrics.csv`` reaches its budget is finished (a finished run's
     checkpoint may leave the tree); without one and short of it, it was killed before its first checkpoint.
     """
-    from poet.curricula.engine.budget import Budget
+    from poet.records.budget import Budget
 
     run_dir = Path(run_dir)
     if not (run_dir / "run.json").is_file():
@@ -211,7 +211,7 @@ def run_status(run_dir: Path) -> dict:
             "budget": budget.limit}
 
 
-FINAL_TEST = "final_test.csv"  # the final agents' scores, written by poet final-test (poet.analysis.final_tests)
+FINAL_TEST = "final_test.csv"  # the final agents' scores, written by poet final-test (poet.commands.final_tests)
 
 
 def run_progress(run_dir: Path) -> dict:
@@ -222,7 +222,7 @@ def run_progress(run_dir: Path) -> dict:
     ``steps_*`` columns, ``budget.CHARGED``; the rest went to the minimal criterion, evaluations and transfers;
     NaN without those columns), and ``final_tested``, whether ``poet final-test`` has scored it
     (``FINAL_TEST``)."""
-    from poet.curricula.engine.budget import CHARGED
+    from poet.records.budget import CHARGED
 
     run_dir = Path(run_dir)
     out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan"),

@@ -8,7 +8,7 @@ from __future__ import annotations
 import dataclasses
 
 from envs.commands import HEADING_GAIN
-from poet.ars import ARSConfig
+from poet.learner.ars import ARSConfig
 
 
 @dataclasses.dataclass
@@ -47,8 +47,8 @@ class TrainingSettings:
             raise ValueError("eval_episodes and episode_steps must be at least 1")
 
     def shaping(self, *, reward_shift: float = 0.0):
-        """The objective's shaping (``poet.rollout.Shaping``) these settings give."""
-        from poet.rollout import Shaping
+        """The objective's shaping (``poet.learner.rollout.Shaping``) these settings give."""
+        from poet.learner.rollout import Shaping
 
         return Shaping(fall_penalty=self.fall_penalty, reward_shift=reward_shift,
                        progress_weight=self.progress_weight, progress_cap=self.progress_cap,

@@ -30,9 +30,8 @@ import dataclasses
 import numpy as np
 
 from envs import portable_math
-from poet.curricula.parts.level_scores import update_size
-from poet.rollout import NO_SHAPING, Shaping
-from poet.workers import EpisodeSpec, PolicyBatch, perturbation
+from poet.learner.rollout import NO_SHAPING, Shaping
+from poet.learner.workers import EpisodeSpec, PolicyBatch, perturbation
 
 
 @dataclasses.dataclass
@@ -95,7 +94,7 @@ class Pair:
     """A policy and the episodes it is optimised on.
 
     ``settings`` are env settings (pushes, friction, reward); ``shaping``
-    turns the env reward into the optimised objective (``poet.rollout.Shaping``).
+    turns the env reward into the optimised objective (``poet.learner.rollout.Shaping``).
     """
 
     params: np.ndarray
@@ -153,7 +152,7 @@ class PairUpdate:
     directions: tuple = ()  # DirectionResult per direction, in direction order
     update_norm: float = 0.0  # |new params - params|: the size of the step the directions made
     # Per env (index in ``Pair.envs``): the size of the step its directions alone would make, all of them, kept
-    # or not, at the step's scale (``poet.curricula.parts.level_scores.update_size``).
+    # or not, at the step's scale (``update_size``).
     env_update_norms: tuple = ()
 
 
@@ -285,3 +284,10 @@ def evaluate_policies(pool, params_list, stats_list, episodes: list[dict]) -> li
         for e in episodes
     ]
     return pool.run(batch, specs)
+
+
+def update_size(deltas, plus, minus, *, scale: float) -> float:
+    """``scale`` |sum_k (plus_k - minus_k) deltas_k|: ``deltas`` (n, P), ``plus`` and ``minus`` (n,)."""
+    deltas = np.asarray(deltas, dtype=np.float64).reshape(len(plus), -1)
+    differences = np.asarray(plus, dtype=np.float64) - np.asarray(minus, dtype=np.float64)
+    return float(abs(scale) * portable_math.norm(portable_math.combine(differences, deltas)))

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Issue 52's single-change measurements of the student: domain randomisation on the whole box (`poet run
+# random`) at quick, seeds 0-2, each variant one config of runs/student/ on top of today's settings, from a
+# worktree pinned at one commit of main, each run on one core without Ray, then its final test (576 episodes:
+# hand-made, broad, hard). The reference (no change) is results/hard_comparison/quick/random, seeds 0-4.
+#   experiments/student/run.sh lane K     lane K of 2 (the jobs whose index is K-1 mod 2), started or resumed
+#   experiments/student/run.sh all        both lanes in the background; again after a stop: it resumes
+# Runs go to results/student/quick/VARIANT/seed_SEED with their log beside them.
+. "$(dirname "$0")/../pinned_worktree.sh"
+commit=6c13e7e
+pin=$root/outputs/pinned/$commit
+pinned_worktree $commit "$pin" || exit 1
+variants=${VARIANTS:-"step_0.01 step_0.01_noise_0.02 fall_penalty_30 top_8 population_16"}
+seeds=${SEEDS:-"0 1 2"}
+
+finished() { [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null) | grep -q "^all 1 run(s) finished"; }
+
+one() {  # train (or resume) and final-test one run
+  local variant=$1 seed=$2 out=$root/results/student/quick/$1/seed_$2
+  mkdir -p "$(dirname "$out")"
+  (
+    cd "$pin" && . .venv/bin/activate
+    if ! finished "$out"; then
+      if [ -f "$out/run.json" ]; then
+        poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1 || exit 1
+      else
+        poet run random --budget quick --config "$root/runs/student/$variant.json" --seed "$seed" --out "$out" \
+          --local --no-progress > "$out.log" 2>&1 || exit 1
+      fi
+    fi
+    [ -f "$out/final_test.csv" ] || poet final-test "$out" --local >> "$out.log" 2>&1
+  )
+}
+
+case ${1:-} in
+  lane)
+    index=0
+    for variant in $variants; do
+      for seed in $seeds; do
+        if [ $((index % 2)) -eq $(( ${2:?lane 1 or 2} - 1 )) ]; then
+          echo "$(date -u +%FT%TZ) lane $2: $variant seed $seed"
+          one "$variant" "$seed" || echo "$(date -u +%FT%TZ) lane $2: $variant seed $seed failed, see its log"
+        fi
+        index=$((index + 1))
+      done
+    done ;;
+  all)
+    mkdir -p "$root/outputs"
+    for lane in 1 2; do nohup "$0" lane $lane >> "$root/outputs/student_lane$lane.log" 2>&1 & done ;;
+  *) sed -n '2,8p' "$0"; exit 2 ;;
+esac
