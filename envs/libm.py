@@ -11,7 +11,7 @@ A process started with ``GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX,...``
 (``PINNED_TUNABLE``) has glibc treat those extensions as absent, so the SSE2
 variant runs on every x86-64 CPU.  glibc reads the variable only at
 start-up, so ``pin_by_reexec`` starts the ``poet`` command again with it
-set, and Ray workers are started with it (``poet.workers``).  Whether a
+set, and Ray workers are started with it (``poet.learner.workers``).  Whether a
 process is pinned is read from the environment it started with
 (``/proc/self/environ``), not from ``os.environ``, which a process may
 change after glibc has chosen.
