@@ -8,7 +8,8 @@ first; ``tests/unit/test_layout.py`` holds the code to it):
 * ``poet.records``: what a run writes and reads (settings from JSON, run directories, event files, the budget,
   the success rule and test summaries);
 * ``poet.learner``: rollouts, workers, ARS and pre-training;
-* ``poet.curricula``: the teacher interface, the parts teachers are built from, the engine that runs them (and
+* ``poet.curricula``: the parts teachers are built from (environments, agents, archives, ...), the teacher
+  interface (what a teacher implements, its lessons and its state's codec), the engine that runs teachers (and
   the package's exports), the built-in teachers;
 * ``poet.analysis``: reading run directories (statistics, curves, comparisons, plots);
 * ``poet.commands``: the back-ends of the commands beyond training (evaluate, render, robustness, bench,
@@ -25,8 +26,8 @@ LAYERS = (
     ("policies",),
     ("poet.records",),
     ("poet.learner",),
-    ("poet.curricula.interface",),
     ("poet.curricula.parts",),
+    ("poet.curricula.interface",),
     ("poet.curricula.engine",),
     ("poet.curricula",),
     ("poet.curricula.teachers",),

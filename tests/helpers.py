@@ -136,8 +136,13 @@ def kill_processes_mentioning(text: str) -> None:
                 pass
 
 
-ALGORITHMS = ("specialists", "generalist", "open-poet", "close-poet", "open-generalist", "random", "levels", "ramp",
-              "alp-gmm", "adr", "plr", "accel", "sfl")
+def _builtin_algorithms() -> tuple:
+    from poet.curricula.interface.registry import BUILTIN  # the one list of the built-in teachers
+
+    return tuple(BUILTIN)
+
+
+ALGORITHMS = _builtin_algorithms()
 
 
 # Short episodes and tiny populations; the criterion's bounds fit 30-step episodes (scores ~1-3), and so do

@@ -137,9 +137,11 @@ def _budget_preset(name, algorithm) -> dict:
 
     if name not in BUDGETS:
         return {}
-    config, settings = resolve(name)
-    if algorithm not in settings:  # an algorithm this version does not know: the engine's settings only
-        return _flat(to_dict(config))
+    from poet.curricula.interface.registry import teachers
+
+    if algorithm not in teachers():  # an algorithm this version does not know: the engine's settings only
+        return _flat(to_dict(resolve(name, algorithms=())[0]))
+    config, settings = resolve(name, algorithms=(algorithm,))
     return _settings(stored_config(config, algorithm, settings[algorithm]), algorithm)
 
 

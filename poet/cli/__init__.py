@@ -17,7 +17,7 @@ INPUT_ERRORS = (
     ("poet.cli.common", "UserError"),
     ("poet.records.config", "ConfigError"),
     ("poet.records.rundir", "RunDirectoryError"),
-    ("poet.curricula.engine.state", "StateError"),
+    ("poet.curricula.interface.state", "StateError"),
     ("poet.curricula.interface.registry", "TeacherUnavailable"),
     ("poet.analysis.runs", "AnalysisError"),
     ("poet.commands.sweep", "SweepError"),

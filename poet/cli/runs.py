@@ -12,16 +12,23 @@ from poet.cli.common import UserError, budget_names, cluster, parent, read_confi
 
 def cmd_run(args) -> int:
     from poet.curricula.engine.loop import CurriculumRun
-    from poet.curricula.engine.run_config import BUDGETS, budget_config
+    from poet.curricula.engine.run_config import BUDGETS, budget_config, resolve
     from poet.curricula.interface.registry import broken, teacher, teachers
 
     if args.list:
-        print("algorithms:")
+        print(f"algorithms (settings as they run at the {args.budget} budget; --budget B for another):")
         for name, cls in teachers().items():
             print(f"  {name:<17}{cls.description}")
-            own = dataclasses.asdict(cls.Settings())
-            if own:  # its config section's keys and defaults (docs/adding-a-curriculum.md)
-                print(f"  {'':<17}settings: " + ", ".join(f"{key}={value!r}" for key, value in own.items()))
+            try:
+                own = dataclasses.asdict(resolve(args.budget, algorithms=(name,))[1][name])
+            except ValueError as error:  # a teacher whose settings refuse this budget: said, the others listed
+                print(f"  {'':<17}settings: cannot run at {args.budget}: {error}")
+                continue
+            if own:  # its config section's keys at this budget (docs/adding-a-curriculum.md)
+                scaled = set(cls.budget_scaled)
+                print(f"  {'':<17}settings: " + ", ".join(f"{key}={value!r}" + ("*" if key in scaled else "")
+                                                         for key, value in own.items()))
+        print("  (* the budget sets it: the teacher's budget_scaled)")
         for why in broken().values():
             print(f"poet: {why}", file=sys.stderr)
         print("budgets (charged env steps; the times they took on the machines here are in docs/curricula.md, "
@@ -139,9 +146,8 @@ def cmd_sweep(args) -> int:
 def add_parsers(commands) -> None:
     run = commands.add_parser("run", help="run a curriculum (an outer loop of the thesis) from the pre-trained policy",
                               parents=[cluster(), parent("resume", "no-progress", "no-tensorboard")])
-    run.add_argument("algorithm", nargs="?", help="a curriculum: specialists, generalist, open-poet, close-poet, "
-                     "open-generalist; a baseline: random, levels, ramp; a teacher: alp-gmm, adr, plr, accel, sfl; "
-                     "or one of an installed package (see --list)")
+    run.add_argument("algorithm", nargs="?", help="a curriculum, a baseline or a teacher of the literature, built in "
+                     "or from an installed package: --list names them all")
     run.add_argument("--out", help="run directory (never overwritten without --resume)")
     run.add_argument("--budget", default="quick", choices=budget_names(), help="the budget (default quick; see --list)")
     run.add_argument("--config", help="JSON file overriding the budget's settings (docs/curricula.md)")

@@ -90,7 +90,7 @@ class Sweep:
 
     def __init__(self, out, *, algorithms: list[str], seeds: list[int], budget: str = "quick",
                  config: dict | None = None, resume: bool = False):
-        from poet.curricula.engine.run_config import budget_config
+        from poet.curricula.engine.run_config import resolve
         from poet.curricula.interface.registry import teachers
 
         ALGORITHMS = teachers()
@@ -105,7 +105,7 @@ class Sweep:
         self.overrides = split_config(self.config, self.algorithms)
         for name, overrides in self.overrides.items():
             try:
-                budget_config(budget, overrides)
+                resolve(budget, overrides, algorithms=(name,))
             except ValueError as error:
                 raise SweepError(f"{name}: {error}") from None
         self.runs = [SweepRun(name, seed, self.out / name / f"seed_{seed}") for seed in self.seeds

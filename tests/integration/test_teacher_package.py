@@ -34,8 +34,7 @@ def install_packages(root) -> None:
     source = root / "example"
     shutil.copytree(EXAMPLE, source)  # setuptools writes build files beside the sources
     pip_install(source, target)
-    for name, module in {"broken-import": "raise ImportError('needs a module that is not installed')\n",
-                         "not-a-teacher": "class NotATeacher:\n    name = 'not-a-teacher'\n"}.items():
+    for name, (module, cls) in SMALL_PACKAGES.items():
         package = root / name
         package.mkdir()
         module_name = name.replace("-", "_")
@@ -52,14 +51,56 @@ version = "0.1.0"
 py-modules = ["{module_name}"]
 
 [project.entry-points."poet.teachers"]
-{name} = "{module_name}:{'Teacher' if name == 'broken-import' else 'NotATeacher'}"
+{name} = "{module_name}:{cls}"
 """)
         pip_install(package, target / name)
 
 
-def with_packages(site, *, broken: bool = False) -> dict:
+# Packages of one module each, by name: (the module, the class its entry point names).
+STRICT = """import dataclasses
+
+from poet.curricula.parts.sources import BoxSettings
+from poet.curricula.teachers.random import DomainRandomisation
+
+
+@dataclasses.dataclass
+class Settings(BoxSettings):
+    population: int = 8
+
+    def __post_init__(self):
+        if self.population < 4:
+            raise ValueError("population must be at least 4")
+        BoxSettings.__post_init__(self)
+
+
+class Strict(DomainRandomisation):
+    name = "strict"
+    description = "domain randomisation that refuses fewer than 4 terrains"
+    Settings = Settings
+    budget_scaled = ("population",)
+"""
+BARE_LIST = """import dataclasses
+
+from poet.curricula.teachers.random import DomainRandomisation
+
+
+@dataclasses.dataclass
+class State:
+    history: list
+
+
+class BareList(DomainRandomisation):
+    name = "bare-list"
+    State = State
+"""
+SMALL_PACKAGES = {"broken-import": ("raise ImportError('needs a module that is not installed')\n", "Teacher"),
+                  "not-a-teacher": ("class NotATeacher:\n    name = 'not-a-teacher'\n", "NotATeacher"),
+                  "strict": (STRICT, "Strict"), "bare-list": (BARE_LIST, "BareList")}
+
+
+def with_packages(site, *, broken: bool = False, also=()) -> dict:
     paths = [str(site)] + ([str(site / "broken-import"), str(site / "not-a-teacher")] if broken else [])
-    return {"PYTHONPATH": ":".join(paths)}
+    return {"PYTHONPATH": ":".join(paths + [str(site / name) for name in also])}
 
 
 @pytest.fixture
@@ -138,3 +179,33 @@ def test_broken_entry_points_are_one_line_and_leave_the_others_working(tmp_path,
     works = run_poet("run", "growing-box", "--out", str(tmp_path / "fine"), "--config", str(tiny_config), "--local",
                      "--no-progress", env=env)
     assert works.returncode == 0, works.stderr
+
+
+def test_a_teacher_whose_settings_refuse_a_budget_stops_only_its_own_runs(tmp_path, site, tiny_config):
+    """``strict`` refuses the tiny config's population of 2: only its own run says so; ``random`` runs beside it,
+    and ``--list`` says at which budget strict cannot run."""
+    env = with_packages(site, also=("strict",))
+    works = run_poet("run", "random", "--budget", "smoke", "--out", str(tmp_path / "random"), "--config",
+                     str(tiny_config), "--local", "--no-progress", env=env)
+    assert works.returncode == 0, works.stderr
+    refused = run_poet("run", "strict", "--budget", "smoke", "--out", str(tmp_path / "strict"), "--config",
+                       str(tiny_config), "--local", env=env)
+    errors = [line for line in refused.stderr.splitlines() if line.startswith("poet:")]
+    assert refused.returncode == 2 and len(errors) == 1 and "population must be at least 4" in errors[0]
+    assert not (tmp_path / "strict").exists()
+    listed = run_poet("run", "--list", "--budget", "smoke", env=env)
+    strict = listed.stdout.split("  strict", 1)[1].split("\n  ", 3)
+    assert listed.returncode == 0 and "cannot run at smoke" in strict[1], listed.stdout
+    assert "population=2*" in listed.stdout.split("  random", 1)[1].split("\n  ", 3)[1]  # the budget's, starred
+    quick = run_poet("run", "--list", env=env)
+    assert "population=8*" in quick.stdout.split("  strict", 1)[1].split("\n  ", 3)[1]
+
+
+def test_a_state_that_cannot_round_trip_is_refused_when_the_teacher_loads(tmp_path, site):
+    env = with_packages(site, also=("bare-list",))
+    listed = run_poet("run", "--list", env=env)
+    lines = [line for line in listed.stderr.splitlines() if line.startswith("poet:")]
+    assert listed.returncode == 0 and len(lines) == 1 and "State.history is a list" in lines[0], listed.stderr
+    refused = run_poet("run", "bare-list", "--out", str(tmp_path / "out"), "--local", env=env)
+    assert refused.returncode == 2 and "State.history is a list" in refused.stderr
+    assert not (tmp_path / "out").exists()

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from poet.curricula.engine.state import StateError, decode, encode
+from poet.curricula.interface.state import StateError, decode, encode
 from poet.curricula.interface.teacher import Lesson, Report, Teacher
 from poet.curricula.parts.population import Agent
 from policies.normalizer import RunningStats

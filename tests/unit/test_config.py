@@ -44,3 +44,68 @@ def test_a_curriculum_config_stacks_defaults_budget_file_and_section_by_the_same
 def test_a_sweep_gives_each_algorithm_the_common_keys_under_its_section():
     merged = split_config({"ars": {"directions": 8}, "open-poet": {"ars": {"noise": 0.02}}}, ["open-poet", "random"])
     assert merged["open-poet"]["ars"] == {"directions": 8, "noise": 0.02} and merged["random"]["ars"] == {"directions": 8}
+
+
+def test_a_budget_sets_only_the_settings_a_teacher_declares_and_a_run_builds_only_its_own():
+    import dataclasses
+
+    from poet.curricula import NoSettings, Teacher, register
+    from poet.curricula.interface import registry
+
+    @dataclasses.dataclass
+    class Picky:
+        population: int = 8  # not budget_scaled: the budget's 2 must not reach it
+        children: int = 16
+
+        def __post_init__(self):
+            if self.children < 8:
+                raise ValueError("children must be at least 8")
+
+    @dataclasses.dataclass
+    class Empty:
+        pass
+
+    class PickyTeacher(Teacher):
+        name, Settings, State, budget_scaled = "picky-test", Picky, Empty, ("children",)
+        start = ask = tell = agents = lambda self, *args: None
+
+    register(PickyTeacher)
+    try:
+        _, smoke = resolve("smoke", algorithms=("random",))  # smoke's children=4 would refuse picky: not built
+        assert list(smoke) == ["random"] and smoke["random"].population == 2
+        with pytest.raises(ConfigError, match="children must be at least 8"):
+            resolve("smoke", algorithms=("picky-test",))
+        _, medium = resolve("medium", algorithms=("picky-test",))
+        assert (medium["picky-test"].population, medium["picky-test"].children) == (8, 16)
+        _, flat = resolve("medium", {"population": 3}, algorithms=("picky-test",))  # a config's flat key reaches it
+        assert flat["picky-test"].population == 3
+        assert resolve("smoke", {"levels": {"population": 3}}, algorithms=())[1] == {}
+        with pytest.raises(ConfigError, match="unknown key"):
+            resolve("smoke", {"levels": {"populaton": 3}}, algorithms=())  # other sections' keys still checked
+    finally:
+        registry._registered.pop("picky-test", None)
+    NoSettings()  # the interface's own empty settings stay importable
+
+
+def test_a_state_that_cannot_round_trip_is_refused_at_registration_naming_the_field():
+    import dataclasses
+
+    from poet.curricula import Agent, Teacher, register
+
+    def teacher_with(state):
+        return type("T", (Teacher,), {"name": "state-test", "State": state,
+                                      **{m: (lambda self, *a: None) for m in ("start", "ask", "tell", "agents")}})
+
+    for annotation, field in ((list, "history"), (dict, "history"), (dict[int, float], "history"),
+                              (int | str, "history")):
+        bad = dataclasses.make_dataclass("State", [("history", annotation)])
+        with pytest.raises(ValueError, match=rf"State\.{field} is a .*cannot save and restore"):
+            register(teacher_with(bad))
+    inner = dataclasses.make_dataclass("Inner", [("seen", list)])
+    with pytest.raises(ValueError, match=r"State\.slots\[\]\.seen is a list"):
+        register(teacher_with(dataclasses.make_dataclass("State", [("slots", list[inner])])))
+    from poet.curricula.interface.state import check_state_type
+
+    fine = dataclasses.make_dataclass("State", [("agents", list[Agent]), ("best", dict[str, float]),
+                                                ("last", tuple[int, ...]), ("cell", int | None), ("pair", tuple[int, str])])
+    check_state_type(fine)  # every documented type passes

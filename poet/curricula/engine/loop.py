@@ -43,7 +43,7 @@ from poet.curricula.engine.heldout import HeldOutTests
 from poet.records.scores import TEST_COLUMNS, test_scalars
 from poet.curricula.engine.run_config import resolve, stored_config
 from poet.curricula.engine.school import School, iteration_rng, lesson_numbers
-from poet.curricula.engine.state import StateError, decode, encode
+from poet.curricula.interface.state import StateError, decode, encode
 from poet.curricula.interface.teacher import ScoresAgents
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.population import Agent
@@ -106,7 +106,7 @@ class CurriculumRun:
                                         "resume without --config, --seed and --init")
             self.budget_name, self.seed = stored["budget"], int(stored["seed"])
             try:
-                self.config, settings = resolve(self.budget_name, stored["config"])
+                self.config, settings = resolve(self.budget_name, stored["config"], algorithms=(algorithm.name,))
             except ConfigError as error:
                 raise RunDirectoryError(f"{self.out}/run.json: {error}") from None
             self.init_metadata = stored["init_policy"]
@@ -123,7 +123,7 @@ class CurriculumRun:
         else:
             require_new(self.out)
             self.budget_name, self.seed = budget, 0 if seed is None else int(seed)
-            self.config, settings = resolve(budget, config_overrides)
+            self.config, settings = resolve(budget, config_overrides, algorithms=(algorithm.name,))
             path = str(init_policy or PRETRAINED_FLAT)
             params, stats, metadata = load_policy(path)
             self._init_agent = Agent("init", params, stats, origin=_init_origin(path))

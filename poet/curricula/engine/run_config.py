@@ -7,14 +7,16 @@ is a JSON object whose keys are
   env settings and shaping), shared by every algorithm;
 * a teacher's setting (e.g. ``children``): it applies to every algorithm
   that has a setting of that name (so a sweep's ``{"population": 4}`` sizes
-  them all);
+  them all); in a budget's preset, only to the teachers that list it in
+  ``budget_scaled``;
 * an algorithm's name (e.g. ``"levels": {"levels_promote_m": 1.0}``): that
   algorithm's own section, applied after the keys above; its keys are
   checked against that teacher's ``Settings``.
 
-Anything else is an unknown key.  ``resolve`` builds every teacher's
-settings, so a bad value for any algorithm fails before anything is
-written.  A run stores the engine's settings and its own section.
+Anything else is an unknown key.  ``resolve`` builds and checks the
+settings of the algorithms asked for (a run: its own), so a bad value fails
+before anything is written and another teacher's settings never stop it.
+A run stores the engine's settings and its own section.
 """
 
 from __future__ import annotations
@@ -92,22 +94,29 @@ class CurriculumConfig(TrainingSettings):
                 "max_steps": self.episode_steps}
 
 
-def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfig, dict]:
-    """(the engine's config, every teacher's settings by algorithm name) of budget ``budget`` with
-    ``overrides`` on top; ConfigError (one line) for an unknown budget, key or section, or a bad value."""
-    from poet.curricula.interface.registry import teachers
+def resolve(budget: str, overrides: dict | None = None, algorithms=None) -> tuple[CurriculumConfig, dict]:
+    """(the engine's config, the settings of each of ``algorithms`` by name: every registered one if None) of
+    budget ``budget`` with ``overrides`` on top; ConfigError (one line) for an unknown budget, key or section, or
+    a bad value of the engine's or of one of ``algorithms``' settings.
 
-    TEACHERS = teachers()
+    Only the teachers asked for are built and validated, so one teacher's settings never stop another's run.
+    A budget's preset sets a teacher's setting only if the teacher lists it in ``budget_scaled``; a config's
+    flat key sets it in every teacher that has it.  Other teachers' sections are checked for unknown keys only.
+    """
+    from poet.curricula.interface.registry import teacher, teachers
 
     if budget not in BUDGETS:
         raise ConfigError(f"unknown budget {budget!r}; choose from {sorted(BUDGETS)}")
     if not isinstance(overrides or {}, dict):
         raise ConfigError("a config must be a JSON object")
+    known_teachers = teachers()
+    chosen = {name: teacher(name) for name in (known_teachers if algorithms is None else algorithms)}
+    fields = {name: {f.name for f in dataclasses.fields(cls.Settings)} for name, cls in known_teachers.items()}
     common = to_dict(CurriculumConfig())
-    sections = {name: to_dict(cls.Settings()) for name, cls in TEACHERS.items()}
-    for layer, check in ((BUDGETS[budget], False), (overrides or {}, True)):
+    sections = {name: to_dict(cls.Settings()) for name, cls in chosen.items()}
+    for layer, from_budget in ((BUDGETS[budget], True), (overrides or {}, False)):
         for key, value in layer.items():
-            if key in TEACHERS:
+            if key in known_teachers:
                 continue
             if key in common:
                 if isinstance(common[key], dict):
@@ -118,30 +127,31 @@ def resolve(budget: str, overrides: dict | None = None) -> tuple[CurriculumConfi
                         raise ConfigError(f"unknown config key(s) {key}.{unknown}; known: {sorted(common[key])}")
                 common = layered(common, {key: value})
                 continue
-            owners = [name for name, section in sections.items() if key in section]
-            if not owners and check:
-                known = sorted(set(common) | {k for s in sections.values() for k in s} | set(TEACHERS))
+            if not from_budget and not any(key in names for names in fields.values()):
+                known = sorted(set(common) | {k for names in fields.values() for k in names} | set(known_teachers))
                 raise ConfigError(f"unknown config key {key!r}; known: {known}")
-            for name in owners:
-                sections[name] = layered(sections[name], {key: value})
+            for name, cls in chosen.items():
+                if key in fields[name] and (not from_budget or key in cls.budget_scaled):
+                    sections[name] = layered(sections[name], {key: value})
         for name, section in layer.items():
-            if name not in TEACHERS:
+            if name not in known_teachers:
                 continue
             if not isinstance(section, dict):
                 raise ConfigError(f"config section {name!r} must be an object")
-            unknown = sorted(set(section) - set(sections[name]))
+            unknown = sorted(set(section) - fields[name])
             if unknown:
-                raise ConfigError(f"unknown key(s) {unknown} in config section {name!r}; known: {sorted(sections[name])}")
-            sections[name] = layered(sections[name], section)
+                raise ConfigError(f"unknown key(s) {unknown} in config section {name!r}; known: {sorted(fields[name])}")
+            if name in sections:
+                sections[name] = layered(sections[name], section)
     config = from_dict(CurriculumConfig, common, where="config")
-    settings = {name: from_dict(TEACHERS[name].Settings, section, where=f"config section {name!r}")
-                for name, section in sections.items()}
+    settings = {name: from_dict(cls.Settings, sections[name], where=f"config section {name!r}")
+                for name, cls in chosen.items()}
     return config, settings
 
 
 def budget_config(name: str, overrides: dict | None = None) -> CurriculumConfig:
-    """The engine's config of budget ``name`` with ``overrides`` on top (every teacher's settings checked)."""
-    return resolve(name, overrides)[0]
+    """The engine's config of budget ``name`` with ``overrides`` on top (no teacher's settings built)."""
+    return resolve(name, overrides, algorithms=())[0]
 
 
 def stored_config(config: CurriculumConfig, algorithm: str, settings) -> dict:

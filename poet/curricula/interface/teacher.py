@@ -14,7 +14,7 @@ A run is a loop of iterations.  In each, the engine
 
 The teacher keeps what it needs in ``self.state``, an instance of its
 ``State`` dataclass, which the checkpoint saves and restores exactly
-(``poet.curricula.engine.state``); its options are an instance of its
+(``poet.curricula.interface.state``); its options are an instance of its
 ``Settings`` dataclass, read from its own config section.  Whatever it
 needs to decide (score agents, make envs, the archive of every env the run
 trained on, the grid) comes through the ``School`` it is built with
@@ -26,13 +26,13 @@ from __future__ import annotations
 
 import abc
 import dataclasses
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
-if TYPE_CHECKING:  # the interface names the parts' types; the parts build on the interface
-    from poet.curricula.parts.environment import Environment
-    from poet.curricula.parts.population import Agent
+from poet.curricula.interface.state import StateError, check_state_type
+from poet.curricula.parts.environment import Environment
+from poet.curricula.parts.population import Agent
 
 
 @dataclasses.dataclass
@@ -132,6 +132,8 @@ class Teacher(abc.ABC):
     ``start``, ``ask``, ``tell`` and ``agents``; ``register`` checks that they do.
 
     ``uses_grid``: it reads the hand-made grid (``school.grid``).
+    ``budget_scaled``: the settings a budget's preset may set (``poet.records.budget.BUDGETS``: ``population``,
+    ``children``, ``transfer_every``); the others keep the teacher's defaults at every budget.
     ``logs``: its own CSV logs beside ``progress.csv``, name -> columns.
     A teacher that scores agents itself subclasses ``ScoresAgents`` instead.
     """
@@ -141,6 +143,7 @@ class Teacher(abc.ABC):
     Settings: ClassVar[type] = NoSettings
     State: ClassVar[type] = type(None)
     uses_grid: ClassVar[bool] = False
+    budget_scaled: ClassVar[tuple] = ()
     logs: ClassVar[dict] = {}
 
     def __init__(self, school, settings=None):
@@ -198,3 +201,11 @@ def check_teacher(cls) -> None:
         problems.append("a State dataclass")
     if problems:
         raise ValueError(f"teacher {label} lacks {', '.join(problems)}")
+    fields = {f.name for f in dataclasses.fields(cls.Settings)}
+    unknown = [name for name in cls.budget_scaled if name not in fields]
+    if unknown:
+        raise ValueError(f"teacher {label}: budget_scaled names {unknown}, which are not among its settings")
+    try:
+        check_state_type(cls.State, f"teacher {label}'s State")
+    except StateError as error:
+        raise ValueError(str(error)) from None

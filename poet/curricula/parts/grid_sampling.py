@@ -12,7 +12,6 @@ import dataclasses
 
 import numpy as np
 
-from poet.curricula.interface.teacher import Lesson, Trainee
 from poet.curricula.parts.population import Agent
 
 SAMPLING_MODES = ("uniform", "weighted")
@@ -55,9 +54,6 @@ def sample_start_and_destination(rng: np.random.Generator, scores, *, mode: str,
     return start, destination
 
 
-def exploration_lesson(school, agents: list[Agent], envs: list) -> Lesson:
-    """``ars_steps`` ARS steps of each agent on its destination env, all agents in one batch per step."""
-    return Lesson.repeated([Trainee(agent, [env]) for agent, env in zip(agents, envs)], school.config.ars_steps)
 
 
 def best_of_exploration(school, envs: list, results) -> list[tuple[float, Agent]]:

@@ -114,6 +114,7 @@ class AutomaticDomainRandomisation(Teacher):
     description = "ADR: one agent on a box of terrains grown from flat ground where it succeeds at the boundary"
     Settings = Settings
     State = State
+    budget_scaled = ("population",)
 
     def start(self) -> None:
         self.state = State(self.school.init_agent("generalist"), [0.0] * ENCODING_SIZE, [0.0] * ENCODING_SIZE, {})

@@ -18,7 +18,7 @@ import dataclasses
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.progression import next_level
-from poet.curricula.parts.stepping import check_generalist_step, generalist_lesson
+from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 
 
 @dataclasses.dataclass
@@ -57,6 +57,7 @@ class TerrainLevels(ScoresAgents):
     description = "baseline: one agent, four ladders of terrain levels, promoted and demoted"
     Settings = Settings
     State = State
+    budget_scaled = ("population",)
     uses_grid = True
 
     def start(self) -> None:

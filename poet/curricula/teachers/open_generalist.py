@@ -4,7 +4,7 @@ Start: the pre-trained agent and an env list of ``population`` copies of
 flat ground.  Each iteration: mutate the list's envs into children, admit
 the most novel child the agent passes the minimal criterion on, drop the
 oldest env when the list is over capacity, then train the agent on the
-list (``generalist_step``, ``poet.curricula.parts.stepping``: sequential by
+list (``generalist_step``, ``poet.curricula.interface.lessons``: sequential by
 default, as the thesis trains on each env in turn).
 """
 
@@ -15,7 +15,7 @@ import dataclasses
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
 from poet.curricula.parts.population import Agent, Member, Population
-from poet.curricula.parts.stepping import check_generalist_step, generalist_lesson
+from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from terrains import FLAT
 
 
@@ -43,6 +43,7 @@ class OpenGeneralist(ScoresAgents):
     description = "Alg. 5: one agent, POET-style terrain generation"
     Settings = Settings
     State = State
+    budget_scaled = ("population", "children")
 
     def start(self) -> None:
         school = self.school

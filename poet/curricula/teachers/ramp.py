@@ -21,7 +21,7 @@ from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.progression import ramp_advance, ramp_encoding
 from poet.curricula.parts.sources import dominant_type
-from poet.curricula.parts.stepping import check_generalist_step, generalist_lesson
+from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from terrains import FLAT, validate_encoding
 
 
@@ -79,6 +79,7 @@ class Ramp(ScoresAgents):
     description = "baseline: one agent, from flat ground towards target terrains, a step on each success"
     Settings = Settings
     State = State
+    budget_scaled = ("population",)
     uses_grid = True  # the default targets are the grid's hardest cells
 
     def start(self) -> None:

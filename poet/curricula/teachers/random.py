@@ -41,6 +41,7 @@ class DomainRandomisation(Teacher):
     description = "baseline: one agent on terrains drawn at random each iteration (domain randomisation)"
     Settings = Settings
     State = State
+    budget_scaled = ("population",)
 
     def start(self) -> None:
         self.state = State(self.school.init_agent("generalist"))

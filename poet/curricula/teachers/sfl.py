@@ -98,6 +98,7 @@ class SamplingForLearnability(Teacher):
     description = "SFL: one agent on a mix of fresh levels and the levels of highest learnability p(1-p)"
     Settings = Settings
     State = State
+    budget_scaled = ("population",)
 
     def start(self) -> None:
         self.state = State(self.school.init_agent("generalist"), [], [], [], [])

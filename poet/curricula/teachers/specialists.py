@@ -20,10 +20,10 @@ from poet.curricula.parts.grid_sampling import (
     GridScores,
     SamplingSettings,
     best_of_exploration,
-    exploration_lesson,
     grid_start,
     sample_start_and_destination,
 )
+from poet.curricula.interface.lessons import exploration_lesson
 from poet.curricula.parts.population import Agent
 
 

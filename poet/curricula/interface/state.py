@@ -58,6 +58,39 @@ def encode(state) -> tuple[dict, dict]:
     return walk(state), arrays
 
 
+def check_state_type(kind, where: str = "State") -> None:
+    """StateError (one line, naming the field) if a ``State`` dataclass declares a type ``decode`` cannot rebuild:
+    a bare ``list``, ``tuple`` or ``dict`` (what would its items be?), a dict without string keys, a union of two
+    types, or anything not listed in this module's docstring."""
+    origin, args = typing.get_origin(kind), typing.get_args(kind)
+    if kind is Agent or kind in (float, int, bool, str, typing.Any):
+        return
+    if dataclasses.is_dataclass(kind):
+        try:
+            hints = typing.get_type_hints(kind)
+        except Exception as error:  # a forward reference that does not resolve
+            raise StateError(f"{where}: its field types cannot be read ({error})") from None
+        for field in dataclasses.fields(kind):
+            check_state_type(hints[field.name], f"{where}.{field.name}")
+        return
+    if origin in (typing.Union, types.UnionType):
+        others = [o for o in args if o is not type(None)]
+        if len(others) == 1 and len(args) == 2:
+            return check_state_type(others[0], where)
+    elif origin is list and len(args) == 1:
+        return check_state_type(args[0], f"{where}[]")
+    elif origin is tuple and args:
+        for arg in (args[:1] if len(args) == 2 and args[1] is Ellipsis else args):
+            check_state_type(arg, f"{where}[]")
+        return
+    elif origin is dict and len(args) == 2 and args[0] is str:
+        return check_state_type(args[1], f"{where}[]")
+    name = getattr(kind, "__name__", None) if origin is None else None
+    shown = name or str(kind).replace("typing.", "")
+    raise StateError(f"{where} is a {shown}, which a checkpoint cannot save and restore; use list[X], "
+                     "tuple[X, ...], dict[str, X], X | None, a dataclass, Agent, float, int, bool or str")
+
+
 def decode(cls, document, arrays: dict):
     """The ``cls`` instance that ``encode`` wrote as ``document`` and ``arrays``."""
     try:

@@ -1,6 +1,8 @@
-"""How one agent trains on an env list: the lesson of the open generalist, terrain levels and the ramp.
+"""Lessons teachers share: each agent on its own env (``exploration_lesson``: the grid's specialists and
+generalist), and one agent over an env list (``generalist_lesson``: the open generalist, terrain levels and the
+ramp).
 
-``sequential`` (the thesis's way): each ARS step on one env of the list,
+Over an env list, ``sequential`` (the thesis's way): each ARS step on one env of the list,
 the envs taken in turn across iterations (``turn`` counts the steps taken
 so far).  ``batched``: every step over the whole list, each direction on
 one of its envs, rewards centred per env (``poet.learner.ars``).  Both spend the
@@ -29,3 +31,8 @@ def generalist_lesson(agent, envs: list, *, steps: int, mode: str, turn: int) ->
         plan.append([Trainee(agent, [envs[turn % len(envs)]])])
         turn += 1
     return Lesson(plan), turn
+
+
+def exploration_lesson(school, agents: list, envs: list) -> Lesson:
+    """``ars_steps`` ARS steps of each agent on its destination env, all agents in one batch per step."""
+    return Lesson.repeated([Trainee(agent, [env]) for agent, env in zip(agents, envs)], school.config.ars_steps)
