@@ -1,6 +1,6 @@
 """Policy networks and policy files."""
 
-from policies.files import PolicyFileError, load_policy, save_policy
+from policies.files import PolicyFileError, atomic_save_npz, load_policy, save_policy
 from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, GRUPolicy, input_column, unflatten
 from policies.normalizer import Normalizer, RunningStats
 
@@ -23,6 +23,7 @@ __all__ = [
     "PRETRAINED_OPEN_GENERALIST",
     "PolicyFileError",
     "RunningStats",
+    "atomic_save_npz",
     "input_column",
     "load_policy",
     "save_policy",

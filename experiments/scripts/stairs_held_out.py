@@ -16,8 +16,8 @@ import sys
 from pathlib import Path
 
 from poet.analysis.runs import read_run
-from poet.curricula import answers
 from poet.commands.evaluate import evaluate_policy_file
+from poet.curricula import answers
 from terrains import default_test_set
 
 PLAIN_STAIRS = ("stairs", "steep_stairs", "tall_stairs")

@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.records.scores import settings_of
 from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.runs import (
     TEST_SET_KEYS,
@@ -37,8 +36,8 @@ from poet.analysis.runs import (
     read_run,
 )
 from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, iqm, probability_of_improvement
-from poet.records.scores import answers
 from poet.records.rundir import FINAL_TEST
+from poet.records.scores import answers, settings_of
 
 DEFAULT_REFERENCE = "random"
 

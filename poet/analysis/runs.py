@@ -132,8 +132,8 @@ def _shown(value) -> str:
 
 def _budget_preset(name, algorithm) -> dict:
     """The flat config of budget ``name`` for ``algorithm``, or {} for a name this version does not know."""
-    from poet.records.config import to_dict
     from poet.curricula.engine.run_config import BUDGETS, resolve, stored_config
+    from poet.records.config import to_dict
 
     if name not in BUDGETS:
         return {}

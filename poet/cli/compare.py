@@ -59,10 +59,10 @@ def cmd_compare(args) -> int:
 
 
 def cmd_final_test(args) -> int:
-    from poet.commands.final_tests import FinalTestSettings, final_test, taken_settings
     from poet.analysis.runs import find_runs
-    from poet.records.rundir import FINAL_TEST
+    from poet.commands.final_tests import FinalTestSettings, final_test, taken_settings
     from poet.learner.workers import make_pool
+    from poet.records.rundir import FINAL_TEST
 
     try:
         settings = FinalTestSettings(handmade_seeds=args.terrain_seeds, broad_seeds=args.broad_terrain_seeds,

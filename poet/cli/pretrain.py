@@ -8,9 +8,9 @@ from poet.cli.common import UserError, cluster, parent, write_csv
 
 
 def cmd_pretrain(args) -> int:
-    from poet.records.config import load_config
     from poet.learner.pretrain import PretrainConfig, Pretraining
     from poet.learner.workers import make_pool
+    from poet.records.config import load_config
 
     config = load_config(PretrainConfig, args.config) if args.config else None
     if args.init:

@@ -9,7 +9,16 @@ from poet.cli.common import UserError, cluster
 
 
 def cmd_robustness(args) -> int:
-    from poet.commands.robustness import DEFAULT_LEVELS, check_levels, plot_test, policy_labels, run_suite, summarise, write_rows
+    from poet.commands.robustness import (
+        DEFAULT_LEVELS,
+        check_levels,
+        plot_test,
+        policy_labels,
+        run_suite,
+        summarise,
+        write_rows,
+    )
+    from poet.records.rundir import project_path
     from policies.files import load_policy
 
     tests = [t.strip() for t in args.tests.split(",") if t.strip()]
@@ -44,7 +53,7 @@ def cmd_robustness(args) -> int:
     write_rows(rows, out / "robustness.csv")
     summary = summarise(rows)
     summary.to_csv(out / "summary.csv", index=False)
-    (out / "suite.json").write_text(json.dumps({"policies": [str(p) for p in args.policy], "levels": levels,
+    (out / "suite.json").write_text(json.dumps({"policies": [project_path(p) for p in args.policy], "levels": levels,
                                                 "episodes": args.episodes, "seed": args.seed}, indent=2))
     for test in levels:
         plot_test(summary, test, out / f"robustness_{test}.png")

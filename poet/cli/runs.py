@@ -67,8 +67,8 @@ def cmd_run(args) -> int:
 
 
 def cmd_status(args) -> int:
-    from poet.records.rundir import RUN_FILE, run_progress
     from poet.commands.sweep import SWEEP_FILE, is_sweep, loop_time_left_s, sweep_progress
+    from poet.records.rundir import RUN_FILE, run_progress
 
     where = Path(args.dir)
     if is_sweep(where):

@@ -362,13 +362,13 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
     """
     import tempfile
 
-    from poet.records.budget import Budget
     from poet.curricula.engine.loop import CurriculumRun
     from poet.curricula.parts.archive import Archive
     from poet.curricula.parts.population import Member, Population
     from poet.curricula.parts.sources import load_grid
     from poet.curricula.teachers.open_poet import OpenPoet, State
     from poet.learner.workers import make_pool
+    from poet.records.budget import Budget
 
     cells = [c for c in load_grid() if c["level"] in (3, 4)][:pairs]
     with tempfile.TemporaryDirectory() as folder:

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.records.config import ConfigError
 from poet.learner.rollout import run_episode
+from poet.records.config import ConfigError
 from policies.files import load_policy
 from policies.network import GRUPolicy
 from policies.normalizer import Normalizer

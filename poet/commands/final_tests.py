@@ -25,12 +25,11 @@ import dataclasses
 import os
 from pathlib import Path
 
-from poet.records.scores import success
-from poet.records.config import ConfigError
 from poet.curricula.engine.heldout import HeldOutTests
-from poet.records.scores import TEST_COLUMNS, FinalTestSettings, settings_of  # noqa: F401 (the command's names)
 from poet.curricula.parts.population import Agent
+from poet.records.config import ConfigError
 from poet.records.rundir import FINAL_TEST, RunDirectoryError, read_run_json, start_csv
+from poet.records.scores import TEST_COLUMNS, FinalTestSettings, settings_of, success  # noqa: F401 (the command's names)
 
 AGENTS_AT_BUDGET = "agents_at_budget"
 
@@ -81,7 +80,6 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
 
     import pandas as pd
 
-    from poet.records.config import ConfigError
     from poet.curricula.engine.run_config import resolve
     from terrains.test_set import named_test_set
 

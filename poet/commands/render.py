@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from poet.records.config import ConfigError
 from poet.learner.rollout import run_episode
+from poet.records.config import ConfigError
 
 STEPS_PER_SECOND = 60  # the policy's rate: one frame per env step at most
 

@@ -14,8 +14,6 @@ writes the smallest teacher out.  The names a teacher's module needs, and the en
 experiment scripts use, are importable from here.
 """
 
-from poet.records.budget import PURPOSES, Budget
-from poet.records.scores import answers
 from poet.curricula.engine.loop import CurriculumRun
 from poet.curricula.engine.run_config import BUDGETS, CurriculumConfig, budget_config
 from poet.curricula.engine.school import School
@@ -36,6 +34,8 @@ from poet.curricula.parts.environment import Environment
 from poet.curricula.parts.level_scores import level_numbers
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.sources import Mutation, load_grid, load_region
+from poet.records.budget import PURPOSES, Budget
+from poet.records.scores import answers
 
 # The teacher interface, and the engine and parts that experiments build on.
 __all__ = ["Agent", "Archive", "BUDGETS", "Budget", "CurriculumConfig", "CurriculumRun", "Environment", "Lesson",

@@ -27,9 +27,12 @@ import numpy as np
 
 from envs.commands import check_command_settings
 from poet.learner.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
+from poet.learner.training_settings import TrainingSettings
+from poet.learner.workers import EpisodeSpec, PolicyBatch
 from poet.records.config import ConfigError, from_dict, to_dict
 from poet.records.rundir import (
     RunDirectoryError,
+    init_policy_record,
     read_checkpoint,
     read_run_json,
     require_new,
@@ -39,8 +42,6 @@ from poet.records.rundir import (
     write_checkpoint,
     write_run_json,
 )
-from poet.learner.training_settings import TrainingSettings
-from poet.learner.workers import EpisodeSpec, PolicyBatch
 from policies.files import load_policy, save_policy
 from policies.network import NUM_PARAMETERS
 from policies.normalizer import RunningStats
@@ -144,7 +145,7 @@ class Pretraining:
         elif self.config.init_policy:
             params, stats, init_metadata = load_policy(self.config.init_policy)
             self._init_state = (params, stats)
-            self.init_policy_metadata = {"path": self.config.init_policy, "metadata": init_metadata}
+            self.init_policy_metadata = init_policy_record(self.config.init_policy, init_metadata)
 
     # ------------------------------------------------------------------ state
     def _settings(self, iteration: int = 0) -> dict:

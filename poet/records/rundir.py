@@ -23,6 +23,32 @@ from policies.files import atomic_save_npz
 
 RUN_FILE = "run.json"
 CHECKPOINT_FILE = "checkpoint.npz"
+# The folder holding poet/, envs/ and policies/: a checkout, or site-packages for an installed toolkit.
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+
+
+def project_path(path) -> str:
+    """How a run records a file it read (an init policy): relative to the project when the file is inside it,
+    so that the same run made in two checkouts records the same text; absolute otherwise."""
+    path = Path(path).resolve()
+    try:
+        return path.relative_to(PROJECT_ROOT).as_posix()
+    except ValueError:
+        return str(path)
+
+
+def recorded_path(recorded) -> Path:
+    """The file a record names (``project_path``'s text): a relative one is inside the project."""
+    path = Path(str(recorded))
+    return path if path.is_absolute() else PROJECT_ROOT / path
+
+
+def init_policy_record(path, metadata: dict) -> dict:
+    """What a run records of its init policy: its path (``project_path``), its bytes' SHA-256 and its metadata."""
+    import hashlib
+
+    return {"path": project_path(path), "sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest(),
+            "metadata": metadata}
 
 
 class RunDirectoryError(ValueError):

@@ -347,8 +347,8 @@ def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_
 
 
 def test_runs_of_two_budgets_are_labelled_by_budget_not_by_the_keys_it_sets(tmp_path):
-    from poet.records.config import to_dict
     from poet.curricula.engine.run_config import budget_config
+    from poet.records.config import to_dict
 
     tests = {(0, 0): {("g", "t1"): [(1.0, 0)]}}
     for name, budget, overrides in [("q", "quick", {}), ("l", "long", {}), ("l5", "long", {"ars_steps": 5})]:

@@ -201,10 +201,10 @@ def test_evaluate_gives_every_terrain_seed_its_own_episodes():
 
 
 def test_every_shipped_config_in_runs_loads_as_what_it_is():
-    from poet.records.config import load_config
     from poet.curricula.engine.run_config import budget_config
     from poet.curricula.parts.sources import load_grid
     from poet.learner.pretrain import PretrainConfig
+    from poet.records.config import load_config
     from terrains import load_encodings
 
     runs = ROOT / "runs"

@@ -203,8 +203,8 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config, 
 def test_a_runs_event_files_hold_its_tests_steps_and_teacher_state(seed_3_runs):
     import pandas as pd
 
-    from poet.records.scores import success
     from poet.curricula import answers
+    from poet.records.scores import success
 
     out, done = seed_3_runs("adr")
     assert done.returncode == 0, done.stderr
@@ -437,8 +437,8 @@ def test_the_test_episode_seeds_on_plain_stairs(tmp_path, episode_seeds):
 def test_a_resume_drops_the_budget_test_written_after_its_checkpoint(tmp_path):
     from types import SimpleNamespace
 
-    from poet.records.scores import TEST_COLUMNS
     from poet.curricula.engine.loop import METRICS_COLUMNS, CurriculumRun
+    from poet.records.scores import TEST_COLUMNS
 
     # The checkpoint is at iteration 3; iteration 4 crossed the budget and had written the budget test of
     # iteration 3 (at_budget 1) and its own rows when it was killed: both go, iteration 3's own test stays.

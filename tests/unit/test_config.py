@@ -4,10 +4,10 @@ import json
 
 import pytest
 
-from poet.records.config import ConfigError, layered, load_config
+from poet.commands.sweep import split_config
 from poet.curricula.engine.run_config import resolve
 from poet.learner.pretrain import PretrainConfig
-from poet.commands.sweep import split_config
+from poet.records.config import ConfigError, layered, load_config
 
 
 def test_later_layers_win_and_objects_merge_key_by_key():

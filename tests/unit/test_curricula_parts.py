@@ -5,9 +5,6 @@ import json
 import numpy as np
 import pytest
 
-from poet.learner.ars import center_per_env
-from poet.records.config import ConfigError, to_dict
-from poet.records.budget import Budget
 from poet.curricula.engine.run_config import BUDGETS, budget_config, resolve
 from poet.curricula.engine.scoring import ScoreTable
 from poet.curricula.parts.archive import Archive
@@ -19,6 +16,9 @@ from poet.curricula.parts.open_ended import OpenEndedSettings, admit_child
 from poet.curricula.parts.population import Agent, Member, Population
 from poet.curricula.parts.sources import Mutation, dominant_type, load_grid
 from poet.curricula.parts.transfers import choose_transfers
+from poet.learner.ars import center_per_env
+from poet.records.budget import Budget
+from poet.records.config import ConfigError, to_dict
 from policies.normalizer import RunningStats
 
 

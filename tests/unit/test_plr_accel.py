@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from poet.records.budget import Budget
 from poet.curricula.engine.run_config import budget_config
 from poet.curricula.engine.school import School
 from poet.curricula.interface.teacher import Rollout, StepResult
@@ -12,6 +11,7 @@ from poet.curricula.parts.population import Agent
 from poet.curricula.teachers.accel import Accel
 from poet.curricula.teachers.accel import Settings as AccelSettings
 from poet.curricula.teachers.plr import PrioritisedLevelReplay, Settings
+from poet.records.budget import Budget
 from policies.normalizer import RunningStats
 
 

@@ -23,11 +23,11 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
-from poet.records.budget import Budget
 from poet.curricula.engine.school import School, iteration_rng
 from poet.curricula.interface.teacher import Rollout, ScoresAgents, StepResult
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.population import Agent
+from poet.records.budget import Budget
 
 
 class TeacherEnv(gymnasium.Wrapper):

@@ -15,6 +15,7 @@ from poet.curricula.engine.scoring import EpisodeJob, run_jobs
 from poet.curricula.parts.environment import derived_seed
 from poet.records.scores import TEST_COLUMNS, answers, test_scalars, test_summary  # noqa: F401 (the engine's names)
 
+
 class HeldOutTests:
     """The run's two test sets (lists of terrains with ``name``, ``encoding``, ``seed``) and how to run them."""
 

@@ -37,10 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poet.records.config import ConfigError
-from poet.records.budget import PURPOSES, Budget
 from poet.curricula.engine.heldout import HeldOutTests
-from poet.records.scores import TEST_COLUMNS, test_scalars
 from poet.curricula.engine.run_config import resolve, stored_config
 from poet.curricula.engine.school import School, iteration_rng, lesson_numbers
 from poet.curricula.interface.state import StateError, decode, encode
@@ -48,13 +45,17 @@ from poet.curricula.interface.teacher import ScoresAgents
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
+from poet.records.budget import PURPOSES, Budget
+from poet.records.config import ConfigError
 from poet.records.run_events import NoEvents, archive_spread_image, run_events
 from poet.records.rundir import (
     RunDirectoryError,
     append_csv,
     csv_header,
+    init_policy_record,
     read_checkpoint,
     read_run_json,
+    recorded_path,
     require_new,
     run_status,
     start_csv,
@@ -63,6 +64,7 @@ from poet.records.rundir import (
     write_checkpoint,
     write_run_json,
 )
+from poet.records.scores import TEST_COLUMNS, test_scalars
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
@@ -118,8 +120,7 @@ class CurriculumRun:
             # Killed before its first checkpoint: it starts again from the beginning.
             self._restart = not (self.out / "checkpoint.npz").is_file()
             if self._restart:
-                params, stats, _ = load_policy(self.init_metadata["path"])
-                self._init_agent = Agent("init", params, stats, origin=_init_origin(self.init_metadata["path"]))
+                self._init_agent = self._read_init_again()
         else:
             require_new(self.out)
             self.budget_name, self.seed = budget, 0 if seed is None else int(seed)
@@ -127,7 +128,7 @@ class CurriculumRun:
             path = str(init_policy or PRETRAINED_FLAT)
             params, stats, metadata = load_policy(path)
             self._init_agent = Agent("init", params, stats, origin=_init_origin(path))
-            self.init_metadata = {"path": path, "metadata": metadata}
+            self.init_metadata = init_policy_record(path, metadata)
         self.settings = settings[algorithm.name]
         # Read the grid and test sets now: a bad file fails before anything is written.
         self.grid = load_grid(self.config.grid_file or DEFAULT_GRID) if algorithm.uses_grid else []
@@ -149,6 +150,19 @@ class CurriculumRun:
                                     f"({','.join(header)}): this run cannot be resumed by this version")
         self.tests = HeldOutTests(config=self.config, seed=self.seed, handmade=self.test_set,
                                   broad=self.broad_test_set, path=self.out / "test.csv")
+
+    def _read_init_again(self) -> Agent:
+        """The init policy of a run killed before its first checkpoint, read again from where run.json says
+        (inside the project: this checkout's copy); RunDirectoryError if its bytes are not the ones recorded."""
+        import hashlib
+
+        path = recorded_path(self.init_metadata["path"])
+        recorded = self.init_metadata.get("sha256")
+        if recorded is not None and (not path.is_file() or hashlib.sha256(path.read_bytes()).hexdigest() != recorded):
+            raise RunDirectoryError(f"{self.out}: its init policy {self.init_metadata['path']} is missing or changed "
+                                    "since the run started; start the run again")
+        params, stats, _ = load_policy(path)
+        return Agent("init", params, stats, origin=_init_origin(path))
 
     @property
     def log_names(self) -> list[str]:

@@ -24,9 +24,9 @@ from __future__ import annotations
 import dataclasses
 
 from poet.learner.ars import ARSConfig
-from poet.records.config import ConfigError, from_dict, layered, to_dict
 from poet.learner.training_settings import TrainingSettings
 from poet.records.budget import BUDGETS
+from poet.records.config import ConfigError, from_dict, layered, to_dict
 
 
 @dataclasses.dataclass

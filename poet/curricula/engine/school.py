@@ -16,13 +16,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from poet.learner.ars import Pair, ars_iteration
-from poet.records.budget import PURPOSES, Budget
 from poet.curricula.engine.scoring import EpisodeJob, ScoreTable, run_jobs, score_agents
 from poet.curricula.interface.teacher import Lesson, Rollout, StepResult
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.environment import Environment
 from poet.curricula.parts.population import Agent
+from poet.learner.ars import Pair, ars_iteration
+from poet.records.budget import PURPOSES, Budget
 
 
 def iteration_rng(seed: int, iteration: int, purpose: int = 0) -> np.random.Generator:

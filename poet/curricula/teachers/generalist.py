@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from poet.curricula.interface.lessons import exploration_lesson
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.grid_sampling import (
     GridScores,
@@ -20,7 +21,6 @@ from poet.curricula.parts.grid_sampling import (
     grid_start,
     sample_start_and_destination,
 )
-from poet.curricula.interface.lessons import exploration_lesson
 from poet.curricula.parts.population import Agent
 from poet.curricula.teachers.specialists import cell_progress
 

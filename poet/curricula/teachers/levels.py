@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import dataclasses
 
+from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.progression import next_level
-from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 
 
 @dataclasses.dataclass

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import dataclasses
 
+from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.open_ended import Admission, OpenEndedSettings, admit_child, retire_if_unused
 from poet.curricula.parts.population import Agent, Member, Population
-from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from terrains import FLAT
 
 

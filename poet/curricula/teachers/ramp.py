@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import dataclasses
 
+from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.population import Agent
 from poet.curricula.parts.progression import ramp_advance, ramp_encoding
 from poet.curricula.parts.sources import dominant_type
-from poet.curricula.interface.lessons import check_generalist_step, generalist_lesson
 from terrains import FLAT, validate_encoding
 
 

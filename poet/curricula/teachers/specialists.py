@@ -15,6 +15,7 @@ import dataclasses
 
 import numpy as np
 
+from poet.curricula.interface.lessons import exploration_lesson
 from poet.curricula.interface.teacher import Report, ScoresAgents
 from poet.curricula.parts.grid_sampling import (
     GridScores,
@@ -23,7 +24,6 @@ from poet.curricula.parts.grid_sampling import (
     grid_start,
     sample_start_and_destination,
 )
-from poet.curricula.interface.lessons import exploration_lesson
 from poet.curricula.parts.population import Agent
 
 
