@@ -6,12 +6,15 @@ from terrains.generate import (
     COLS,
     ENCODING_NAMES,
     ENCODING_SIZE,
+    HEIGHT_INDEX,
     ROWS,
+    SHAPE_INDEX,
     TERRAIN_TYPES,
     EncodingError,
     heightfield,
     layer_parameters,
     present_types,
+    type_encoding,
     validate_encoding,
 )
 from terrains.test_set import (
@@ -33,7 +36,9 @@ __all__ = [
     "ENCODING_NAMES",
     "ENCODING_SIZE",
     "FLAT",
+    "HEIGHT_INDEX",
     "ROWS",
+    "SHAPE_INDEX",
     "TERRAIN_TYPES",
     "EncodingError",
     "TerrainFileError",
@@ -48,5 +53,6 @@ __all__ = [
     "load_encodings",
     "named_test_set",
     "present_types",
+    "type_encoding",
     "validate_encoding",
 ]

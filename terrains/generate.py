@@ -46,6 +46,10 @@ ENCODING_NAMES = (
 )
 ENCODING_SIZE = len(ENCODING_NAMES)
 TERRAIN_TYPES = ("mountains", "steps", "hills", "stairs")  # encoding pairs (0, 1), (2, 3), (4, 5), (6, 7)
+# Each type's pair: its height (amplitude, step or stair height; 0 = absent) and its shape (persistence, side,
+# feature size, width).
+HEIGHT_INDEX = {kind: 2 * k for k, kind in enumerate(TERRAIN_TYPES)}
+SHAPE_INDEX = {kind: 2 * k + 1 for k, kind in enumerate(TERRAIN_TYPES)}
 ROWS = COLS = 256
 CELL_SIZE = 0.025  # metres
 MOUNTAIN_OCTAVES = 6
@@ -153,10 +157,20 @@ def layer_parameters(encoding) -> dict:
     }
 
 
+def type_encoding(kind: str, height: float, shape: float = 0.5) -> tuple:
+    """The encoding of one terrain type alone (the others absent): ``height`` and ``shape`` at the type's
+    ``HEIGHT_INDEX`` and ``SHAPE_INDEX``; EncodingError for an unknown type or a value outside [0, 1]."""
+    if kind not in HEIGHT_INDEX:
+        raise EncodingError(f"unknown terrain type {kind!r}; choose from {', '.join(TERRAIN_TYPES)}")
+    values = [0.0] * ENCODING_SIZE
+    values[HEIGHT_INDEX[kind]], values[SHAPE_INDEX[kind]] = float(height), float(shape)
+    return tuple(float(v) for v in validate_encoding(values))
+
+
 def present_types(encoding) -> tuple[str, ...]:
     """The terrain types an encoding has (``TERRAIN_TYPES`` order): those whose height parameter is above 0."""
     e = validate_encoding(encoding)
-    return tuple(kind for index, kind in enumerate(TERRAIN_TYPES) if e[2 * index] > 0.0)
+    return tuple(kind for kind in TERRAIN_TYPES if e[HEIGHT_INDEX[kind]] > 0.0)
 
 
 def heightfield(encoding, seed: int = 0) -> np.ndarray:

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 
 from poet.cli import archive, bench, compare, episodes, policy, pretrain, report, robustness, runs, terrain
@@ -59,6 +60,9 @@ def main(argv=None) -> int:
         from envs import libm
 
         libm.pin_by_reexec()
+        # SIGTERM (kill PID) as an exit: the run's finally blocks and Ray's exit hook then shut down the Ray it
+        # started, workers included, which would otherwise outlive it in process groups of their own.
+        signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     args = build_parser().parse_args(argv)
     try:
         code = args.handler(args)

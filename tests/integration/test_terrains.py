@@ -248,3 +248,25 @@ def test_present_types_are_those_with_a_height_above_zero():
     assert present_types([0.1] * 8) == ("mountains", "steps", "hills", "stairs")
     with pytest.raises(ValueError):
         present_types([0.1] * 7)
+
+
+def test_a_type_alone_puts_its_height_and_shape_at_its_named_entries():
+    from terrains import (
+        ENCODING_NAMES,
+        HEIGHT_INDEX,
+        SHAPE_INDEX,
+        TERRAIN_TYPES,
+        EncodingError,
+        present_types,
+        type_encoding,
+    )
+
+    for kind in TERRAIN_TYPES:
+        encoding = type_encoding(kind, 0.8, 0.3)
+        assert ENCODING_NAMES[HEIGHT_INDEX[kind]].startswith(kind) and ENCODING_NAMES[SHAPE_INDEX[kind]].startswith(kind)
+        assert encoding[HEIGHT_INDEX[kind]] == 0.8 and encoding[SHAPE_INDEX[kind]] == 0.3 and sum(encoding) == 1.1
+        assert present_types(encoding) == (kind,)
+    with pytest.raises(EncodingError, match="unknown terrain type"):
+        type_encoding("lava", 0.5)
+    with pytest.raises(EncodingError, match="outside"):
+        type_encoding("hills", 1.5)

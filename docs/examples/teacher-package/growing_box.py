@@ -36,20 +36,16 @@ class GrowingBox(Teacher):
     description = "example: one agent on terrains from a box [0, s]^8 whose side s grows each iteration"
     Settings = Settings
     State = State
+    budget_scaled = ("population",)  # the budgets' population (2 at smoke, 16 at medium) sets it
 
     def start(self) -> None:
         self.state = State(self.school.init_agent("generalist"), self.settings.start)
 
     def ask(self, rng: np.random.Generator) -> Lesson:
-        archive = self.school.archive
-        for env_id in archive.active_ids():  # last iteration's terrains
-            archive.retire(env_id)
-        envs = []
-        for _ in range(self.settings.population):
-            env = self.school.make_env(rng.uniform(0.0, self.state.side, size=8))
-            archive.add(env)
-            envs.append(env)
-        return Lesson.repeated([Trainee(self.state.agent, envs)], self.school.config.ars_steps)
+        # One ARS step, which the engine repeats for the budget's ars_steps; it archives these terrains and
+        # retires the last iteration's.
+        envs = [self.school.make_env(rng.uniform(0.0, self.state.side, size=8)) for _ in range(self.settings.population)]
+        return Lesson.step([Trainee(self.state.agent, envs)])
 
     def tell(self, lesson, results) -> Report:
         self.state.side = min(1.0, self.state.side + self.settings.growth)

@@ -68,7 +68,8 @@ class TeacherEnv(gymnasium.Wrapper):
 
     def _next_lesson(self) -> None:
         self.school.iteration = self.iteration
-        self._lesson = self.teacher.ask(iteration_rng(self.school.seed, self.iteration))
+        self._lesson = self.school.admit(self.teacher.ask(iteration_rng(self.school.seed, self.iteration)),
+                                         retire_the_rest=not self.teacher.keeps_own_archive)
         self._queue = [(k, i, env, trainee.learn) for k, step in enumerate(self._lesson.steps)
                        for i, trainee in enumerate(step) for env in trainee.envs]
         if not self._queue:

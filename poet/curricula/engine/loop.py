@@ -216,9 +216,14 @@ class CurriculumRun:
             # The agents as they are within the budget: if this iteration crosses it, they take the budget test.
             within = (state.iteration, before, [agent.copy() for agent in teacher.agents()])
             school.iteration = state.iteration
-            lesson = teacher.ask(self.rng(state.iteration))
+            agents_before = {agent.name: agent for agent in teacher.agents()}
+            lesson = school.admit(teacher.ask(self.rng(state.iteration)),
+                                  retire_the_rest=not self.algorithm.keeps_own_archive)
             results = school.train(lesson)
             report = teacher.tell(lesson, results)
+            replaced = report.agents_replaced
+            if replaced is None:  # the engine counts: agents that are other objects under the same name
+                replaced = sum(agent is not agents_before.get(agent.name, agent) for agent in teacher.agents())
             school.archive.release_unadded()
             state.iteration += 1
             state.wall_time = time.perf_counter() - started
@@ -228,7 +233,7 @@ class CurriculumRun:
                 self._test(pool, state, teacher.agents())
             row = {**lesson_numbers(results), "active_envs": len(teacher.active_env_ids()),
                    "archive_size": len(school.archive), "envs_admitted": len(school.archive) - archived,
-                   "agents_replaced": report.agents_replaced}
+                   "agents_replaced": int(replaced)}
             self._append_logs(state, row, report)
             self._save(state, school, teacher, scalars=_iteration_scalars(state, row, report))
             bar.update(min(state.budget.charged, limit) - min(before, limit))

@@ -59,6 +59,26 @@ class School:
                                 parent=parent, created=self.iteration, name=name,
                                 seeds_per_env=terrain_seeds or self.config.terrain_seeds_per_env)
 
+    def admit(self, lesson: Lesson, *, retire_the_rest: bool) -> Lesson:
+        """The engine's books for a teacher's lesson, as it will run: the lesson's envs not archived yet are
+        added (in the lesson's order), asked-for retired ones made active again and, with
+        ``retire_the_rest``, the active envs it does not train on retired; a one-step lesson repeated for
+        ``config.ars_steps`` steps (``Lesson.repeat``)."""
+        steps = lesson.steps
+        if len(steps) == 1 and lesson.repeat:
+            steps = [list(steps[0]) for _ in range(self.config.ars_steps)]
+        asked = {env.id: env for step in steps for trainee in step for env in trainee.envs}
+        if retire_the_rest:
+            for env_id in self.archive.active_ids():
+                if env_id not in asked:
+                    self.archive.retire(env_id)
+        for env_id, env in asked.items():
+            if env_id not in self.archive:
+                self.archive.add(env)
+            elif retire_the_rest:
+                self.archive.activate(env_id)
+        return Lesson(steps, repeat=False)
+
     # ------------------------------------------------------------ scores
     def score(self, agents: list[Agent], envs: list[Environment], *, purpose: str, episodes: int = 0) -> ScoreTable:
         """Every agent on every env, ``episodes`` fixed episodes each (0 = ``eval_episodes``), in one batch;

@@ -53,9 +53,20 @@ class Trainee:
 
 @dataclasses.dataclass
 class Lesson:
-    """This iteration's training: ``steps[k]`` is the k-th ARS step, one ``Trainee`` per pair."""
+    """This iteration's training: ``steps[k]`` is the k-th ARS step, one ``Trainee`` per pair.
+
+    A lesson of one step is run the budget's ``ars_steps`` times (the same trainees on the same envs) unless
+    ``repeat`` is False; a lesson of several steps runs as it is.  ``Lesson.step(trainees)`` is the one-step
+    lesson.
+    """
 
     steps: list[list[Trainee]]
+    repeat: bool = True
+
+    @classmethod
+    def step(cls, trainees: list[Trainee]) -> "Lesson":
+        """One ARS step of ``trainees``, repeated for the budget's ``ars_steps``."""
+        return cls([list(trainees)])
 
     @classmethod
     def repeated(cls, trainees: list[Trainee], steps: int) -> "Lesson":
@@ -111,13 +122,15 @@ class Report:
 
     ``agents_replaced``: agents of the run replaced by another agent chosen
     by score (a transfer taken, a grid cell's or the generalist's agent
-    replaced by its better-scoring trained copy).  ``progress``: named
+    replaced by its better-scoring trained copy); None (the default): the
+    engine counts the agents of ``agents()`` that are other objects than
+    before the lesson under the same name.  ``progress``: named
     numbers for ``progress.csv`` (ladder levels, ramp positions, cell
     scores).  ``logs``: rows for the teacher's own CSV logs, by log name
     (``Teacher.logs`` gives each log's columns).
     """
 
-    agents_replaced: int = 0
+    agents_replaced: int | None = None
     progress: dict = dataclasses.field(default_factory=dict)
     logs: dict = dataclasses.field(default_factory=dict)
 
@@ -132,6 +145,9 @@ class Teacher(abc.ABC):
     ``start``, ``ask``, ``tell`` and ``agents``; ``register`` checks that they do.
 
     ``uses_grid``: it reads the hand-made grid (``school.grid``).
+    ``keeps_own_archive``: it retires archived envs itself (a replay buffer, POET's active pairs); by default
+    the engine does, retiring every active env the lesson does not train on.  Either way the engine adds
+    the lesson's envs that are not archived yet (``School.admit``).
     ``budget_scaled``: the settings a budget's preset may set (``poet.records.budget.BUDGETS``: ``population``,
     ``children``, ``transfer_every``); the others keep the teacher's defaults at every budget.
     ``logs``: its own CSV logs beside ``progress.csv``, name -> columns.
@@ -144,6 +160,7 @@ class Teacher(abc.ABC):
     State: ClassVar[type] = type(None)
     uses_grid: ClassVar[bool] = False
     budget_scaled: ClassVar[tuple] = ()
+    keeps_own_archive: ClassVar[bool] = False
     logs: ClassVar[dict] = {}
 
     def __init__(self, school, settings=None):

@@ -63,6 +63,9 @@ class Archive:
     def retire(self, env_id: int) -> None:
         self.entries[env_id].status = "retired"
 
+    def activate(self, env_id: int) -> None:
+        self.entries[env_id].status = "active"
+
     def record_best(self, env_id: int, agent: str, score: float) -> None:
         entry = self.entries[env_id]
         entry.best_agent, entry.best_score = agent, float(score)

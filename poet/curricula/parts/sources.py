@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from terrains import ENCODING_SIZE, TERRAIN_TYPES
+from terrains import ENCODING_SIZE, HEIGHT_INDEX, TERRAIN_TYPES
 from terrains.test_set import RUNS_DIR, read_encoded_items
 
 DEFAULT_GRID = RUNS_DIR / "grid.json"
@@ -23,7 +23,7 @@ def load_grid(path=DEFAULT_GRID) -> list[dict]:
 def dominant_type(encoding) -> str:
     """The terrain type whose first (height or amplitude) parameter is largest; "flat" if all are zero."""
     encoding = np.asarray(encoding, dtype=np.float64)
-    heights = encoding[0::2]
+    heights = encoding[[HEIGHT_INDEX[kind] for kind in TERRAIN_TYPES]]
     if not np.any(heights > 0):
         return "flat"
     return TERRAIN_TYPES[int(np.argmax(heights))]
@@ -98,7 +98,7 @@ class RandomBox:
     def draw(self, rng: np.random.Generator) -> tuple:
         present = np.repeat(rng.random(len(TERRAIN_TYPES)) < self.type_probability, 2)
         values = rng.random(ENCODING_SIZE)  # drawn for every entry, so one type's presence leaves the others' values
-        values[0::2] *= self.height_scale
+        values[[HEIGHT_INDEX[kind] for kind in TERRAIN_TYPES]] *= self.height_scale
         return tuple(float(v) for v in np.where(present, values, 0.0))
 
 

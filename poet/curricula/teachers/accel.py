@@ -40,6 +40,7 @@ class Accel(plr.PrioritisedLevelReplay):
     description = "ACCEL: robust PLR whose replayed levels are edited by mutation; children enter if they score"
     Settings = Settings
     State = plr.State
+    keeps_own_archive = True
     budget_scaled = ("population",)
 
     def _after_step(self, trainee: Trainee, rng) -> list:

@@ -114,6 +114,7 @@ class AutomaticDomainRandomisation(Teacher):
     description = "ADR: one agent on a box of terrains grown from flat ground where it succeeds at the boundary"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population",)
 
     def start(self) -> None:

@@ -115,6 +115,7 @@ class AlpGmm(Teacher):
     description = "ALP-GMM: one agent on tasks drawn where a Gaussian mixture finds absolute learning progress"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population",)
 
     def start(self) -> None:

@@ -38,6 +38,7 @@ class ClosePoet(ScoresAgents):
     description = "Alg. 4: POET's pairs and transfers on the fixed grid"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population", "transfer_every")
     uses_grid = True
     logs = {"transfers": TRANSFER_COLUMNS}

@@ -40,6 +40,7 @@ class Generalist(ScoresAgents):
     description = "Alg. 2: one agent trained on sampled grid cells"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     uses_grid = True
 
     def start(self) -> None:

@@ -57,6 +57,7 @@ class TerrainLevels(ScoresAgents):
     description = "baseline: one agent, four ladders of terrain levels, promoted and demoted"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population",)
     uses_grid = True
 

@@ -43,6 +43,7 @@ class OpenGeneralist(ScoresAgents):
     description = "Alg. 5: one agent, POET-style terrain generation"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population", "children")
 
     def start(self) -> None:

@@ -44,6 +44,7 @@ class OpenPoet(ScoresAgents):
     description = "Alg. 3: POET, envs and agents coevolve (mutation, minimal criterion, novelty, transfers)"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population", "children", "transfer_every")
     logs = {"transfers": TRANSFER_COLUMNS}
 

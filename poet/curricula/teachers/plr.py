@@ -87,6 +87,7 @@ class PrioritisedLevelReplay(Teacher):
     description = "robust PLR: one agent replays a buffer of levels ranked by score; new levels only scored"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population",)
 
     def start(self) -> None:

@@ -79,6 +79,7 @@ class Ramp(ScoresAgents):
     description = "baseline: one agent, from flat ground towards target terrains, a step on each success"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population",)
     uses_grid = True  # the default targets are the grid's hardest cells
 

@@ -98,6 +98,7 @@ class SamplingForLearnability(Teacher):
     description = "SFL: one agent on a mix of fresh levels and the levels of highest learnability p(1-p)"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     budget_scaled = ("population",)
 
     def start(self) -> None:

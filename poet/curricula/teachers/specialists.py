@@ -50,6 +50,7 @@ class Specialists(ScoresAgents):
     description = "Alg. 1: one agent per grid cell, MAP-Elites style"
     Settings = Settings
     State = State
+    keeps_own_archive = True
     uses_grid = True
 
     def start(self) -> None:
