@@ -21,6 +21,9 @@ HARD_TEST_SET = RUNS_DIR / "test_set_hard.json"
 # runs/region_hard.json), which `poet evaluate` and `poet terrain render` take so far.
 RUN_TEST_SETS = {"handmade": DEFAULT_TEST_SET, "broad": BROAD_TEST_SET}
 TEST_SETS = {**RUN_TEST_SETS, "hard": HARD_TEST_SET}
+# What `poet tune` scores trials on: levels from the hard region and the broad distribution, disjoint from every
+# test set in levels and terrain seeds (experiments/tuning/make_validation_sets.py), so tuning flatters no test.
+VALIDATION_SETS = {"hard": RUNS_DIR / "validation_set_hard.json", "broad": RUNS_DIR / "validation_set_broad.json"}
 
 
 class TerrainFileError(ValueError):
@@ -75,6 +78,18 @@ def load_encodings(path) -> list[dict]:
              "encoding": encoding, "seed": int(item.get("seed", 0))}
             for index, (item, encoding) in enumerate(read_encoded_items(path, "encodings file", "terrains",
                                                                         {"name", "seed", "kind"}, "terrain"))]
+
+
+# Shipped sets a config may name instead of giving a file (``test_set_file``, ``broad_test_set_file``).
+SHIPPED_SETS = {**TEST_SETS, **{f"validation_{name}": path for name, path in VALIDATION_SETS.items()}}
+
+
+def set_file(value: str, default: Path) -> Path:
+    """The file a config's test-set setting names: ``default`` for "", a shipped set by its name
+    (``SHIPPED_SETS``: handmade, broad, hard, validation_hard, validation_broad), else the path given."""
+    if not value:
+        return Path(default)
+    return Path(SHIPPED_SETS.get(value, value))
 
 
 def default_test_set() -> list[dict]:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-IQM_REPS = 10_000  # rliable's default is 50000; 10000 moves a bound by about 0.005 m here, at a fifth of the time
+IQM_REPS = 10_000  # rliable's default is 50000; a fifth of the time (docs/comparisons.md)
 
 IMPROVEMENT_REPS = 2_000  # each replicate is one Mann-Whitney statistic per terrain
 

@@ -7,7 +7,7 @@ import os
 import signal
 import sys
 
-from poet.cli import archive, bench, compare, episodes, policy, pretrain, report, robustness, runs, terrain
+from poet.cli import archive, bench, compare, episodes, policy, pretrain, report, robustness, runs, terrain, tune
 from poet.cli.common import OneLineParser
 
 # Bad input (a file, a flag, a config, a run directory, a policy, an encoding) is printed as one line with exit
@@ -24,6 +24,7 @@ INPUT_ERRORS = (
     ("poet.commands.sweep", "SweepError"),
     ("poet.commands.robustness", "RobustnessError"),
     ("poet.learner.workers", "ClusterError"),
+    ("poet.commands.tune", "TuneError"),
     ("policies.files", "PolicyFileError"),
     ("envs.errors", "EnvSettingsError"),
     ("envs.libm", "LibmMismatch"),
@@ -52,6 +53,7 @@ def build_parser() -> OneLineParser:
     policy.add_parsers(commands)
     robustness.add_parsers(commands)
     bench.add_parsers(commands)
+    tune.add_parsers(commands)
     return parser
 
 

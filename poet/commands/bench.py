@@ -194,7 +194,7 @@ def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1, 
     }
 
 
-# The pre-trained policy's acceptance conditions (issues 3 and 19), each over ``episodes`` seeds on flat ground
+# The pre-trained policy's acceptance conditions (docs/benchmarks.md), each over ``episodes`` seeds on flat ground
 # with the heading loop on.
 POLICY_CONDITIONS = {
     "flat": {},

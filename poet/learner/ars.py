@@ -57,10 +57,15 @@ class ARSConfig:
     # Which parameters ARS perturbs and steps: "all", "target_direction" or
     # layer names (``policies.network.parameter_mask``).
     trainable: str = "all"
+    # Episodes per direction and sign: each direction's + and - probes run on this many episodes (each pair of
+    # probes on one episode seed and terrain), and its rewards are their means; 1 is ARS as published.
+    episodes_per_direction: int = 1
 
     def __post_init__(self):
         if not 1 <= self.top_directions <= self.directions:
             raise ValueError("top_directions must be between 1 and directions")
+        if self.episodes_per_direction < 1:
+            raise ValueError("episodes_per_direction must be at least 1")
         if self.step_size <= 0 or self.noise <= 0:
             raise ValueError("step_size and noise must be positive")
         from policies.network import parameter_mask
@@ -149,7 +154,7 @@ class PairUpdate:
     env_steps: int
     falls: int
     reward_std: float  # sigma_R
-    directions: tuple = ()  # DirectionResult per direction, in direction order
+    directions: tuple = ()  # DirectionResult per probe (a direction's episode), in probe order
     update_norm: float = 0.0  # |new params - params|: the size of the step the directions made
     # Per env (index in ``Pair.envs``): the size of the step its directions alone would make, all of them, kept
     # or not, at the step's scale (``update_size``).
@@ -203,35 +208,43 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         noise=noise,
         trainable=config.trainable,
     )
+    # A probe is one direction on one episode: probe p is direction p // m's episode p % m, with m episodes per
+    # direction (probe p = direction p when m = 1, ARS as published).
+    directions, m = config.directions_at(iteration), config.episodes_per_direction
+    probes = directions * m
     specs, assignments, terrain_seeds = [], [], []
     for index, pair in enumerate(pairs):
         settings = _settings_tuple(pair.settings)
-        terrains = pair.direction_terrains(run_seed, iteration, index, config.directions_at(iteration))
+        terrains = pair.direction_terrains(run_seed, iteration, index, probes)
         assignments.append([env for env, _, _ in terrains])
         terrain_seeds.append([])
-        for direction, (_, encoding, terrain_seed) in enumerate(terrains):
-            seed = episode_seed(run_seed, iteration, index, direction)
+        for probe, (_, encoding, terrain_seed) in enumerate(terrains):
+            seed = episode_seed(run_seed, iteration, index, probe)
             terrain_seed = terrain_seed if terrain_seed is not None else seed
             terrain_seeds[-1].append(int(terrain_seed))
             for sign in (1, -1):
                 specs.append(
                     EpisodeSpec(
                         policy=index, seed=seed, encoding=encoding, terrain_seed=int(terrain_seed),
-                        direction=direction, sign=sign, settings=settings, shaping=pair.shaping,
+                        direction=probe // m, sign=sign, settings=settings, shaping=pair.shaping,
                         collect_stats=True,
                     )
                 )
     outcomes = pool.run(batch, specs)
 
     updates = []
-    directions = config.directions_at(iteration)
-    per_pair = 2 * directions
+    per_pair = 2 * probes
     for index, pair in enumerate(pairs):
         mine = outcomes[index * per_pair : (index + 1) * per_pair]
-        objective_plus = np.array([o.objective for o in mine[0::2]])
-        objective_minus = np.array([o.objective for o in mine[1::2]])
+        probe_plus = np.array([o.objective for o in mine[0::2]])
+        probe_minus = np.array([o.objective for o in mine[1::2]])
         if len(pair.envs) > 1:
-            objective_plus, objective_minus = center_per_env(objective_plus, objective_minus, assignments[index])
+            probe_plus, probe_minus = center_per_env(probe_plus, probe_minus, assignments[index])
+        # A direction's rewards: the means over its episodes.
+        objective_plus, objective_minus = probe_plus.reshape(directions, m).mean(axis=1), \
+            probe_minus.reshape(directions, m).mean(axis=1)
+        if m == 1:  # exactly the probes' values, not a mean's rounding of them
+            objective_plus, objective_minus = probe_plus, probe_minus
         deltas = np.stack([perturbation(run_seed, iteration, index, d, config.trainable) for d in range(directions)])
         new_params, sigma = ars_step(
             pair.params, deltas, objective_plus, objective_minus,
@@ -239,8 +252,9 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         )
         scale = config.step_at(iteration) / (config.top_at(iteration) * sigma) if sigma >= 1e-8 else 0.0
         chosen = np.asarray(assignments[index])
-        env_norms = tuple(update_size(deltas[chosen == env], objective_plus[chosen == env],
-                                      objective_minus[chosen == env], scale=scale) if np.any(chosen == env) else 0.0
+        probe_deltas = np.repeat(deltas, m, axis=0) if m > 1 else deltas
+        env_norms = tuple(update_size(probe_deltas[chosen == env], probe_plus[chosen == env] / m,
+                                      probe_minus[chosen == env] / m, scale=scale) if np.any(chosen == env) else 0.0
                           for env in range(len(pair.envs) or 1))
         stats = pair.stats.copy()
         for outcome in mine:  # merged in spec order: the same result for any number of workers

@@ -44,8 +44,7 @@ BUDGETS = {
               "ars": {"directions": 4, "top_directions": 2}, "test_every": 2, "test_episodes": 1,
               "test_terrain_seeds": 1, "transfer_every": 2},
     "quick": {"budget_env_steps": 1_300_000},
-    # The long settings with a budget where the long runs' open generalist led domain randomisation by more than
-    # one test moves from the next (0.5 m over the last 1 M steps): experiments/scripts/medium_budget.py.
+    # The long settings with the budget that experiments/scripts/medium_budget.py chose (docs/curricula.md).
     "medium": {"budget_env_steps": 4_000_000, "population": 16, "children": 16, "ars_steps": 3,
                "test_every": 5, "test_episodes": 2},
     "long": {"budget_env_steps": 20_000_000, "population": 16, "children": 16, "ars_steps": 3,

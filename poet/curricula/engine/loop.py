@@ -67,7 +67,7 @@ from poet.records.rundir import (
 from poet.records.scores import TEST_COLUMNS, test_scalars
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
-from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET
+from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET, set_file
 
 CHECKPOINT_FORMAT = 2  # 1: before the teacher interface
 METRICS_COLUMNS = ("iteration", "wall_time_s", "env_steps", *[f"steps_{p}" for p in PURPOSES],
@@ -132,14 +132,14 @@ class CurriculumRun:
         self.settings = settings[algorithm.name]
         # Read the grid and test sets now: a bad file fails before anything is written.
         self.grid = load_grid(self.config.grid_file or DEFAULT_GRID) if algorithm.uses_grid else []
-        self.test_set = load_encodings(self.config.test_set_file or DEFAULT_TEST_SET)
-        self.broad_test_set = load_encodings(self.config.broad_test_set_file or BROAD_TEST_SET)
+        self.test_set = load_encodings(set_file(self.config.test_set_file, DEFAULT_TEST_SET))
+        self.broad_test_set = load_encodings(set_file(self.config.broad_test_set_file, BROAD_TEST_SET))
         if self.config.broad_test_terrains > len(self.broad_test_set):
             raise ConfigError(f"broad_test_terrains is {self.config.broad_test_terrains} but the broad test set has "
                              f"{len(self.broad_test_set)} terrains")
-        for key, terrains, path in (("test_set", self.test_set, self.config.test_set_file or DEFAULT_TEST_SET),
+        for key, terrains, path in (("test_set", self.test_set, set_file(self.config.test_set_file, DEFAULT_TEST_SET)),
                                     ("broad_test_set", self.broad_test_set,
-                                     self.config.broad_test_set_file or BROAD_TEST_SET)):
+                                     set_file(self.config.broad_test_set_file, BROAD_TEST_SET))):
             if resume and self._stored.get(key) != terrains:
                 # Scores on another test set would not be comparable with the rows already in test.csv.
                 raise RunDirectoryError(f"{self.out} was scored on another test set than {path}: "

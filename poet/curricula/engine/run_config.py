@@ -42,6 +42,7 @@ class CurriculumConfig(TrainingSettings):
     budget_env_steps: int = 1_300_000  # charged env steps (all purposes but the test set)
     ars_steps: int = 2  # ARS steps per pair per outer iteration (the thesis: 10 for POET, M = 20 for the grid)
     grid_file: str = ""  # "" = runs/grid.json
+    # A file, or a shipped set's name (terrains.test_set.SHIPPED_SETS: the validation sets `poet tune` uses).
     test_set_file: str = ""  # "" = runs/test_set.json, the hand-made hard frontier
     broad_test_set_file: str = ""  # "" = runs/test_set_broad.json, 60 terrains drawn over the whole encoding space
     terrain_seeds_per_env: int = 4

@@ -128,10 +128,11 @@ class School:
                 if trainee.learn:
                     trainee.agent.params, trainee.agent.stats = update.params, update.stats
                 self.budget.add("optimisation" if trainee.learn else "evaluation", update.env_steps)
+                per_direction = self.config.ars.episodes_per_direction  # probes (episodes) per direction
                 rollouts = tuple(
                     Rollout(trainee.envs[d.env].id, d.terrain_seed, float(d.objective[k]), float(d.reward[k]),
-                            float(d.distance[k]), bool(d.fell[k]), direction, sign, bool(d.kicked[k]))
-                    for direction, d in enumerate(update.directions) for k, sign in ((0, 1), (1, -1)))
+                            float(d.distance[k]), bool(d.fell[k]), probe // per_direction, sign, bool(d.kicked[k]))
+                    for probe, d in enumerate(update.directions) for k, sign in ((0, 1), (1, -1)))
                 norms: dict[int, float] = {}
                 for env, norm in zip(trainee.envs, update.env_update_norms):
                     norms[env.id] = max(norms.get(env.id, 0.0), norm)  # an env listed twice: its larger share

@@ -1,8 +1,8 @@
 """Hand-made progressions: terrain levels with promotion and demotion, and a ramp towards a target terrain.
 
 Both judge the agent by the mean distance it walks in a few fixed
-evaluation episodes at its current point (the env's 7-s episodes; flat
-ground gives the pre-trained policy about 1.8 m, docs/curricula.md).
+evaluation episodes at its current point (the env's 7-s episodes; what the
+pre-trained policy walks on flat ground is in docs/benchmarks.md).
 """
 
 from __future__ import annotations

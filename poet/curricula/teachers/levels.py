@@ -25,7 +25,7 @@ from poet.curricula.parts.progression import next_level
 class Settings:
     population: int = 8  # slots of the env list
     generalist_step: str = "sequential"
-    levels_promote_m: float = 1.3  # about 70% of what the pre-trained policy walks on flat ground (1.8 m)
+    levels_promote_m: float = 1.3  # about 70% of what the pre-trained policy walks on flat ground (docs/curricula.md)
     levels_demote_m: float = 0.6  # a third of it
 
     def __post_init__(self):

@@ -21,8 +21,7 @@ from terrains import FLAT
 
 @dataclasses.dataclass
 class Settings(OpenEndedSettings):
-    # Sequential learned faster than batched at equal env steps (quick budget, 2 seeds each: test score 1.30
-    # against 1.16 m at the end; docs/curricula.md).
+    # The thesis's way, and the faster of the two at equal env steps (docs/curricula.md, "generalist_step").
     generalist_step: str = "sequential"
 
     def __post_init__(self):

@@ -1,0 +1,93 @@
+"""poet tune's parts on hand-made numbers: the space file, its config layer, the median pruner against a
+history, the scores read off a trial's test.csv, and the validation terrains disjoint from every test set."""
+
+import json
+
+import optuna
+import pandas as pd
+import pytest
+
+from poet.commands.tune import (
+    Parameter,
+    TuneError,
+    draw_settings,
+    overrides_of,
+    read_space,
+    should_prune,
+    trial_scores,
+)
+from terrains.test_set import TEST_SETS, VALIDATION_SETS, load_encodings
+
+SPACE = [Parameter("ars.step_size", "float", low=0.001, high=0.03, log=True)]
+
+
+def finished(value, steps, state=optuna.trial.TrialState.COMPLETE):
+    return optuna.trial.create_trial(params={"ars.step_size": 0.01}, distributions={"ars.step_size": SPACE[0].distribution()},
+                                     value=value, intermediate_values=steps, state=state)
+
+
+def test_the_median_pruner_stops_a_trial_below_the_median_of_its_history_after_the_warm_up():
+    history = [finished(0.5, {s: 0.1 * s for s in range(10)}) for _ in range(4)]
+    assert should_prune(history, SPACE, {0: 0.0, 1: 0.0, 2: 0.0, 3: 0.2, 4: 0.1}) == 3  # steps 0-2 are warm-up
+    assert should_prune(history, SPACE, {0: 0.0, 3: 0.35, 4: 0.45}) is None  # above the median (0.3, 0.4): kept
+    assert should_prune(history[:3], SPACE, {3: 0.0, 4: 0.0}) is None  # fewer than 4 finished trials: no pruning
+
+
+def test_settings_are_a_function_of_the_seed_and_the_history():
+    history = [finished(0.1 * k, {}) for k in range(3)]
+    assert draw_settings(history, SPACE, 7) == draw_settings(list(history), SPACE, 7)
+    assert draw_settings(history, SPACE, 7) != draw_settings(history, SPACE, 8)
+
+
+def test_a_space_file_is_read_and_refused_in_one_line(tmp_path):
+    path = tmp_path / "space.json"
+    path.write_text(json.dumps({"ars.noise": {"float": [0.01, 0.1], "log": True}, "ars_steps": {"int": [1, 4]},
+                                "ars.directions": {"choice": [16, 32]}}))
+    assert read_space(path) == [Parameter("ars.noise", "float", 0.01, 0.1, True), Parameter("ars_steps", "int", 1, 4),
+                                Parameter("ars.directions", "choice", choices=(16, 32))]
+    for bad, words in (({"x": {"float": [1, 0]}}, "low < high"), ({"x": {"int": [0.5, 2]}}, "int numbers"),
+                       ({"x": {"choice": []}}, "non-empty"), ({"x": {"range": [0, 1]}}, "must be"),
+                       ({"x": {"float": [0, 1], "log": True}}, "low > 0"), ([], "non-empty JSON object")):
+        path.write_text(json.dumps(bad))
+        with pytest.raises(TuneError, match=words):
+            read_space(path)
+    path.write_text("{not json")
+    with pytest.raises(TuneError, match="not valid JSON"):
+        read_space(path)
+
+
+def test_parameters_become_a_config_layer_and_top_fraction_follows_directions():
+    layer = overrides_of({"ars.step_size": 0.01, "ars.directions": 64, "ars.top_fraction": 0.25, "fall_penalty": 5.0,
+                          "random.population": 12})
+    assert layer == {"ars": {"step_size": 0.01, "directions": 64, "top_directions": 16}, "fall_penalty": 5.0,
+                     "random": {"population": 12}}
+
+
+def test_a_trials_scores_are_its_first_test_in_each_tenth_and_its_budget_test(tmp_path):
+    rows = []
+    for iteration, steps, at_budget, distances in ((0, 0, 0, (2.0, 2.0)), (2, 120, 0, (2.0, 0.5)),
+                                                   (3, 150, 0, (0.0, 0.0)), (5, 390, 0, (2.0, 2.0)),
+                                                   (9, 990, 1, (2.0, 0.5))):
+        for test_set, distance in zip(("handmade", "broad"), distances):
+            rows.append({"iteration": iteration, "env_steps": steps, "agent": "generalist", "terrain": f"t_{test_set}",
+                         "terrain_seed": 1, "episode": 0, "reward": 1.0, "distance_m": distance, "fell": 0,
+                         "final_heading_deg": 0.0, "test_set": test_set, "at_budget": at_budget})
+    run = tmp_path / "trial"
+    run.mkdir()
+    pd.DataFrame(rows).to_csv(run / "test.csv", index=False)
+    steps, objective = trial_scores(run, 1000)
+    assert steps == {1: 0.5, 3: 1.0} and objective == 0.5  # iteration 3 is in the same tenth as 2: the first kept
+
+
+def test_the_validation_terrains_share_no_level_and_no_terrain_seed_with_any_test_set():
+    from poet.commands.final_tests import FinalTestSettings
+
+    most = max(FinalTestSettings().handmade_seeds, FinalTestSettings().broad_seeds, FinalTestSettings().hard_seeds, 8)
+    tests = [t for path in TEST_SETS.values() for t in load_encodings(path)]
+    validation = [t for path in VALIDATION_SETS.values() for t in load_encodings(path)]
+    assert len(validation) == 36
+    test_levels = {tuple(t["encoding"]) for t in tests}
+    assert not {tuple(t["encoding"]) for t in validation} & test_levels
+    test_seeds = {t["seed"] + k for t in tests for k in range(most)}  # every terrain seed a test or final test uses
+    validation_seeds = {t["seed"] + k for t in validation for k in range(most)}
+    assert not test_seeds & validation_seeds and len({t["seed"] for t in validation}) == 36
