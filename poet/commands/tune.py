@@ -161,9 +161,10 @@ def check_space(parameters: list[Parameter], algorithm: str, budget: str, base: 
 # ------------------------------------------------------------------ the study's identity
 def study_identity(algorithm: str, budget: str, parameters: list[Parameter], base: dict, seed: int,
                    trials: int, lag: int) -> dict:
-    return {"kind": "poet-tune", "algorithm": algorithm, "budget": budget, "seed": seed, "trials": trials,
-            "lag": lag, "objective": OBJECTIVE, "base_config": base,
-            "space": {p.key: dataclasses.asdict(p) for p in parameters}}
+    identity = {"kind": "poet-tune", "algorithm": algorithm, "budget": budget, "seed": seed, "trials": trials,
+                "lag": lag, "objective": OBJECTIVE, "base_config": base,
+                "space": {p.key: dataclasses.asdict(p) for p in parameters}}
+    return json.loads(json.dumps(identity))  # as tune.json holds it, to compare with a stored one
 
 
 def check_resume(stored: dict, wanted: dict, out: Path) -> None:
