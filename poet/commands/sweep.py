@@ -90,7 +90,7 @@ class Sweep:
 
     def __init__(self, out, *, algorithms: list[str], seeds: list[int], budget: str = "quick",
                  config: dict | None = None, resume: bool = False):
-        from poet.curricula.engine.run_config import resolve
+        from poet.curricula.engine.run_config import CurriculumConfig, resolve
         from poet.curricula.interface.registry import teachers
 
         ALGORITHMS = teachers()
@@ -103,6 +103,14 @@ class Sweep:
         self.algorithms, self.seeds, self.budget = list(algorithms), list(seeds), budget
         self.config = dict(config or {})
         self.overrides = split_config(self.config, self.algorithms)
+        engine_keys = {f.name for f in dataclasses.fields(CurriculumConfig)}
+        for name, section in self.config.items():  # an algorithm's own section sets only what it has
+            if name in ALGORITHMS:
+                own = {f.name for f in dataclasses.fields(ALGORITHMS[name].Settings)}
+                stray = sorted(set(section) - engine_keys - own)
+                if stray:
+                    raise SweepError(f"the sweep config's {name!r} section sets {stray}, which are not settings of "
+                                     f"{name} or the engine; {name}'s: {sorted(own)}")
         for name, overrides in self.overrides.items():
             try:
                 resolve(budget, overrides, algorithms=(name,))

@@ -6,14 +6,15 @@ import pytest
 from tests.helpers import ROOT, run_poet
 
 
-def test_run_help_names_every_algorithm():
+def test_run_help_points_to_the_list_that_the_registry_makes():
+    """The algorithms are named in one place, the registry: --help points to --list, which names them all."""
     from poet.curricula.interface.registry import BUILTIN as ALGORITHMS
 
-    result = run_poet("run", "--help", env={"COLUMNS": "400"})  # wide, so argparse wraps no name
-    assert result.returncode == 0, result.stderr
-    words = set(result.stdout.replace(",", " ").replace(";", " ").split())
-    missing = [name for name in ALGORITHMS if name not in words]
-    assert not missing, f"poet run --help does not name {missing}"
+    result = run_poet("run", "--help", env={"COLUMNS": "400"})
+    assert result.returncode == 0 and "--list names them all" in result.stdout, result.stderr
+    listed = run_poet("run", "--list")
+    names = {line.split()[0] for line in listed.stdout.splitlines() if line.startswith("  ") and line.split()}
+    assert set(ALGORITHMS) <= names, set(ALGORITHMS) - names
 
 
 def test_terrain_render_writes_a_png(tmp_path):
@@ -210,7 +211,7 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
     runs = ROOT / "runs"
     pretraining = sorted(runs.glob("pretrain_*.json")) + sorted((runs / "turning").glob("pretrain_*.json"))
     terrain_files = {runs / "grid.json", runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json",
-                     runs / "test_set_hard.json"}
+                     runs / "test_set_hard.json", runs / "validation_set_hard.json", runs / "validation_set_broad.json"}
     regions = set(runs.glob("region_*.json"))
     goals = runs / "policy_goals.json"
     curricula = sorted(set(runs.glob("*.json")) - set(pretraining) - terrain_files - regions - {goals})
@@ -223,8 +224,12 @@ def test_every_shipped_config_in_runs_loads_as_what_it_is():
             budget_config(budget, json.loads(path.read_text()))
     assert len(load_grid(runs / "grid.json")) == 32
     for path in (runs / "test_set.json", runs / "test_set_v1.json", runs / "test_set_broad.json",
-                 runs / "test_set_hard.json"):
+                 runs / "test_set_hard.json", runs / "validation_set_hard.json", runs / "validation_set_broad.json"):
         assert load_encodings(path)
+    from poet.commands.tune import read_space
+
+    spaces = sorted((runs / "tune").glob("*.json"))  # as `poet tune --space` reads them
+    assert len(spaces) >= 7 and all(read_space(path) for path in spaces)
     from poet.curricula.parts.sources import load_region
 
     assert regions and all(load_region(str(path)) for path in regions)
