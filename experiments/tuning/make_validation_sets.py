@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from poet.curricula import load_region
-from terrains.test_set import draw_broad_test_set
+from terrains import draw_broad_test_set
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -108,7 +108,7 @@ def test_a_sweep_killed_in_its_second_run_finishes_every_run_once(tmp_path):
 
 def test_cluster_commands_start_new_runs_with_their_config_and_resume_started_ones(tmp_path):
     sweep = Sweep(tmp_path / "sweep", algorithms=["open-poet", "generalist"], seeds=[0, 1], budget="smoke",
-                  config={"test_every": 3, "generalist": {"population": 4}})
+                  config={"test_every": 3, "generalist": {"eval_episodes": 4}})
     sweep.start()
     configs = tmp_path / "sweep" / "configs"
     configs.mkdir()
@@ -116,7 +116,7 @@ def test_cluster_commands_start_new_runs_with_their_config_and_resume_started_on
     command = sweep._command(first, "127.0.0.1:6379", 3, configs)
     assert command[3:5] == ["run", "generalist"] and "--resume" not in command
     assert command[command.index("--workers") + 1] == "3" and command[command.index("--seed") + 1] == "0"
-    assert json.loads((configs / "generalist.json").read_text()) == {"test_every": 3, "population": 4}
+    assert json.loads((configs / "generalist.json").read_text()) == {"test_every": 3, "eval_episodes": 4}
     (first.path).mkdir(parents=True)
     (first.path / "run.json").write_text("{}")  # as if it had started
     resumed = sweep._command(first, "127.0.0.1:6379", 3, configs)

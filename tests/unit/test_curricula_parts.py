@@ -173,10 +173,17 @@ def test_budget_configs_and_unknown_keys():
     for name in BUDGETS:
         assert budget_config(name).budget_env_steps == BUDGETS[name]["budget_env_steps"]
     assert budget_config("quick", {"population": 3, "ars": {"directions": 6, "top_directions": 3}}).ars.directions == 6
-    for overrides, message in (({"populaton": 3}, "populaton"), ({"ars": {"direction": 3}}, "direction"),
-                               ({"population": 0}, "at least 1"), ({"mc_lower": 50.0, "mc_upper": 40.0}, "lower < upper")):
+    for overrides, message in (({"populaton": 3}, "populaton"), ({"ars": {"direction": 3}}, "direction")):
         with pytest.raises(ConfigError, match=message):
             budget_config("quick", overrides)
+    # A teacher's bad value is refused where that teacher is built: by its own run, not by every other's.
+    from poet.curricula.engine.run_config import resolve
+
+    for overrides, algorithm, message in (({"population": 0}, "random", "at least 1"),
+                                          ({"mc_lower": 50.0, "mc_upper": 40.0}, "open-generalist", "lower < upper")):
+        budget_config("quick", overrides)
+        with pytest.raises(ConfigError, match=message):
+            resolve("quick", overrides, algorithms=(algorithm,))
     with pytest.raises(ConfigError, match="unknown budget"):
         budget_config("huge")
 
