@@ -10,6 +10,8 @@ from poet.analysis.runs import AnalysisError
 
 # ---------------------------------------------------------------- the archive
 ARCHIVE_SORTS = {"novelty": ("novelty", False), "created": ("created", True), "score": ("best_score", False)}
+# The columns of archive.csv that only the teachers measuring them write (POET's: a teacher's archive_columns).
+MEASURED_COLUMNS = ("novelty", "criterion_score")
 
 def read_archive(run_dir):
     """A run's ``archive.csv`` as a DataFrame (one row per env ever admitted)."""
@@ -24,6 +26,10 @@ def read_archive(run_dir):
         raise AnalysisError(f"{run_dir} has no readable archive.csv ({error})") from None
     archive["parent"] = archive["parent"].astype("Int64")
     archive["name"] = archive["name"].fillna("")  # open-ended children have no name
+    for column in MEASURED_COLUMNS:  # a teacher that measures none writes none (archives of older runs have both)
+        if column not in archive:
+            archive[column] = float("nan")
+    archive.attrs["measured"] = [c for c in MEASURED_COLUMNS if archive[c].notna().any()]
     return archive
 
 
@@ -54,9 +60,13 @@ def archive_table(archive, *, sort: str = "created", status: str | None = None):
     table = _with_status(archive, status).copy()
     table["encoding"] = [",".join(f"{v:.2f}" for v in row) for row in table[list(ENCODING_NAMES)].to_numpy()]
     column, ascending = ARCHIVE_SORTS[sort]
+    measured = archive.attrs.get("measured") or [c for c in MEASURED_COLUMNS if archive[c].notna().any()]
+    if column in MEASURED_COLUMNS and column not in measured:
+        raise AnalysisError(f"this run's archive has no {column} (its teacher measures none); sort by "
+                            "created or score")
     table = table.sort_values([column, "env_id"], ascending=[ascending, True], na_position="last")
-    columns = ["env_id", "name", "encoding", "dominant_type", "parent", "created", "novelty", "criterion_score",
-               "status", "best_agent", "best_score"]
+    columns = ["env_id", "name", "encoding", "dominant_type", "parent", "created",
+               *[c for c in MEASURED_COLUMNS if c in measured], "status", "best_agent", "best_score"]
     return table[columns].reset_index(drop=True)
 
 

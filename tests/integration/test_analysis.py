@@ -427,3 +427,18 @@ def test_curves_stop_at_the_budget_unless_asked_for_the_tests_past_it(tmp_path):
     assert list(past["iteration"]) == [0, 2, 3] and past["iqm"].iloc[-1] == pytest.approx(1.5)
     result = run_poet("plot", "compare", str(tmp_path / "g0"), "--past-budget", "--out", str(tmp_path / "p.png"))
     assert result.returncode == 0, result.stderr
+
+
+def test_an_archive_without_poets_measures_has_no_such_columns_and_refuses_to_sort_by_them(tmp_path):
+    """Domain randomisation measures no novelty or criterion score: its archive.csv has neither column, its table
+    shows neither, and sorting by novelty is refused in one line; open-POET's has both (above)."""
+    run = run_tiny(tmp_path, "random")
+    header = (run / "archive.csv").read_text().splitlines()[0].split(",")
+    assert "novelty" not in header and "criterion_score" not in header and "best_score" in header
+    archive = read_archive(run)
+    assert "novelty" not in archive_table(archive).columns
+    with pytest.raises(AnalysisError, match="has no novelty"):
+        archive_table(archive, sort="novelty")
+    result = run_poet("archive", str(run), "--sort", "novelty")
+    assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1 and "has no novelty" in result.stderr
+    assert run_poet("archive", str(run)).returncode == 0

@@ -292,7 +292,7 @@ class CurriculumRun:
     def _save(self, state: LoopState, school: School, teacher, *, scalars: dict | None = None) -> None:
         """archive.csv, agents/, the iteration's events and the checkpoint, the checkpoint last (it is what a
         resume trusts)."""
-        school.archive.write_csv(self.out / "archive.csv")
+        school.archive.write_csv(self.out / "archive.csv", measured=self.algorithm.archive_columns)
         agents = teacher.agents()
         for agent in agents:
             self._save_agent(self.out / "agents", agent, state.iteration, state.budget.charged)

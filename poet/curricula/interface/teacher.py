@@ -31,6 +31,7 @@ from typing import ClassVar
 import numpy as np
 
 from poet.curricula.interface.state import StateError, check_state_type
+from poet.curricula.parts.archive import MEASURED_COLUMNS
 from poet.curricula.parts.environment import Environment
 from poet.curricula.parts.population import Agent
 
@@ -148,6 +149,8 @@ class Teacher(abc.ABC):
     ``keeps_own_archive``: it retires archived envs itself (a replay buffer, POET's active pairs); by default
     the engine does, retiring every active env the lesson does not train on.  Either way the engine adds
     the lesson's envs that are not archived yet (``School.admit``).
+    ``archive_columns``: what it measures of an env when adding it (``archive.add(env, novelty=...,
+    criterion_score=...)``), written as ``archive.csv``'s columns of those names; POET's, not every archive's.
     ``budget_scaled``: the settings a budget's preset may set (``poet.records.budget.BUDGETS``: ``population``,
     ``children``, ``transfer_every``); the others keep the teacher's defaults at every budget.
     ``logs``: its own CSV logs beside ``progress.csv``, name -> columns.
@@ -161,6 +164,7 @@ class Teacher(abc.ABC):
     uses_grid: ClassVar[bool] = False
     budget_scaled: ClassVar[tuple] = ()
     keeps_own_archive: ClassVar[bool] = False
+    archive_columns: ClassVar[tuple] = ()
     logs: ClassVar[dict] = {}
 
     def __init__(self, school, settings=None):
@@ -218,6 +222,9 @@ def check_teacher(cls) -> None:
         problems.append("a State dataclass")
     if problems:
         raise ValueError(f"teacher {label} lacks {', '.join(problems)}")
+    strange = [name for name in cls.archive_columns if name not in MEASURED_COLUMNS]
+    if strange:
+        raise ValueError(f"teacher {label}: archive_columns names {strange}; choose from {', '.join(MEASURED_COLUMNS)}")
     fields = {f.name for f in dataclasses.fields(cls.Settings)}
     unknown = [name for name in cls.budget_scaled if name not in fields]
     if unknown:

@@ -15,6 +15,8 @@ from terrains import ENCODING_NAMES
 
 ARCHIVE_COLUMNS = ("env_id", "name", *ENCODING_NAMES, "dominant_type", "parent", "created", "novelty",
                    "criterion_score", "status", "best_agent", "best_score")
+# What an env was measured at when it came in: written only by the teachers that measure it (``archive_columns``).
+MEASURED_COLUMNS = ("novelty", "criterion_score")
 
 
 @dataclasses.dataclass
@@ -100,18 +102,22 @@ class Archive:
     def from_json(cls, data: list) -> "Archive":
         return cls(ArchiveEntry.from_json(d) for d in data)
 
-    def write_csv(self, path) -> None:
-        """``archive.csv``, replaced atomically."""
+    def write_csv(self, path, *, measured=MEASURED_COLUMNS) -> None:
+        """``archive.csv``, replaced atomically; of ``MEASURED_COLUMNS`` only those in ``measured`` (the teacher's
+        ``archive_columns``)."""
         path = Path(path)
+        columns = [c for c in ARCHIVE_COLUMNS if c not in MEASURED_COLUMNS or c in measured]
         temporary = path.with_name(f".{path.name}.tmp")
         with open(temporary, "w", newline="") as stream:
             writer = csv.writer(stream)
-            writer.writerow(ARCHIVE_COLUMNS)
+            writer.writerow(columns)
             for entry in self.entries.values():
                 env = entry.env
-                writer.writerow([env.id, env.name, *(round(v, 6) for v in env.encoding), dominant_type(env.encoding),
-                                 "" if env.parent is None else env.parent, env.created, _round(entry.novelty),
-                                 _round(entry.criterion_score), entry.status, entry.best_agent, _round(entry.best_score)])
+                row = dict(zip(ARCHIVE_COLUMNS, [
+                    env.id, env.name, *(round(v, 6) for v in env.encoding), dominant_type(env.encoding),
+                    "" if env.parent is None else env.parent, env.created, _round(entry.novelty),
+                    _round(entry.criterion_score), entry.status, entry.best_agent, _round(entry.best_score)]))
+                writer.writerow([row[c] for c in columns])
         os.replace(temporary, path)
 
 

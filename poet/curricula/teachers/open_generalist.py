@@ -43,6 +43,7 @@ class OpenGeneralist(ScoresAgents):
     Settings = Settings
     State = State
     keeps_own_archive = True
+    archive_columns = ("novelty", "criterion_score")
     budget_scaled = ("population", "children")
 
     def start(self) -> None:

@@ -45,6 +45,7 @@ class OpenPoet(ScoresAgents):
     Settings = Settings
     State = State
     keeps_own_archive = True
+    archive_columns = ("novelty", "criterion_score")
     budget_scaled = ("population", "children", "transfer_every")
     logs = {"transfers": TRANSFER_COLUMNS}
 

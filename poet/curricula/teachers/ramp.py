@@ -80,6 +80,7 @@ class Ramp(ScoresAgents):
     Settings = Settings
     State = State
     keeps_own_archive = True
+    archive_columns = ("criterion_score",)
     budget_scaled = ("population",)
     uses_grid = True  # the default targets are the grid's hardest cells
 
