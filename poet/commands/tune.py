@@ -199,11 +199,14 @@ def trial_scores(run_dir: Path, budget_env_steps: int) -> tuple[dict, float | No
         per_set = [answers(own)["success"].mean() for _, own in rows.groupby("test_set", sort=True)]
         return float(sum(per_set) / len(per_set))
 
+    # The test at iteration i is whole once metrics.csv has iteration i - 1's row, written after it: a test still
+    # being written is not read.
+    logged = _last_logged_iteration(run_dir)
     steps: dict[int, float] = {}
     periodic = test[test["at_budget"] == 0]
     for (iteration, env_steps), rows in periodic.groupby(["iteration", "env_steps"], sort=True):
-        if iteration == 0:
-            continue  # the init policy's test: the same for every trial
+        if iteration == 0 or iteration > logged + 1:
+            continue  # the init policy's test (the same for every trial), or one not yet whole
         # The first test in each tenth of the budget: fixed once it is written, whenever the tuner reads it.
         steps.setdefault(min(STEPS - 1, int(STEPS * int(env_steps) // budget_env_steps)), value(rows))
     objective = None
@@ -212,6 +215,15 @@ def trial_scores(run_dir: Path, budget_env_steps: int) -> tuple[dict, float | No
         iteration = int(at_budget["iteration"].max())
         objective = value(test[test["iteration"] == iteration])
     return steps, objective
+
+
+def _last_logged_iteration(run_dir: Path) -> int:
+    """The iteration of metrics.csv's last row, or -1 without one."""
+    try:
+        last = (run_dir / "metrics.csv").read_text().strip().splitlines()[-1].split(",")[0]
+        return int(last)
+    except (OSError, IndexError, ValueError):
+        return -1
 
 
 # ------------------------------------------------------------------ sampling and pruning, as functions of history
@@ -453,6 +465,7 @@ class TrialProcess:
     def __init__(self, study: Study, trial, index: int, history: list, run_dir: Path):
         self.study, self.trial, self.index, self.history, self.run_dir = study, trial, index, history, run_dir
         self.reported: set[int] = set()
+        self._read_size = -1  # test.csv's size when last read: a trial still running with it unchanged has nothing new
         resume = (run_dir / "run.json").is_file()
         log = open(run_dir.with_suffix(".log"), "a")
         self.process = subprocess.Popen(study.command(run_dir, resume), stdout=log, stderr=subprocess.STDOUT,
@@ -463,6 +476,11 @@ class TrialProcess:
         """Report new tests, prune or tell the end; True when the trial is over."""
         from optuna.trial import TrialState
 
+        test = self.run_dir / "test.csv"
+        size = test.stat().st_size if test.is_file() else 0
+        if size == self._read_size and self.process.poll() is None:
+            return False
+        self._read_size = size
         steps, objective = trial_scores(self.run_dir, self.study.config.budget_env_steps)
         pruned_at = should_prune(self.history, self.study.parameters, steps)
         for step in sorted(steps):

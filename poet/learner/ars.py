@@ -240,11 +240,9 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         probe_minus = np.array([o.objective for o in mine[1::2]])
         if len(pair.envs) > 1:
             probe_plus, probe_minus = center_per_env(probe_plus, probe_minus, assignments[index])
-        # A direction's rewards: the means over its episodes.
-        objective_plus, objective_minus = probe_plus.reshape(directions, m).mean(axis=1), \
-            probe_minus.reshape(directions, m).mean(axis=1)
-        if m == 1:  # exactly the probes' values, not a mean's rounding of them
-            objective_plus, objective_minus = probe_plus, probe_minus
+        # A direction's rewards: the means over its episodes (with one episode, exactly the probe's values).
+        objective_plus = probe_plus.reshape(directions, m).mean(axis=1)
+        objective_minus = probe_minus.reshape(directions, m).mean(axis=1)
         deltas = np.stack([perturbation(run_seed, iteration, index, d, config.trainable) for d in range(directions)])
         new_params, sigma = ars_step(
             pair.params, deltas, objective_plus, objective_minus,
@@ -252,7 +250,7 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         )
         scale = config.step_at(iteration) / (config.top_at(iteration) * sigma) if sigma >= 1e-8 else 0.0
         chosen = np.asarray(assignments[index])
-        probe_deltas = np.repeat(deltas, m, axis=0) if m > 1 else deltas
+        probe_deltas = np.repeat(deltas, m, axis=0)
         env_norms = tuple(update_size(probe_deltas[chosen == env], probe_plus[chosen == env] / m,
                                       probe_minus[chosen == env] / m, scale=scale) if np.any(chosen == env) else 0.0
                           for env in range(len(pair.envs) or 1))

@@ -43,12 +43,15 @@ def recorded_path(recorded) -> Path:
     return path if path.is_absolute() else PROJECT_ROOT / path
 
 
-def init_policy_record(path, metadata: dict) -> dict:
-    """What a run records of its init policy: its path (``project_path``), its bytes' SHA-256 and its metadata."""
+def file_sha256(path) -> str:
     import hashlib
 
-    return {"path": project_path(path), "sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest(),
-            "metadata": metadata}
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def init_policy_record(path, metadata: dict) -> dict:
+    """What a run records of its init policy: its path (``project_path``), its bytes' SHA-256 and its metadata."""
+    return {"path": project_path(path), "sha256": file_sha256(path), "metadata": metadata}
 
 
 class RunDirectoryError(ValueError):

@@ -75,6 +75,7 @@ def test_a_trials_scores_are_its_first_test_in_each_tenth_and_its_budget_test(tm
     run = tmp_path / "trial"
     run.mkdir()
     pd.DataFrame(rows).to_csv(run / "test.csv", index=False)
+    (run / "metrics.csv").write_text("iteration,wall_time_s\n8,1.0\n")  # iteration 8 logged: every test is whole
     steps, objective = trial_scores(run, 1000)
     assert steps == {1: 0.5, 3: 1.0} and objective == 0.5  # iteration 3 is in the same tenth as 2: the first kept
 
@@ -91,3 +92,17 @@ def test_the_validation_terrains_share_no_level_and_no_terrain_seed_with_any_tes
     test_seeds = {t["seed"] + k for t in tests for k in range(most)}  # every terrain seed a test or final test uses
     validation_seeds = {t["seed"] + k for t in validation for k in range(most)}
     assert not test_seeds & validation_seeds and len({t["seed"] for t in validation}) == 36
+
+
+def test_a_test_not_yet_followed_by_its_metrics_row_is_not_read(tmp_path):
+    """The test at iteration i is whole once metrics.csv has iteration i - 1: one still being written waits."""
+    rows = [{"iteration": i, "env_steps": s, "agent": "generalist", "terrain": "t", "terrain_seed": 1, "episode": 0,
+             "reward": 1.0, "distance_m": 2.0, "fell": 0, "final_heading_deg": 0.0, "test_set": "handmade",
+             "at_budget": 0} for i, s in ((2, 120), (5, 390))]
+    run = tmp_path / "trial"
+    run.mkdir()
+    pd.DataFrame(rows).to_csv(run / "test.csv", index=False)
+    (run / "metrics.csv").write_text("iteration,wall_time_s\n1,1.0\n3,1.0\n")
+    assert trial_scores(run, 1000) == ({1: 1.0}, None)
+    (run / "metrics.csv").write_text("iteration,wall_time_s\n4,1.0\n")
+    assert trial_scores(run, 1000) == ({1: 1.0, 3: 1.0}, None)

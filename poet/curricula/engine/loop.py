@@ -52,6 +52,7 @@ from poet.records.rundir import (
     RunDirectoryError,
     append_csv,
     csv_header,
+    file_sha256,
     init_policy_record,
     read_checkpoint,
     read_run_json,
@@ -132,14 +133,14 @@ class CurriculumRun:
         self.settings = settings[algorithm.name]
         # Read the grid and test sets now: a bad file fails before anything is written.
         self.grid = load_grid(self.config.grid_file or DEFAULT_GRID) if algorithm.uses_grid else []
-        self.test_set = load_encodings(set_file(self.config.test_set_file, DEFAULT_TEST_SET))
-        self.broad_test_set = load_encodings(set_file(self.config.broad_test_set_file, BROAD_TEST_SET))
+        test_set_path = set_file(self.config.test_set_file, DEFAULT_TEST_SET)
+        broad_test_set_path = set_file(self.config.broad_test_set_file, BROAD_TEST_SET)
+        self.test_set, self.broad_test_set = load_encodings(test_set_path), load_encodings(broad_test_set_path)
         if self.config.broad_test_terrains > len(self.broad_test_set):
             raise ConfigError(f"broad_test_terrains is {self.config.broad_test_terrains} but the broad test set has "
                              f"{len(self.broad_test_set)} terrains")
-        for key, terrains, path in (("test_set", self.test_set, set_file(self.config.test_set_file, DEFAULT_TEST_SET)),
-                                    ("broad_test_set", self.broad_test_set,
-                                     set_file(self.config.broad_test_set_file, BROAD_TEST_SET))):
+        for key, terrains, path in (("test_set", self.test_set, test_set_path),
+                                    ("broad_test_set", self.broad_test_set, broad_test_set_path)):
             if resume and self._stored.get(key) != terrains:
                 # Scores on another test set would not be comparable with the rows already in test.csv.
                 raise RunDirectoryError(f"{self.out} was scored on another test set than {path}: "
@@ -154,11 +155,9 @@ class CurriculumRun:
     def _read_init_again(self) -> Agent:
         """The init policy of a run killed before its first checkpoint, read again from where run.json says
         (inside the project: this checkout's copy); RunDirectoryError if its bytes are not the ones recorded."""
-        import hashlib
-
         path = recorded_path(self.init_metadata["path"])
         recorded = self.init_metadata.get("sha256")
-        if recorded is not None and (not path.is_file() or hashlib.sha256(path.read_bytes()).hexdigest() != recorded):
+        if recorded is not None and (not path.is_file() or file_sha256(path) != recorded):
             raise RunDirectoryError(f"{self.out}: its init policy {self.init_metadata['path']} is missing or changed "
                                     "since the run started; start the run again")
         params, stats, _ = load_policy(path)
