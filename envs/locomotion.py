@@ -60,8 +60,10 @@ sideways push of ``strong_push_force`` at a random time (for training).
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import math
 import os
+import sys
 import time
 
 import gymnasium
@@ -77,8 +79,6 @@ def _quiet_stdout():
         yield
         return
     try:
-        import sys
-
         sys.stdout.flush()
         with open(os.devnull, "w") as devnull:
             os.dup2(devnull.fileno(), 1)
@@ -91,8 +91,6 @@ def _quiet_stdout():
 
 def _load_libc():
     try:
-        import ctypes
-
         return ctypes.CDLL(None)
     except OSError:
         return None

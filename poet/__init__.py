@@ -15,6 +15,11 @@ first; ``tests/unit/test_layout.py`` holds the code to it):
 * ``poet.commands``: the back-ends of the commands beyond training (evaluate, render, robustness, bench,
   sweeps, final tests, the report);
 * ``poet.cli``: the ``poet`` command line.
+
+Imports sit at the top of a module, where a reader looks for them.  One inside a function puts off a heavy
+library (PyBullet, Ray, pandas, matplotlib, ...; ``HEAVY`` in the layout tests) that the module does not load
+anyway, and ``poet.cli``'s modules import only the standard library at their top, their handlers importing the
+back-ends when a command runs, so ``poet --help`` stays fast.
 """
 
 __version__ = "0.1.0"

@@ -12,6 +12,7 @@ import json
 import os
 import tempfile
 import zipfile
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -56,8 +57,6 @@ def atomic_save_npz(path, **arrays) -> None:
 def project_version() -> str:
     """The installed toolkit's version (its package metadata: ``policies`` sits below ``poet`` and does not
     import it), or ``"unknown"`` when the code runs uninstalled."""
-    from importlib import metadata
-
     try:
         return metadata.version("poet-locomotion")
     except metadata.PackageNotFoundError:

@@ -17,7 +17,13 @@ from __future__ import annotations
 import numpy as np
 
 from envs import portable_math
-from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, PROPRIOCEPTIVE_SIZE
+from envs.observation import (
+    ACTION_SIZE,
+    FORWARD_SPEED_INDEX,
+    OBSERVATION_SIZE,
+    PROPRIOCEPTIVE_SIZE,
+    YAW_RATE_COMMAND_INDEX,
+)
 
 HIDDEN_SIZE = 8
 MLP_SIZES = (64, 64)
@@ -50,8 +56,6 @@ def parameter_mask(trainable: str = "all") -> np.ndarray:
     which is always 1 and so acts as the first layer's bias; or
     comma-separated layer names of ``POLICY_LAYOUT`` and these.
     """
-    from envs.observation import FORWARD_SPEED_INDEX, YAW_RATE_COMMAND_INDEX
-
     mask = np.zeros(NUM_PARAMETERS, dtype=bool)
     views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
     for part in (p.strip() for p in trainable.split(",")):

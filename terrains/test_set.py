@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from terrains.generate import TERRAIN_TYPES, EncodingError, validate_encoding
 
 try:  # installed: runs/ is the package poet_runs (setup.cfg)
@@ -121,8 +123,6 @@ def draw_broad_test_set(count: int, *, seed: int, first_terrain_seed: int = 200)
     has the terrain seed ``first_terrain_seed + i``.  Deterministic in
     ``seed``.
     """
-    import numpy as np
-
     if count < 1:
         raise ValueError("count must be at least 1")
     rng = np.random.default_rng(seed)

@@ -6,12 +6,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from poet.analysis.runs import AnalysisError
+from terrains import ENCODING_NAMES, TERRAIN_TYPES
 
 # ---------------------------------------------------------------- the archive
 ARCHIVE_SORTS = {"novelty": ("novelty", False), "created": ("created", True), "score": ("best_score", False)}
 # The columns of archive.csv that only the teachers measuring them write (POET's: a teacher's archive_columns).
 MEASURED_COLUMNS = ("novelty", "criterion_score")
+
 
 def read_archive(run_dir):
     """A run's ``archive.csv`` as a DataFrame (one row per env ever admitted)."""
@@ -43,18 +47,12 @@ def _with_status(archive, status):
 
 def in_region(archive, region):
     """The archive's entries whose encoding lies inside ``region`` (``Region.contains``: bounds included)."""
-    import numpy as np
-
-    from terrains import ENCODING_NAMES
-
     inside = [region.contains(encoding) for encoding in archive[list(ENCODING_NAMES)].to_numpy()]
     return archive[np.array(inside, dtype=bool)]  # a mask even when empty (a bare [] would select columns)
 
 
 def archive_table(archive, *, sort: str = "created", status: str | None = None):
     """The archive with a compact ``encoding`` column, filtered by ``status`` and sorted by ``sort``."""
-    from terrains import ENCODING_NAMES
-
     if sort not in ARCHIVE_SORTS:
         raise AnalysisError(f"unknown sort key {sort!r}; choose from {', '.join(ARCHIVE_SORTS)}")
     table = _with_status(archive, status).copy()
@@ -80,8 +78,6 @@ def archive_by_type(archive, *, status: str | None = None):
     an env for many iterations, domain randomisation draws new ones every iteration.
     """
     import pandas as pd
-
-    from terrains import ENCODING_NAMES, TERRAIN_TYPES
 
     archive = _with_status(archive, status)
     heights = {kind: ENCODING_NAMES[2 * index] for index, kind in enumerate(TERRAIN_TYPES)}

@@ -38,6 +38,7 @@ from poet.analysis.runs import (
 from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, iqm, probability_of_improvement
 from poet.records.rundir import FINAL_TEST
 from poet.records.scores import answers, settings_of
+from terrains import TERRAIN_TYPES, present_types
 
 DEFAULT_REFERENCE = "random"
 
@@ -117,8 +118,6 @@ def check_comparable(runs: list[dict], *, test_set: str, at_steps: int, across_i
 def terrains_of_types(runs: list[dict], *, test_set: str, types) -> set[str]:
     """The names of the ``test_set`` terrains (as the first run's ``run.json`` lists them) made of ``types``
     alone: one or more of them and no other type (``terrains.present_types``)."""
-    from terrains import TERRAIN_TYPES, present_types
-
     unknown = sorted(set(types) - set(TERRAIN_TYPES))
     if unknown or not types:
         raise CompareError(f"unknown terrain type(s) {unknown}; choose from {', '.join(TERRAIN_TYPES)}")

@@ -67,6 +67,7 @@ def test_curve(run: dict, *, metric: str = "distance", per_terrain: bool = False
 # Bootstrap replicates for the bands of ``aggregate`` (one replicate draws an IQM at every grid point).
 BAND_REPS = 500
 
+
 def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int = BAND_REPS, seed: int = 0):
     """The interquartile mean over seeds and terrains of per-terrain curves on a common x grid, with 95%
     stratified bootstrap intervals (``poet.analysis.statistics``).

@@ -5,10 +5,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from poet.analysis.metrics import COMPARE_METRICS, METRICS, X_AXES
 from poet.analysis.runs import AnalysisError
+from terrains import CELL_SIZE, COLS, ENCODING_NAMES, ROWS, heightfield
 
 METRICS_NEEDED = {"iteration", "wall_time_s", "env_steps", "eval_distance_m", "eval_reward", "mean_rollout_reward"}
+
 
 def read_metrics(spec: str):
     """A ``metrics.csv`` as a DataFrame; ``PATH:N`` keeps only its first N iterations."""
@@ -233,7 +237,6 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
 
     ``figures``: (test set, the table of ``poet.analysis.comparisons.compare``, its performance profiles, taus) per test set.
     """
-    import numpy as np
     from matplotlib.lines import Line2D
     from rliable import plot_utils
 
@@ -294,8 +297,6 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
 
 def plot_archive_gallery(rows, out_png, *, run_seed: int = 0) -> Path:
     """Top views of archive envs (``rows``: dicts with env_id, name, the encoding columns), in a grid."""
-    from terrains import CELL_SIZE, COLS, ENCODING_NAMES, ROWS, heightfield
-
     plt = _pyplot()
     cols = min(4, len(rows))
     count = (len(rows) + cols - 1) // cols
@@ -323,10 +324,6 @@ def plot_archive_spread(archive, out_png) -> Path:
 def archive_spread_figure(archive):
     """How the archive spread over the encoding space: each parameter against the iteration an env was
     created, and a 2-D projection (principal components) of the encodings, coloured by creation time."""
-    import numpy as np
-
-    from terrains import ENCODING_NAMES
-
     plt = _pyplot()
     figure, axes = plt.subplots(3, 3, figsize=(11, 9))
     created = archive["created"].to_numpy(dtype=float)

@@ -12,11 +12,12 @@ import json
 from pathlib import Path
 
 from poet.analysis.metrics import success
+from poet.records.config import to_dict
+from terrains.test_set import named_test_set
 
 
 class AnalysisError(ValueError):
     """Input that cannot be analysed; the message is one line."""
-
 
 
 def _has_a_test(run: Path) -> bool:
@@ -133,7 +134,6 @@ def _shown(value) -> str:
 def _budget_preset(name, algorithm) -> dict:
     """The flat config of budget ``name`` for ``algorithm``, or {} for a name this version does not know."""
     from poet.curricula.engine.run_config import BUDGETS, resolve, stored_config
-    from poet.records.config import to_dict
 
     if name not in BUDGETS:
         return {}
@@ -148,11 +148,11 @@ def _budget_preset(name, algorithm) -> dict:
 # Where run.json lists each test set a run is tested on; the hard set is the package's, scored by poet final-test.
 TEST_SET_KEYS = {"handmade": "test_set", "broad": "broad_test_set"}
 
+
 def listed_terrains(run: dict, test_set: str):
     """The terrains of ``test_set`` the run lists in its run.json, the package's hard set for ``hard``; None
     where neither says (then the names in the run's test rows stand for them)."""
     if test_set in TEST_SET_KEYS:
         return run["info"].get(TEST_SET_KEYS[test_set])
-    from terrains.test_set import named_test_set
 
     return named_test_set(test_set)

@@ -4,6 +4,8 @@ aggregate, the interquartile mean per point, the probability of improvement.  Ev
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 IQM_REPS = 10_000  # rliable's default is 50000; a fifth of the time (docs/comparisons.md)
@@ -19,8 +21,6 @@ def bootstrap(score_dict: dict, func, *, reps: int, seed: int):
     global generator whatever ``random_state`` says, so the global generator
     is seeded for the call and put back as it was after it.
     """
-    import warnings
-
     from rliable import library as rly
 
     saved = np.random.get_state()

@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+import json
+import multiprocessing
 import os
 import statistics
+import tempfile
 import time
+import timeit
+from importlib import resources
 
 import numpy as np
+
+from poet.records.budget import Budget
+from terrains import FLAT, heightfield
 
 ROUGH_ENCODING = (0.5, 0.5, 0.3, 0.4, 0.4, 0.5, 0.2, 0.5)
 
@@ -38,7 +46,6 @@ def bench_env(*, steps: int = 1200, rounds: int = 5, seed: int = 0) -> dict:
     """
     from envs import A1TerrainEnv
     from envs.a1 import PHYSICS_STEPS_PER_ACTION
-    from terrains import heightfield
 
     core = pin_to_one_core()
     env = A1TerrainEnv(encoding=ROUGH_ENCODING, terrain_seed=seed)
@@ -114,8 +121,6 @@ def _episodes_in_process(params, stats, seeds) -> None:
 
 def bare_process_scaling(params, stats, *, episodes: int = 24) -> float:
     """How much faster two plain processes run ``episodes`` episodes than one (no Ray): the machine's own ceiling."""
-    import multiprocessing
-
     context = multiprocessing.get_context("spawn")
 
     def timed(splits) -> float:
@@ -142,8 +147,6 @@ def bench_ars(*, directions: int = 32, episodes_seed: int = 0, rounds: int = 1, 
     The policy is the shipped pre-trained one when present (realistic
     episode lengths), else zero parameters.
     """
-    import timeit
-
     from poet.learner.ars import ARSConfig, Pair, ars_iteration
     from poet.learner.workers import LocalPool, RayPool, start_ray
     from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, RunningStats, load_policy
@@ -207,9 +210,6 @@ TRACKED_RATES = (-0.5, -0.25, 0.0, 0.25, 0.5)
 
 def policy_goals() -> dict:
     """The thresholds a policy is checked against (runs/policy_goals.json, shipped with the package)."""
-    import json
-    from importlib import resources
-
     return json.loads(resources.files("poet_runs").joinpath("policy_goals.json").read_text())
 
 
@@ -227,7 +227,6 @@ def bench_policy(policy_path, *, episodes: int = 10, seed: int = 0, heading_gain
     """
     from envs.commands import HEADING_GAIN
     from poet.commands.evaluate import evaluate_policy_file
-    from terrains import FLAT
 
     gain = HEADING_GAIN if heading_gain is None else heading_gain
     flat = [{"name": "flat", "encoding": list(FLAT), "seed": 0}]
@@ -360,15 +359,12 @@ def bench_curriculum(*, pairs: int = 8, workers: int | None = None, seed: int = 
     iteration; ``terrain_switch_share`` their time in terrain changes
     (generation on a cache miss, and swaps) over their time in episodes.
     """
-    import tempfile
-
     from poet.curricula.engine.loop import CurriculumRun
     from poet.curricula.parts.archive import Archive
     from poet.curricula.parts.population import Member, Population
     from poet.curricula.parts.sources import load_grid
     from poet.curricula.teachers.open_poet import OpenPoet, State
     from poet.learner.workers import make_pool
-    from poet.records.budget import Budget
 
     cells = [c for c in load_grid() if c["level"] in (3, 4)][:pairs]
     with tempfile.TemporaryDirectory() as folder:
@@ -425,8 +421,6 @@ def bench_grid(*, policy_path=None, episodes: int = 4, workers: int | None = Non
     grid's levels are calibrated from (docs/curricula.md).  ``config_overrides``
     (a curriculum config's keys) change the score, e.g. ``{"reward": "energy"}``.
     """
-    import tempfile
-
     from poet.curricula.engine.loop import CurriculumRun
     from poet.curricula.engine.scoring import score_agents
     from poet.curricula.parts.environment import Environment

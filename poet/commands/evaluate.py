@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from envs import A1TerrainEnv
+from envs.commands import HEADING_GAIN
 from poet.learner.rollout import run_episode
 from poet.records.config import ConfigError
 from policies.files import load_policy
@@ -51,9 +53,6 @@ def evaluate_policy_file(
     terrain without randomness (plain stairs), whose K maps are the same.
     Returns ``{"episodes": [...], "summary": {...}}``.
     """
-    from envs import A1TerrainEnv
-    from envs.commands import HEADING_GAIN
-
     heading_gain = HEADING_GAIN if heading_gain is None else heading_gain
     if heading_gain > 0 and yaw_rate != 0:
         raise ConfigError("a constant yaw-rate command needs the heading loop off (heading gain 0)")

@@ -23,15 +23,20 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import shutil
 from pathlib import Path
 
 from poet.curricula.engine.heldout import HeldOutTests
+from poet.curricula.engine.run_config import resolve
 from poet.curricula.parts.population import Agent
 from poet.records.config import ConfigError
 from poet.records.rundir import FINAL_TEST, RunDirectoryError, read_run_json, start_csv
 from poet.records.scores import TEST_COLUMNS, FinalTestSettings, settings_of, success  # noqa: F401 (the command's names)
+from policies.files import PolicyFileError, load_policy
+from terrains.test_set import named_test_set
 
 AGENTS_AT_BUDGET = "agents_at_budget"
+
 
 class FinalTestError(RunDirectoryError):
     """A run that cannot be scored, or whose final test was taken with other settings; one line."""
@@ -40,8 +45,6 @@ class FinalTestError(RunDirectoryError):
 def agents_at_budget(run_dir) -> tuple[list[Agent], int, int]:
     """(the agents of ``run_dir``'s budget test, their iteration, their env steps); FinalTestError if the run has
     not reached its budget (no ``agents_at_budget/``) or a policy file there is unusable."""
-    from policies.files import PolicyFileError, load_policy
-
     files = sorted((Path(run_dir) / AGENTS_AT_BUDGET).glob("*.npz"))
     if not files:
         raise FinalTestError(f"{run_dir} has no {AGENTS_AT_BUDGET}/: it has not reached its budget yet")
@@ -76,12 +79,7 @@ def final_test(run_dir, pool, settings: FinalTestSettings = FinalTestSettings())
     """Score ``run_dir``'s agents at its budget into ``final_test.csv``; skipped when one with ``settings`` is
     there already, extended by the hard set when one lacks only that.  Returns ``{"run", "skipped", "episodes",
     "distance", "falls", "success"}`` (the last three over every episode of the file, all agents, all sets)."""
-    import shutil
-
     import pandas as pd
-
-    from poet.curricula.engine.run_config import resolve
-    from terrains.test_set import named_test_set
 
     run_dir = Path(run_dir)
     out = run_dir / FINAL_TEST

@@ -4,8 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from envs import A1TerrainEnv
 from poet.learner.rollout import run_episode
 from poet.records.config import ConfigError
+from policies.files import load_policy
+from policies.network import GRUPolicy
+from policies.normalizer import Normalizer
 
 STEPS_PER_SECOND = 60  # the policy's rate: one frame per env step at most
 
@@ -19,11 +23,6 @@ def render_gif(policy_path, encoding, out_path, *, seed: int = 0, terrain_seed: 
     the episode (at most its 7 s).  Returns frames, bytes, distance and fell.
     """
     from PIL import Image
-
-    from envs import A1TerrainEnv
-    from policies.files import load_policy
-    from policies.network import GRUPolicy
-    from policies.normalizer import Normalizer
 
     if not 1 <= fps <= STEPS_PER_SECOND:
         raise ConfigError(f"--fps must be between 1 and {STEPS_PER_SECOND}, got {fps}")

@@ -16,10 +16,15 @@ built in a temporary folder that replaces ``FOLDER`` at the end.
 
 from __future__ import annotations
 
+import datetime
 import html
 import shutil
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
+from poet.analysis.archives import archive_by_type, read_archive
 from poet.analysis.comparisons import (
     DEFAULT_REFERENCE,
     available_test_sets,
@@ -29,9 +34,15 @@ from poet.analysis.comparisons import (
     performance_profiles,
     score_matrices,
 )
+from poet.analysis.curves import curve_table
 from poet.analysis.metrics import COMPARE_METRICS
+from poet.analysis.plots import plot_compare, plot_comparison
 from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
+from poet.analysis.statistics import IQM_REPS
+from poet.commands.render import render_gif
 from poet.records.rundir import FINAL_TEST
+from poet.records.scores import settings_of
+from policies.files import load_policy
 
 PAGE = "index.html"
 # The rollouts' GIFs: small and at 12 frames per second, since rendering them is most of a report's time.
@@ -73,8 +84,6 @@ def comparison_point(runs: list[dict]) -> tuple[int, list[dict], str]:
 
 def final_runs(compared: list[dict]) -> list[dict] | None:
     """The compared runs scored by their final test, if every one of them has taken it with one setting."""
-    from poet.records.scores import settings_of
-
     if not all((run["path"] / FINAL_TEST).is_file() for run in compared):
         return None
     finals = []
@@ -98,10 +107,6 @@ def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = Tru
 
     The comparisons (a job per test set) and the rollouts run side by side in ``workers`` processes
     while this one draws the curves; each comparison is seeded, so the numbers do not depend on the order."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    from poet.analysis.statistics import IQM_REPS
-
     reps = reps or IQM_REPS
     out = Path(out)
     check_folder(out)
@@ -138,8 +143,6 @@ def compared_with_profiles(runs, *, test_set: str, at_steps: int, reference: str
     """``{metric: (table, matrices, terrains, profiles, taus)}``: ``poet compare``'s table and matrices of each
     metric on one test set, with the performance profiles of its figure.  A job of the report's process pool;
     the metrics share the runs' answers (``scores_at``'s), made once in the job."""
-    import numpy as np
-
     out = {}
     for metric in METRICS:
         table, matrices, terrains = compare(runs, metric=metric, test_set=test_set, at_steps=at_steps,
@@ -196,8 +199,6 @@ def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: b
     """The comparisons on every shared test set and metric (``futures`` from ``_start_comparisons``)."""
     import pandas as pd
 
-    from poet.analysis.plots import plot_comparison
-
     reference = _reference(runs)
 
     tag = "final" if final else "own"
@@ -238,9 +239,6 @@ def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: b
 
 
 def _curves_section(runs: list[dict], folder: Path) -> str:
-    from poet.analysis.curves import curve_table
-    from poet.analysis.plots import plot_compare
-
     parts = ["<h2>Learning curves</h2><p>The distance on each test set against charged env steps: the IQM over "
              "seeds x terrains, shaded its 95% stratified bootstrap interval; each run up to its budget, a run in "
              "progress as far as it is.</p>"]
@@ -257,8 +255,6 @@ def _curves_section(runs: list[dict], folder: Path) -> str:
 
 def _archive_section(runs: list[dict]) -> str:
     import pandas as pd
-
-    from poet.analysis.archives import archive_by_type, read_archive
 
     tables = []
     for run in runs:
@@ -279,8 +275,6 @@ def _archive_section(runs: list[dict]) -> str:
 def _start_rollouts(pool, runs, at_steps, folder: Path):
     """Start rendering each algorithm's best agent on the hardest hand-made terrain; returns what
     ``_rollout_section`` needs, or None without a hand-made test set."""
-    from poet.commands.render import render_gif
-
     if "handmade" not in available_test_sets(runs):
         return None
     scores, terrains, _ = score_matrices(runs, metric="distance", test_set="handmade", at_steps=at_steps)
@@ -332,8 +326,6 @@ def best_agent(runs: list[dict], label: str, at_steps: int) -> tuple[Path, str]:
     for folder in ("agents_at_budget", "agents"):
         path = run["path"] / folder / f"{agent}.npz"
         if path.is_file():
-            from policies.files import load_policy
-
             steps = int(load_policy(path)[2].get("env_steps", 0))  # agents/ holds a run's latest agents
             return path, (f"seed {run['seed']}, {agent} at {steps:,} env steps ({score:.2f} m mean in the test at "
                           f"iteration {iteration})")
@@ -354,8 +346,6 @@ figure { margin: 0; } figcaption { font-size: .8em; max-width: 256px; }
 
 
 def _page(runs: list[dict], sections: list[str]) -> str:
-    import datetime
-
     made = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     paths = sorted({str(Path(run["path"]).parent) for run in runs})
     body = "\n".join(section for section in sections if section)

@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from poet.analysis.plots import _pyplot, _save
 from poet.learner.ars import _settings_tuple
 from poet.learner.workers import EpisodeSpec, PolicyBatch
 from terrains import FLAT
@@ -176,8 +177,6 @@ def summarise(rows: list[dict]):
 
 def plot_test(summary, test: str, out_png) -> Path:
     """Survival (top) and mean distance (bottom) against the level, one line per policy (per type for roughness)."""
-    from poet.analysis.plots import _pyplot, _save
-
     plt = _pyplot()
     rows = summary[summary["test"] == test]
     variants = list(dict.fromkeys(rows["variant"]))

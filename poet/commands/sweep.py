@@ -22,6 +22,9 @@ import sys
 import time
 from pathlib import Path
 
+from poet.curricula.engine.loop import CurriculumRun
+from poet.curricula.engine.run_config import CurriculumConfig, resolve
+from poet.curricula.interface.registry import teacher, teachers
 from poet.records.config import layered
 from poet.records.rundir import run_progress, run_status
 
@@ -56,8 +59,6 @@ def parse_seeds(text: str) -> list[int]:
 
 def split_config(config: dict, algorithms: list[str]) -> dict[str, dict]:
     """Each algorithm's overrides: the config's common keys with its own section merged on top."""
-    from poet.curricula.interface.registry import teachers
-
     ALGORITHMS = teachers()
     if not isinstance(config, dict):
         raise SweepError("a sweep config must be a JSON object")
@@ -90,9 +91,6 @@ class Sweep:
 
     def __init__(self, out, *, algorithms: list[str], seeds: list[int], budget: str = "quick",
                  config: dict | None = None, resume: bool = False):
-        from poet.curricula.engine.run_config import CurriculumConfig, resolve
-        from poet.curricula.interface.registry import teachers
-
         ALGORITHMS = teachers()
         self.out = Path(out)
         unknown = [name for name in algorithms if name not in ALGORITHMS]
@@ -156,9 +154,6 @@ class Sweep:
     def run_here(self, pool, *, progress: bool = True, tensorboard: bool = True) -> list[dict]:
         """Every unfinished run, one after another, on ``pool``; returns the final status rows."""
         from tqdm import tqdm
-
-        from poet.curricula.engine.loop import CurriculumRun
-        from poet.curricula.interface.registry import teacher
 
         self.start()
         statuses = self.status()

@@ -25,16 +25,21 @@ settings; its attempt in the database is marked failed, never counted as finishe
 from __future__ import annotations
 
 import csv
+import ctypes
 import dataclasses
 import json
 import os
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from poet.records.config import ConfigError, layered
+from poet.records.scores import answers, success
 from terrains.test_set import RUNS_DIR
 
 TUNE_FILE = "tune.json"
@@ -182,8 +187,6 @@ def trial_scores(run_dir: Path, budget_env_steps: int) -> tuple[dict, float | No
     from a trial's ``test.csv``; success is averaged per test set, then over the sets."""
     import pandas as pd
 
-    from poet.records.scores import answers, success
-
     path = run_dir / "test.csv"
     if not path.is_file():
         return {}, None
@@ -265,8 +268,6 @@ def should_prune(history, parameters: list[Parameter], steps: dict) -> int | Non
 
 
 def trial_seed(seed: int, index: int) -> int:
-    import numpy as np
-
     return int(np.random.SeedSequence([seed, index, 0x7E5E]).generate_state(1)[0])
 
 
@@ -328,7 +329,6 @@ class Study:
         """TuneError unless an existing study's database opens and holds the study (read only)."""
         if not existing:
             return
-        import sqlite3
 
         path = self.out / STUDY_FILE
         try:
@@ -517,8 +517,6 @@ def _die_with_parent() -> None:
     """In a trial's process: be sent SIGTERM when the tuner dies (Linux's PR_SET_PDEATHSIG), so that a killed
     tuner leaves no trial running in a run directory that its resume will open."""
     try:
-        import ctypes
-
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
     except (OSError, AttributeError):
         pass

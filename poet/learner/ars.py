@@ -32,6 +32,7 @@ import numpy as np
 from envs import portable_math
 from poet.learner.rollout import NO_SHAPING, Shaping
 from poet.learner.workers import EpisodeSpec, PolicyBatch, perturbation
+from policies.network import parameter_mask
 
 
 @dataclasses.dataclass
@@ -68,7 +69,6 @@ class ARSConfig:
             raise ValueError("episodes_per_direction must be at least 1")
         if self.step_size <= 0 or self.noise <= 0:
             raise ValueError("step_size and noise must be positive")
-        from policies.network import parameter_mask
 
         parameter_mask(self.trainable)  # ValueError for an unknown part
 

@@ -30,6 +30,7 @@ from poet.learner.ars import ARSConfig, Pair, ars_iteration, evaluate_policies
 from poet.learner.training_settings import TrainingSettings
 from poet.learner.workers import EpisodeSpec, PolicyBatch
 from poet.records.config import ConfigError, from_dict, to_dict
+from poet.records.run_events import run_events
 from poet.records.rundir import (
     RunDirectoryError,
     init_policy_record,
@@ -211,8 +212,6 @@ class Pretraining:
     # ------------------------------------------------------------------ loop
     def run(self, pool, *, progress: bool = True, tensorboard: bool = True) -> dict:
         from tqdm import tqdm
-
-        from poet.records.run_events import run_events
 
         state = self._load_checkpoint() if self.resume else self._start_fresh(pool)
         # Events past the checkpoint (an attempt killed before its next checkpoint) are hidden from readers.

@@ -9,6 +9,7 @@ import dataclasses
 
 from envs.commands import HEADING_GAIN
 from poet.learner.ars import ARSConfig
+from poet.learner.rollout import Shaping
 
 
 @dataclasses.dataclass
@@ -48,8 +49,6 @@ class TrainingSettings:
 
     def shaping(self, *, reward_shift: float = 0.0):
         """The objective's shaping (``poet.learner.rollout.Shaping``) these settings give."""
-        from poet.learner.rollout import Shaping
-
         return Shaping(fall_penalty=self.fall_penalty, reward_shift=reward_shift,
                        progress_weight=self.progress_weight, progress_cap=self.progress_cap,
                        tilt_weight=self.tilt_weight, heading_weight=self.heading_weight,

@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import socket
 import time
 
 import numpy as np
 
-from poet.learner.rollout import NO_SHAPING, Shaping
-from policies.network import NUM_PARAMETERS, GRUPolicy
+from envs import A1TerrainEnv, libm
+from poet.learner.rollout import NO_SHAPING, Shaping, run_episode
+from policies.network import NUM_PARAMETERS, GRUPolicy, parameter_mask
 from policies.normalizer import Normalizer, RunningStats
 
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
@@ -48,8 +50,6 @@ _MASKS: dict = {}
 
 def _mask(trainable: str) -> np.ndarray:
     if trainable not in _MASKS:
-        from policies.network import parameter_mask
-
         _MASKS[trainable] = parameter_mask(trainable)
     return _MASKS[trainable]
 
@@ -102,7 +102,6 @@ class RolloutWorker:
         if pin_threads:
             for name in THREAD_VARIABLES:
                 os.environ[name] = "1"
-        from envs import A1TerrainEnv
 
         self.env = A1TerrainEnv()
         # Settings a spec leaves out take these defaults, so an episode never
@@ -128,8 +127,6 @@ class RolloutWorker:
         return GRUPolicy(params, Normalizer(batch.stats[spec.policy]))
 
     def run(self, batch: PolicyBatch, spec: EpisodeSpec) -> EpisodeOutcome:
-        from poet.learner.rollout import run_episode
-
         started = time.perf_counter()
         self.env.configure(**{**self._default_settings, **dict(spec.settings)})
         result = run_episode(
@@ -154,10 +151,6 @@ class RolloutWorker:
 
     def arithmetic(self) -> dict:
         """What this process computes with (``envs.libm.describe``) and where it runs."""
-        import socket
-
-        from envs import libm
-
         return {**libm.describe(), "host": socket.gethostname(), "pid": os.getpid()}
 
 
@@ -260,8 +253,6 @@ class RayPool:
 
     def _check_arithmetic(self, actors) -> None:
         """LibmMismatch (one line) if a worker's C library computes otherwise than this process's."""
-        from envs import libm
-
         expected = libm.fingerprint()
         for found in self._ray.get([actor.arithmetic.remote() for actor in actors]):
             if found["libm_fingerprint"] != expected:
@@ -291,8 +282,6 @@ def check_cluster_address(address: str, *, timeout: float = 5.0) -> None:
     Without this, ``ray.init`` waits for minutes on an address where no
     cluster runs, printing its internal log lines.  "auto" is left to Ray.
     """
-    import socket
-
     if address == "auto":
         return
     host, _, port = address.removeprefix("ray://").rpartition(":")
@@ -315,7 +304,6 @@ def start_ray(*, address: str | None = None, num_workers: int | None = None) -> 
 
     if ray.is_initialized():
         return num_workers or int(ray.cluster_resources().get("CPU", 1))
-    from envs import libm
 
     worker_env = {name: "1" for name in THREAD_VARIABLES}
     if libm.is_pinned():

@@ -9,6 +9,7 @@ it names.
 from __future__ import annotations
 
 import dataclasses
+import json
 import typing
 from pathlib import Path
 
@@ -86,8 +87,6 @@ def read_config_file(path, what: str = "config file") -> dict:
 
 def _parse_json(path: Path, what: str):
     """The JSON in the file ``path``; ConfigError (one line, naming it as ``what``) if it is missing or not JSON."""
-    import json
-
     try:
         return json.loads(path.read_text())
     except FileNotFoundError:

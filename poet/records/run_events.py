@@ -17,6 +17,10 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
+from terrains import ENCODING_NAMES
+
 
 class RunEvents:
     """A run's event file: ``scalars`` and ``image`` at a step, ``flush`` before each checkpoint.
@@ -110,11 +114,8 @@ def archive_spread_image(archive_csv):
     Drawn with Pillow, not matplotlib: a run draws it at every test, and a matplotlib figure of the archive costs
     more than a tiny run's training."""
     import matplotlib
-    import numpy as np
     import pandas as pd
     from PIL import Image, ImageDraw
-
-    from terrains import ENCODING_NAMES
 
     archive = pd.read_csv(archive_csv)
     encodings = archive[list(ENCODING_NAMES)].to_numpy(dtype=float)

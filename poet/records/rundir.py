@@ -12,13 +12,20 @@ here loads a pickle: checkpoints are ``.npz`` read with
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import os
+import platform
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from envs import libm
 from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
+from poet import __version__
+from poet.records.budget import CHARGED, Budget
 from policies.files import atomic_save_npz
 
 RUN_FILE = "run.json"
@@ -44,8 +51,6 @@ def recorded_path(recorded) -> Path:
 
 
 def file_sha256(path) -> str:
-    import hashlib
-
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
@@ -92,10 +97,6 @@ def warn_if_other_arithmetic(out: Path, stored: dict) -> None:
     The run goes on (a run cannot always come back to its machine), but from
     here it may differ from an uninterrupted run; ``run.json`` keeps the first.
     """
-    import sys
-
-    from envs import libm
-
     recorded = (stored.get("arithmetic") or {}).get("libm_fingerprint")
     here = libm.fingerprint()
     if recorded is not None and recorded != here:
@@ -107,9 +108,6 @@ def warn_if_other_arithmetic(out: Path, stored: dict) -> None:
 def write_run_json(out: Path, document: dict) -> None:
     """``run.json`` (the directory made if needed), with the project and observation versions and the C
     library's maths (``envs.libm.describe``: equal on machines that compute a run alike) added."""
-    from envs import libm
-    from poet import __version__
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     document = {**document, "project_version": __version__, "observation_version": OBSERVATION_VERSION,
@@ -122,9 +120,6 @@ def write_run_json(out: Path, document: dict) -> None:
 def provenance() -> dict:
     """Where a run was made: the code's git commit (and whether it had uncommitted changes), the machine's
     name and CPU, Python's version; what git cannot tell (an installed package, no git) is null."""
-    import platform
-    import subprocess
-
     here = Path(__file__).resolve().parent
 
     def git(*args):
@@ -141,8 +136,6 @@ def provenance() -> dict:
 
 
 def _cpu_model() -> str:
-    import platform
-
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
@@ -224,8 +217,6 @@ def run_status(run_dir: Path) -> dict:
     A run without a checkpoint whose ``metrics.csv`` reaches its budget is finished (a finished run's
     checkpoint may leave the tree); without one and short of it, it was killed before its first checkpoint.
     """
-    from poet.records.budget import Budget
-
     run_dir = Path(run_dir)
     if not (run_dir / "run.json").is_file():
         return {"status": "pending", "charged": 0, "budget": None}
@@ -251,8 +242,6 @@ def run_progress(run_dir: Path) -> dict:
     ``steps_*`` columns, ``budget.CHARGED``; the rest went to the minimal criterion, evaluations and transfers;
     NaN without those columns), and ``final_tested``, whether ``poet final-test`` has scored it
     (``FINAL_TEST``)."""
-    from poet.records.budget import CHARGED
-
     run_dir = Path(run_dir)
     out = {**run_status(run_dir), "iterations": 0, "loop_s": 0.0, "last_test_m": float("nan"),
            "train_share": float("nan"), "final_tested": (run_dir / FINAL_TEST).is_file()}

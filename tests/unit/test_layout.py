@@ -1,10 +1,12 @@
 """The shape of the code: no import cycle among the project's modules (imports inside functions count, and so
 does the parent package's ``__init__`` that importing a module runs), the one-way layers of ``poet.LAYERS``, the
-analysis package's one-way chain, every module importable first in a fresh interpreter, ``poet --help`` without
-PyBullet or Ray, no function of the product code longer than 100 lines, and the parser's commands (each one's
+analysis package's one-way chain, every module importable first in a fresh interpreter, imports inside functions
+only where they put off a heavy library, the command line's back-ends imported when a command runs, ``poet --help``
+without PyBullet or Ray, no function of the product code longer than 100 lines, and the parser's commands (each one's
 --help: tests/integration/test_cli.py)."""
 
 import ast
+import json
 import os
 import subprocess
 import sys
@@ -13,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.helpers import ROOT
+from tests.helpers import ROOT, shared_fixture
 
 PACKAGES = ("poet", "envs", "policies", "terrains")
 ANALYSIS_CHAIN = ("statistics", "metrics", "runs", "archives", "curves", "comparisons", "plots")
@@ -149,18 +151,108 @@ def test_layer_of_takes_the_longest_name():
     assert layer_of("poet") < layer_of("terrains.generate") < layer_of("poet.cli.runs")
 
 
+# Third-party libraries that a command may not need and that take a tenth of a second or more to import
+# (python -c "import time; t = time.perf_counter(); import pandas; print(time.perf_counter() - t)"): a module may
+# import one of these, or a project module that loads one, inside the function that uses it.
+HEAVY = ("pybullet", "ray", "pandas", "matplotlib", "scipy", "sklearn", "optuna", "tensorboardX", "rliable",
+         "gymnasium", "PIL", "tqdm")
+
+
+def function_imports(path: Path, is_module) -> list[tuple[int, str]]:
+    """(line, module) of each import inside a function of ``path``; ``from a import b`` counts as importing
+    ``a.b`` when that is a module (``is_module``), else ``a``."""
+    found = set()
+    for function in ast.walk(ast.parse(path.read_text())):
+        if not isinstance(function, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            continue
+        for node in ast.walk(function):
+            if isinstance(node, ast.Import):
+                found |= {(node.lineno, alias.name) for alias in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                found |= {(node.lineno, f"{node.module}.{alias.name}" if is_module(f"{node.module}.{alias.name}")
+                           else node.module) for alias in node.names}
+    return sorted(found)
+
+
+def _is_module(name: str) -> bool:
+    import importlib.util
+
+    try:
+        return importlib.util.find_spec(name) is not None
+    except (ImportError, ValueError):
+        return False
+
+
+def _fresh_import(name: str) -> dict:
+    """Import ``name`` first in a new interpreter: whether it worked, and which of HEAVY it loaded."""
+    script = (f"import json, sys\nimport {name}\n"
+              f"print(json.dumps(sorted(h for h in {HEAVY!r} if h in sys.modules)))")
+    done = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True,
+                          env={**os.environ, "PYTHONWARNINGS": "ignore"})
+    if done.returncode != 0:
+        return {"error": (done.stderr.strip().splitlines() or [""])[-1]}
+    return {"heavy": json.loads(done.stdout.strip().splitlines()[-1])}
+
+
+@pytest.fixture(scope="module")
+def fresh_imports(tmp_path_factory) -> dict:
+    """Each product module, and each module imported inside a function, imported first in its own interpreter
+    (made once for the test processes; see ``_fresh_import``)."""
+    def make(folder):
+        modules = project_modules()
+        names = {n for n, p in modules.items() if p.suffix == ".py" and n != "poet.__main__"}
+        names |= {target for p in modules.values() if p.suffix == ".py"
+                  for _, target in function_imports(p, lambda m: m in modules or _is_module(m))}
+        with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
+            found = dict(zip(sorted(names), pool.map(_fresh_import, sorted(names))))
+        (folder / "imports.json").write_text(json.dumps(found))
+
+    return json.loads((shared_fixture(tmp_path_factory, "fresh_imports", make) / "imports.json").read_text())
+
+
 @pytest.mark.slow
-def test_every_module_imports_first_in_a_fresh_interpreter():
-    names = sorted(n for n, p in project_modules().items() if p.suffix == ".py" and n != "poet.__main__")
-
-    def fresh(name):
-        done = subprocess.run([sys.executable, "-c", f"import {name}"], cwd=ROOT, capture_output=True, text=True,
-                              env={**os.environ, "PYTHONWARNINGS": "ignore"})
-        return name, done.returncode, (done.stderr.strip().splitlines() or [""])[-1]
-
-    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
-        failed = [f"{name}: {why}" for name, code, why in pool.map(fresh, names) if code != 0]
+def test_every_module_imports_first_in_a_fresh_interpreter(fresh_imports):
+    names = [n for n, p in project_modules().items() if p.suffix == ".py" and n != "poet.__main__"]
+    failed = [f"{name}: {fresh_imports[name]['error']}" for name in names if "error" in fresh_imports[name]]
     assert len(names) > 80 and not failed, failed
+
+
+@pytest.mark.slow
+def test_imports_inside_functions_only_put_off_a_heavy_library(fresh_imports):
+    """Outside the command line, an import sits in a function only if it loads one of HEAVY that its module
+    does not load anyway; anything else is imported at the top, where a reader looks for it."""
+    modules = project_modules()
+    needless = []
+    for name, path in sorted(modules.items()):
+        if path.suffix != ".py" or name.startswith("poet.cli") or name == "poet.__main__":
+            continue
+        mine = set(fresh_imports[name]["heavy"])
+        for line, target in function_imports(path, lambda m: m in modules or _is_module(m)):
+            if not set(fresh_imports[target].get("heavy", ())) - mine:
+                needless.append(f"{path.relative_to(ROOT)}:{line}: {target}")
+    assert sum(len(function_imports(p, _is_module)) for p in modules.values() if p.suffix == ".py") > 50
+    assert not needless, needless
+
+
+def test_the_command_line_imports_its_back_ends_when_a_command_runs():
+    """poet.cli's modules import only the standard library and each other at their top, so that building the
+    parser (``poet --help``) loads none of the back-ends; a handler imports what it runs."""
+    at_top = []
+    for name, path in project_modules().items():
+        if not name.startswith("poet.cli"):
+            continue
+        for node in ast.parse(path.read_text()).body:
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module] if isinstance(node, ast.ImportFrom) else [])
+            at_top += [f"{name}: {n}" for n in names if n.split(".")[0] not in sys.stdlib_module_names
+                       and n != "poet.cli" and not n.startswith("poet.cli.")]
+    assert not at_top, at_top
+
+
+def test_a_needless_function_import_is_found(tmp_path):
+    (tmp_path / "m.py").write_text("import json\n\ndef f():\n    import csv\n    from os import path\n"
+                                   "    from json import loads\n    return csv, path, loads\n")
+    assert function_imports(tmp_path / "m.py", _is_module) == [(4, "csv"), (5, "os.path"), (6, "json")]
 
 
 def test_poet_help_loads_neither_pybullet_nor_ray():

@@ -23,11 +23,15 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 
+from poet.curricula.engine.run_config import budget_config
 from poet.curricula.engine.school import School, iteration_rng
 from poet.curricula.interface.teacher import Rollout, ScoresAgents, StepResult
 from poet.curricula.parts.archive import Archive
 from poet.curricula.parts.population import Agent
+from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
 from poet.records.budget import Budget
+from policies.network import NUM_PARAMETERS
+from policies.normalizer import RunningStats
 
 
 class TeacherEnv(gymnasium.Wrapper):
@@ -41,20 +45,14 @@ class TeacherEnv(gymnasium.Wrapper):
 
     def __init__(self, env, teacher, *, settings=None, config=None, seed: int = 0):
         super().__init__(env)
-        from policies.network import NUM_PARAMETERS
-        from policies.normalizer import RunningStats
 
         if issubclass(teacher, ScoresAgents):
             raise ValueError(f"teacher {teacher.name!r} scores agents itself, so it needs poet's ARS learner "
                              "(poet run); the gymnasium wrapper takes teachers that only read episodes")
         if config is None:
-            from poet.curricula.engine.run_config import budget_config
-
             config = budget_config("quick")
         grid = []
         if teacher.uses_grid:
-            from poet.curricula.parts.sources import DEFAULT_GRID, load_grid
-
             grid = load_grid(config.grid_file or DEFAULT_GRID)
         placeholder = Agent("learner", np.zeros(NUM_PARAMETERS), RunningStats(), origin="the learner outside")
         self.school = School(config=config, seed=seed, pool=None, budget=Budget(2**62), archive=Archive(),

@@ -66,6 +66,7 @@ from poet.records.rundir import (
     write_run_json,
 )
 from poet.records.scores import TEST_COLUMNS, test_scalars
+from policies import PRETRAINED_FLAT
 from policies.files import PolicyFileError, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET, set_file
@@ -94,8 +95,6 @@ class CurriculumRun:
     def __init__(self, algorithm, out_dir, *, budget: str = "quick", config_overrides: dict | None = None,
                  seed: int | None = None, init_policy: str | None = None, resume: bool = False,
                  tensorboard: bool = True):
-        from policies import PRETRAINED_FLAT
-
         self.algorithm, self.out, self.resume, self._restart = algorithm, Path(out_dir), resume, False
         self.tensorboard, self.events = tensorboard, NoEvents()
         self._stored = {}

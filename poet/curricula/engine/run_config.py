@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from envs.rewards import REWARDS
+from poet.curricula.interface.registry import teacher, teachers
 from poet.learner.ars import ARSConfig
 from poet.learner.training_settings import TrainingSettings
 from poet.records.budget import BUDGETS
@@ -71,7 +73,6 @@ class CurriculumConfig(TrainingSettings):
             raise ValueError("budget_env_steps and ars_steps must be at least 1")
         if self.test_every < 1 or self.test_episodes < 1 or self.test_terrain_seeds < 1:
             raise ValueError("test_every, test_episodes and test_terrain_seeds must be at least 1")
-        from envs.rewards import REWARDS
 
         if self.reward not in REWARDS:
             raise ValueError(f"unknown reward {self.reward!r}; choose from {sorted(REWARDS)}")
@@ -104,8 +105,6 @@ def resolve(budget: str, overrides: dict | None = None, algorithms=None) -> tupl
     A budget's preset sets a teacher's setting only if the teacher lists it in ``budget_scaled``; a config's
     flat key sets it in every teacher that has it.  Other teachers' sections are checked for unknown keys only.
     """
-    from poet.curricula.interface.registry import teacher, teachers
-
     if budget not in BUDGETS:
         raise ConfigError(f"unknown budget {budget!r}; choose from {sorted(BUDGETS)}")
     if not isinstance(overrides or {}, dict):

@@ -54,8 +54,6 @@ def sample_start_and_destination(rng: np.random.Generator, scores, *, mode: str,
     return start, destination
 
 
-
-
 def best_of_exploration(school, envs: list, results) -> list[tuple[float, Agent]]:
     """Per explored agent, the best (score, agent) over the lesson's steps: after every step each agent is
     scored on its destination (``evaluation`` episodes), as MAP-Elites keeps the best it has seen."""

@@ -51,8 +51,6 @@ def regret(best_return: float, mean_return: float) -> float:
     return float(best_return - mean_return)
 
 
-
-
 def check_level_score(name: str) -> None:
     if name not in LEVEL_SCORES:
         raise ValueError(f"unknown level_score {name!r}; choose from {', '.join(LEVEL_SCORES)}")

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from terrains import ENCODING_SIZE, HEIGHT_INDEX, TERRAIN_TYPES
-from terrains.test_set import RUNS_DIR, read_encoded_items
+from terrains.test_set import RUNS_DIR, TerrainFileError, read_encoded_items, read_json
 
 DEFAULT_GRID = RUNS_DIR / "grid.json"
 
@@ -162,8 +162,6 @@ class BoxSettings:
 
 def load_region(spec: str) -> Region:
     """A region by shipped name (``REGIONS``) or from a JSON file ``{"low": [...], "high": [...]}``."""
-    from terrains.test_set import TerrainFileError, read_json
-
     path = REGIONS.get(spec, spec)
     document = read_json(path, "region file")
     if not isinstance(document, dict):
