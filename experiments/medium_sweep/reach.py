@@ -18,7 +18,7 @@ import sys
 import pandas as pd
 
 from poet.analysis.curves import compare_table, test_curve
-from poet.analysis.runs import find_runs, label_runs, read_run
+from poet.analysis.runs import read_labelled_runs, read_run
 
 WINDOW = 1_000_000
 TARGET_AT = 5_000_000
@@ -45,10 +45,10 @@ def main(flagship_dir: str, out: str, *dirs: str) -> None:
     target = trailing(flagship, TARGET_AT)
     print(f"target: the flagship's mean hand-made test distance over its tests in ({(TARGET_AT - WINDOW) / 1e6:.0f} M, "
           f"{TARGET_AT / 1e6:.0f} M]: {target:.3f} m")
-    paths = find_runs(list(dirs))
-    runs = [read_run(path) for path in paths]
+    runs = read_labelled_runs(list(dirs))
     rows = []
-    for run, label in zip(runs, label_runs(runs)):
+    for run in runs:
+        label = run["label"]
         curve = test_curve(run)
         reached = first_reached(curve, target)
         rows.append({"algorithm": label, "seed": run["seed"], "target_m": round(target, 4),
@@ -57,7 +57,7 @@ def main(flagship_dir: str, out: str, *dirs: str) -> None:
                      "first_reached_env_steps": int(reached) if reached is not None else None,
                      "reached_within_half": reached is not None and reached <= HALF})
     table = pd.DataFrame(rows)
-    curves, _ = compare_table(paths, metric="distance")
+    curves, _ = compare_table(list(dirs), metric="distance")
     for label in table["algorithm"].unique():
         own = curves[(curves["algorithm"] == label) & (curves["env_steps"] <= HALF)]
         table.loc[table["algorithm"] == label, "iqm_at_half_m"] = round(float(own["iqm"].iloc[-1]), 4) if len(own) else None

@@ -10,9 +10,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import numpy as np  # noqa: E402
 
 from poet.analysis.curves import test_curve  # noqa: E402
-from poet.analysis.runs import find_runs, label_runs, read_run  # noqa: E402
+from poet.analysis.runs import read_labelled_runs  # noqa: E402
 
-runs = [read_run(path) for path in find_runs(sys.argv[1:])]
+runs = read_labelled_runs(sys.argv[1:])
 runs = [run for run in runs if not run["metrics"].empty]  # started, no iteration finished yet: skipped
 for run in runs:
     run["distance"], run["falls"] = test_curve(run), test_curve(run, metric="falls")
@@ -29,7 +29,7 @@ for run in runs:
 
 # Per algorithm (and variant), over its finished seeds: the mean +- std of the start and end test scores.
 finished = [run for run in runs if run["finished"]]
-labels = label_runs(finished)
+labels = [run["label"] for run in finished]
 print()
 print("| algorithm | seeds | test distance: start -> end | test falls: end | charged env steps | wall time |")
 print("| --- | --- | --- | --- | --- | --- |")

@@ -30,10 +30,8 @@ from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.runs import (
     TEST_SET_KEYS,
     AnalysisError,
-    find_runs,
-    label_runs,
     listed_terrains,
-    read_run,
+    read_labelled_runs,
 )
 from poet.analysis.statistics import IMPROVEMENT_REPS, IQM_REPS, bootstrap, iqm, probability_of_improvement
 from poet.records.rundir import FINAL_TEST
@@ -221,14 +219,16 @@ def per_terrain(matrices: dict, terrains: list[str], reference: str, *, higher_i
     return pd.DataFrame(rows)
 
 
-def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False, final: bool = False):
-    """The runs under ``paths`` (runs, sweeps, folders of runs), labelled, and the env steps to compare at
+def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = False, final: bool = False,
+                    labels=None):
+    """The runs under ``paths`` (runs, sweeps, folders of runs or of arms; ``labels``: one per path), labelled
+    (``read_labelled_runs``), and the env steps to compare at
     (``at_steps``, by default the smallest budget among them).  ``across_inits``: each label also names the
     run's init policy file, so that one algorithm from two inits compares as two.  ``final``: each run is
     scored by its ``final_test.csv`` (its agents at the budget on many episodes, ``poet.commands.final_tests``);
     without ``at_steps`` each at its own budget, so that runs of two budgets compare as two labels (``label_runs``
     names the budget where an algorithm's runs differ in it)."""
-    runs = [read_run(path, test_file=FINAL_TEST if final else "test.csv") for path in find_runs(paths)]
+    runs = read_labelled_runs(paths, labels=labels, test_file=FINAL_TEST if final else "test.csv")
     if final:
         first = settings_of(runs[0]["test"])
         for run in runs[1:]:
@@ -236,9 +236,9 @@ def load_comparison(paths, *, at_steps: int | None = None, across_inits: bool = 
             if other != first:
                 raise CompareError(f"{run['path']} and {runs[0]['path']} took their final tests with different "
                                    f"settings ({other} and {first})")
-    for run, label in zip(runs, label_runs(runs)):
+    for run in runs:
         init = Path(str(run["info"].get("init_policy", {}).get("path", "?"))).name
-        run["label"] = f"{label} from {init}" if across_inits else label
+        run["label"] = f"{run['label']} from {init}" if across_inits else run["label"]
     budgets = [int(run["config"].get("budget_env_steps", 0)) for run in runs]
     if at_steps is None and final:  # every run's final test, which lies at or before its own budget
         at_steps = max(budgets)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from poet.analysis.metrics import _VALUE_COLUMNS, METRICS, X_AXES
-from poet.analysis.runs import AnalysisError, label_runs, read_run
+from poet.analysis.runs import AnalysisError, read_labelled_runs
 from poet.analysis.statistics import bootstrap, iqm, iqm_per_point
 from poet.records.scores import answers
 
@@ -121,12 +121,10 @@ def aggregate(curves: list, *, x: str = "env_steps", points: int = 30, reps: int
     return pd.DataFrame(rows)
 
 
-def compare_table(run_dirs, *, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
+def compare_table(paths, *, labels=None, metric: str = "distance", x: str = "env_steps", per_terrain: bool = False,
                   exclude_terrains=(), test_set: str = "handmade", reps: int = BAND_REPS, past_budget: bool = False):
-    """Every algorithm's aggregated test curve of the runs in ``run_dirs`` (``curve_table``)."""
-    runs = [read_run(path) for path in run_dirs]
-    for run, label in zip(runs, label_runs(runs)):
-        run["label"] = label
+    """Every arm's aggregated test curve of the runs in ``paths`` (``read_labelled_runs``, ``curve_table``)."""
+    runs = read_labelled_runs(paths, labels=labels)
     return curve_table(runs, metric=metric, x=x, per_terrain=per_terrain, exclude_terrains=exclude_terrains,
                        test_set=test_set, reps=reps, past_budget=past_budget)
 

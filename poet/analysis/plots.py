@@ -107,6 +107,11 @@ def plot_metrics_frame(frame, out_png, *, window: int = 10) -> Path:
     return out_png
 
 
+# A comparison figure's panel (inches at the figures' 90 dpi): three test sets side by side stay under 1,200
+# pixels, so a page shows them at their own size, their 10-point text legible.
+PANEL_WIDTH = 4.4
+
+
 def _pyplot():
     import matplotlib
 
@@ -191,7 +196,7 @@ def plot_compare(table, summaries, out_png, *, x: str, metric: str, log_x: bool 
         title += "\n(" + "; ".join(notes) + ")"
     axis.set_title(title, fontsize=10)
     axis.grid(alpha=0.3)
-    axis.legend(fontsize=8)
+    axis.legend(fontsize=10)
     figure.tight_layout()
     return _save(figure, out_png)
 
@@ -245,7 +250,7 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
     out_png = Path(out_png)
     count = len(figures)
     rows = len(figures[0][1])
-    figure, axes = plt.subplots(2, count, figsize=(6.5 * count, 3.0 + 0.9 * rows), squeeze=False,
+    figure, axes = plt.subplots(2, count, figsize=(PANEL_WIDTH * count, 3.2 + 0.9 * rows), squeeze=False,
                                 gridspec_kw={"height_ratios": [1, 1.3]})
     for column, (test_set, table, _, _) in enumerate(figures):
         algorithms = list(table["algorithm"])
@@ -258,9 +263,9 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
         # bars stick to the axis edge by default, which hides a zero-width interval (one run) at either end
         axis.use_sticky_edges = False
         axis.margins(x=0.08)
-        axis.set_yticks(range(len(algorithms)), algorithms, fontsize=8)
-        axis.set_xlabel(f"IQM of {label}", fontsize=8)
-        axis.set_title(f"{test_set} test set at {int(table['at_steps'].iloc[0]):,} steps", fontsize=9)
+        axis.set_yticks(range(len(algorithms)), algorithms, fontsize=10)
+        axis.set_xlabel(f"IQM of {label}", fontsize=10)
+        axis.set_title(f"{test_set} test set at {int(table['at_steps'].iloc[0]):,} steps", fontsize=11)
         others = table.dropna(subset=["improvement"]) if "improvement" in table else table.iloc[:0]
         axis = axes[1, column]
         if len(others):
@@ -270,7 +275,7 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
                 {f"{a},{reference}": np.array([lo, hi]) for a, lo, hi in
                  zip(others["algorithm"], others["improvement_low"], others["improvement_high"])},
                 ax=axis, colors=[colours[a] for a in others["algorithm"]],
-                xticks=[0, 0.25, 0.5, 0.75, 1], xlabel="P(X better than Y)", labelsize=9, ticklabelsize=8)
+                xticks=[0, 0.25, 0.5, 0.75, 1], xlabel="P(X better than Y)", labelsize=10, ticklabelsize=10)
             # a probability's whole scale, the same in every panel, with room for a zero-width interval at 0
             # or 1 (one run); 0.5 is "neither better"
             axis.set_xlim(-0.04, 1.04)
@@ -279,17 +284,17 @@ def plot_comparison(figures, out_png, *, metric: str) -> list[Path]:
             axis.axis("off")
     figure.tight_layout()
     paths = [_save(figure, out_png)]
-    figure, axes = plt.subplots(1, count, figsize=(5.2 * count, 3.6), squeeze=False)
+    figure, axes = plt.subplots(1, count, figsize=(PANEL_WIDTH * count, 3.8), squeeze=False)
     for axis, (test_set, table, profiles, taus) in zip(axes[0], figures):
         algorithms = list(table["algorithm"])
         plot_utils.plot_performance_profiles(
             {a: profiles[a][0] for a in algorithms}, taus,
             performance_profile_cis={a: np.array([profiles[a][1], profiles[a][2]]) for a in algorithms},
             ax=axis, colors={a: f"C{i}" for i, a in enumerate(algorithms)}, xlabel=f"{label} (tau)",
-            ylabel="share of run x terrain scores > tau", labelsize="small", ticklabelsize="small")
-        axis.set_title(f"{test_set} test set", fontsize=9)
+            ylabel="share of run x terrain scores > tau", labelsize=10, ticklabelsize=10)
+        axis.set_title(f"{test_set} test set", fontsize=11)
         handles = [Line2D([], [], color=f"C{i}") for i in range(len(algorithms))]  # not the bands' patches
-        axis.legend(handles, algorithms, fontsize=7)
+        axis.legend(handles, algorithms, fontsize=9)
     figure.tight_layout()
     paths.append(_save(figure, out_png.with_name(out_png.stem + "_profile.png")))
     return paths

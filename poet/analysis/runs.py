@@ -13,6 +13,7 @@ from pathlib import Path
 
 from poet.analysis.metrics import success
 from poet.records.config import to_dict
+from poet.records.run_folders import FoundRun, RunFolderError, find_run_dirs
 from terrains.test_set import named_test_set
 
 
@@ -31,27 +32,31 @@ def _has_a_test(run: Path) -> bool:
         return False
 
 
-def find_runs(paths) -> list[Path]:
-    """Run directories in ``paths``: each a run (``run.json``), a sweep (``sweep.json``, its runs) or a folder
-    whose subfolders are runs (one algorithm's seeds in a sweep)."""
-    runs: list[Path] = []
-    for path in map(Path, paths):
-        if (path / "run.json").is_file():
-            runs.append(path)
-        elif (path / "sweep.json").is_file():
-            try:
-                sweep = json.loads((path / "sweep.json").read_text())
-                listed = [path / run["path"] for run in sweep["runs"]]
-            except (json.JSONDecodeError, KeyError, TypeError) as error:
-                raise AnalysisError(f"{path / 'sweep.json'} is unreadable ({error})") from None
-            runs.extend(run for run in listed if _has_a_test(run))  # not started or no test yet: nothing to draw
-        elif path.is_dir() and (inner := sorted(p for p in path.iterdir() if (p / "run.json").is_file())):
-            runs.extend(run for run in inner if _has_a_test(run))  # a folder of runs: one algorithm's seeds
-        else:
-            raise AnalysisError(f"{path} is neither a run directory (run.json), a sweep (sweep.json) "
-                                "nor a folder of runs")
+def find_runs(paths, *, labels=None) -> list[FoundRun]:
+    """The runs in ``paths`` that have a test to read, each with its arm's name (``poet.records.run_folders``:
+    a run, a sweep, a folder of runs or a folder of arms; ``labels``, one per path, name every run below it)."""
+    try:
+        found = find_run_dirs(paths, labels=labels)
+    except RunFolderError as error:
+        raise AnalysisError(str(error)) from None
+    given = {Path(path) for path in paths}  # a run named itself is read, to say what it lacks
+    runs = [run for run in found if run.path in given or _has_a_test(run.path)]  # no test yet: nothing to draw
     if not runs:
-        raise AnalysisError("no run has started in the given directories")
+        raise AnalysisError("no run in the given directories has a test yet")
+    return runs
+
+
+def read_labelled_runs(paths, *, labels=None, test_file: str = "test.csv") -> list[dict]:
+    """``read_run`` of each run in ``paths`` (``find_runs``), with its ``label``: its arm's name where a folder
+    or ``labels`` names it, else its algorithm and the settings in which it differs (``label_runs``)."""
+    found = find_runs(paths, labels=labels)
+    runs = [read_run(run.path, test_file=test_file) for run in found]
+    unnamed = [run for run, where in zip(runs, found) if where.arm is None]
+    for run, label in zip(unnamed, label_runs(unnamed)):
+        run["label"] = label
+    for run, where in zip(runs, found):
+        if where.arm is not None:
+            run["label"] = where.arm
     return runs
 
 

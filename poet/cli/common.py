@@ -7,6 +7,12 @@ import argparse
 import json
 from pathlib import Path
 
+# What a command that reads runs takes (poet.records.run_folders), and how an arm is named.
+DIRS_HELP = ("a run directory, a sweep, a folder of runs (its seeds: the arm is named by the folder) or a folder "
+             "of arms (each a folder of runs, named by its folder)")
+LABEL_HELP = ("name every run under the DIR at this place in the list (give one per DIR, in order) instead of by "
+              "its folder or algorithm")
+
 
 class UserError(Exception):
     """Bad input from the user: printed as one line, exit status 2."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from poet.cli.common import UserError, cluster, write_csv
+from poet.cli.common import DIRS_HELP, LABEL_HELP, UserError, cluster, write_csv
 
 
 def cmd_compare(args) -> int:
@@ -25,7 +25,7 @@ def cmd_compare(args) -> int:
     if args.reps < 1:
         raise UserError("--reps must be at least 1")
     runs, at_steps = load_comparison(args.dirs, at_steps=args.at_steps, across_inits=args.across_inits,
-                                     final=args.final)
+                                     final=args.final, labels=args.label)
     types = tuple(t.strip() for t in args.types.split(",") if t.strip()) if args.types is not None else None
     test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
     if not test_sets:
@@ -69,7 +69,7 @@ def cmd_final_test(args) -> int:
                                      episodes=args.episodes, hard_seeds=args.hard_terrain_seeds)
     except ValueError as error:
         raise UserError(str(error)) from None
-    runs = find_runs(args.dirs)
+    runs = [found.path for found in find_runs(args.dirs)]
     ready = [run for run in runs if (run / "agents_at_budget").is_dir()]
     for run in runs:
         if run not in ready:
@@ -138,11 +138,11 @@ def _print_per_terrain(place) -> None:
 def cmd_plot_compare(args) -> int:
     from poet.analysis.curves import compare_table
     from poet.analysis.plots import plot_compare, plot_compare_per_terrain
-    from poet.analysis.runs import find_runs
 
     if args.reps < 1:
         raise UserError("--reps must be at least 1")
-    table, summaries = compare_table(find_runs(args.dirs), metric=args.metric, x=args.x, per_terrain=args.per_terrain,
+    table, summaries = compare_table(args.dirs, labels=args.label, metric=args.metric, x=args.x,
+                                     per_terrain=args.per_terrain,
                                      exclude_terrains=args.exclude_terrain, test_set=args.test_set, reps=args.reps,
                                      past_budget=args.past_budget)
     if args.per_terrain:
@@ -159,15 +159,13 @@ def cmd_plot_compare(args) -> int:
     return 0
 
 
-DIRS_HELP = "run or sweep directories, or folders of runs"
-
-
 def add_parsers(commands, plots) -> None:
     from terrains.test_set import RUN_TEST_SETS, TEST_SETS
 
     stats = commands.add_parser("compare", help="algorithms at equal charged env steps: IQM, probability of "
                                 "improvement and performance profiles with 95%% stratified bootstrap intervals")
     stats.add_argument("dirs", nargs="+", metavar="DIR", help=DIRS_HELP)
+    stats.add_argument("--label", action="append", metavar="NAME", help=LABEL_HELP)
     stats.add_argument("--metric", default="distance", choices=["distance", "success", "falls"],
                        help="distance, success or falls (default distance)")
     stats.add_argument("--test-set", choices=tuple(TEST_SETS),
@@ -175,7 +173,8 @@ def add_parsers(commands, plots) -> None:
                        "(the runs do not test on it while they train; poet final-test does)")
     stats.add_argument("--at-steps", type=int, help="charged env steps to compare at: each run's last test at or "
                        "before them (default: the smallest budget among the runs)")
-    stats.add_argument("--reference", help="the algorithm the others are compared with (default random)")
+    stats.add_argument("--reference", metavar="ARM", help="the arm the others are compared with (default random "
+                       "where an arm has that label, else the first)")
     stats.add_argument("--across-inits", action="store_true", help="compare runs from different init policies, "
                        "each algorithm labelled with its init policy's file name (the question of one init "
                        "against another)")
@@ -208,6 +207,7 @@ def add_parsers(commands, plots) -> None:
                               "its 95%% stratified bootstrap interval per algorithm")
     curves.add_argument("dirs", nargs="+", metavar="DIR", help=DIRS_HELP)
     curves.add_argument("--out", required=True, help="PNG file to write")
+    curves.add_argument("--label", action="append", metavar="NAME", help=LABEL_HELP)
     curves.add_argument("--x", default="env_steps", choices=["env_steps", "update_steps", "iteration", "wall_time"],
                         help="x axis: charged env steps (default), the charged steps that went into ARS updates, "
                              "iteration or loop time")

@@ -7,7 +7,7 @@ import math
 import sys
 from pathlib import Path
 
-from poet.cli.common import UserError, budget_names, cluster, parent, read_config_object
+from poet.cli.common import DIRS_HELP, UserError, budget_names, cluster, parent, read_config_object
 
 
 def cmd_run(args) -> int:
@@ -67,26 +67,23 @@ def cmd_run(args) -> int:
 
 
 def cmd_status(args) -> int:
-    from poet.commands.sweep import SWEEP_FILE, is_sweep, loop_time_left_s, sweep_progress
+    from poet.commands.sweep import is_sweep, loop_time_left_s, sweep_progress
+    from poet.records.run_folders import RunFolderError, find_run_dirs
     from poet.records.rundir import RUN_FILE, run_progress
 
     where = Path(args.dir)
     if is_sweep(where):
-        rows = sweep_progress(where)
-    elif (where / RUN_FILE).is_file():
-        info = read_config_object(where / RUN_FILE, "run file")
-        rows = [{"algorithm": info.get("algorithm", "?"), "seed": info.get("seed"), **run_progress(where)}]
-    elif where.is_dir() and (found := sorted(path.parent for path in where.rglob(RUN_FILE))):
-        # A folder of runs (an experiment's lanes): each run named by the folder above it, so that two variants
-        # of one algorithm stay apart.
+        rows = sweep_progress(where)  # with the runs not started yet
+    else:
+        try:
+            found = find_run_dirs([where])
+        except RunFolderError as error:
+            raise UserError(str(error)) from None
         rows = []
         for run in found:
-            info = read_config_object(run / RUN_FILE, "run file")
-            name = str(run.parent.relative_to(where)) if run.parent != where else info.get("algorithm", "?")
-            rows.append({"algorithm": name, "seed": info.get("seed"), **run_progress(run)})
-    else:
-        raise UserError(f"{where} is neither a sweep directory ({SWEEP_FILE}), a run directory ({RUN_FILE}) nor "
-                        "a folder of runs")
+            info = read_config_object(run.path / RUN_FILE, "run file")
+            rows.append({"algorithm": run.arm or info.get("algorithm", "?"), "seed": info.get("seed"),
+                         **run_progress(run.path)})
     width = max([17] + [len(str(row["algorithm"])) + 2 for row in rows])
     print(f"{'algorithm':<{width}}{'seed':>5}  {'status':<12}{'iterations':>11}{'charged':>12}{'budget':>12}"
           f"{'loop_min':>10}{'last_test_m':>13}{'train_%':>9}{'final_test':>12}")
@@ -171,5 +168,5 @@ def add_parsers(commands) -> None:
 
     status = commands.add_parser("status", help="where a sweep or a run stands: each run's steps, loop time, "
                                  "last test, and the loop time left (reads only)")
-    status.add_argument("dir", help="a sweep directory (poet sweep --out), a run directory or a folder of runs")
+    status.add_argument("dir", help=DIRS_HELP)
     status.set_defaults(handler=cmd_status)

@@ -37,7 +37,7 @@ from poet.analysis.comparisons import (
 from poet.analysis.curves import curve_table
 from poet.analysis.metrics import COMPARE_METRICS
 from poet.analysis.plots import plot_compare, plot_comparison
-from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
+from poet.analysis.runs import AnalysisError, read_labelled_runs, read_run
 from poet.analysis.statistics import IQM_REPS
 from poet.commands.render import render_gif
 from poet.records.rundir import FINAL_TEST
@@ -54,13 +54,13 @@ class ReportError(AnalysisError):
     """Runs or a folder a report cannot be made of; the message is one line."""
 
 
-def load_runs(paths, *, across_inits: bool = False) -> list[dict]:
+def load_runs(paths, *, across_inits: bool = False, labels=None) -> list[dict]:
     """The runs under ``paths``, read and labelled; ReportError (one line) if there is none, one has no
     test yet, or they were tested on different test sets or started from different init policies."""
-    runs = [read_run(path) for path in find_runs(paths)]
-    for run, label in zip(runs, label_runs(runs)):
+    runs = read_labelled_runs(paths, labels=labels)
+    for run in runs:
         init = Path(str(run["info"].get("init_policy", {}).get("path", "?"))).name
-        run["label"] = f"{label} from {init}" if across_inits else label
+        run["label"] = f"{run['label']} from {init}" if across_inits else run["label"]
         run["reached"] = int(run["metrics"]["env_steps"].max()) if not run["metrics"].empty else 0
     for test_set in ("handmade", "broad"):
         if all((run["test"]["test_set"] == test_set).any() for run in runs):
@@ -102,15 +102,19 @@ def check_folder(out: Path) -> None:
 
 
 def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = True, reps: int | None = None,
-                 seed: int = 0, workers: int = 2) -> Path:
+                 seed: int = 0, workers: int = 2, reference: str | None = None, labels=None) -> Path:
     """Write the report of the runs under ``paths`` into the folder ``out``; returns its page.
+
+    ``reference``: the arm the others are compared with (``choose_reference``); ``labels``: one per path, naming
+    every run below it (``poet.analysis.runs.read_labelled_runs``).
 
     The comparisons (a job per test set) and the rollouts run side by side in ``workers`` processes
     while this one draws the curves; each comparison is seeded, so the numbers do not depend on the order."""
     reps = reps or IQM_REPS
     out = Path(out)
     check_folder(out)
-    runs = load_runs(paths, across_inits=across_inits)
+    runs = load_runs(paths, across_inits=across_inits, labels=labels)
+    reference, why = choose_reference(list(dict.fromkeys(run["label"] for run in runs)), reference)
     at_steps, compared, note = comparison_point(runs)
     finals = final_runs(compared)
     building = out.with_name(out.name + ".building")
@@ -120,16 +124,20 @@ def write_report(paths, out, *, across_inits: bool = False, rollouts: bool = Tru
         with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
             # The rollouts first (the longest jobs): the agents as the last comparison scores them.
             rendering = _start_rollouts(pool, finals or compared, at_steps, building) if rollouts else None
-            own = _start_comparisons(pool, compared, at_steps, reps=reps, seed=seed)
-            final = _start_comparisons(pool, finals, at_steps, reps=reps, seed=seed) if finals else None
+            own = _start_comparisons(pool, compared, at_steps, reference=reference, reps=reps, seed=seed)
+            final = (_start_comparisons(pool, finals, at_steps, reference=reference, reps=reps, seed=seed)
+                     if finals else None)
             curves, archives = _curves_section(runs, building), _archive_section(runs)  # while the pool works
-            sections = [_runs_section(runs), _comparison_section(own, compared, at_steps, building, final=False,
-                                                                 note=note, reps=reps)]
+            summary = _summary_section(runs, at_steps, reference, why, note, own=own, final=final)
+            sections = [summary]
             if final:
                 sections.append(_comparison_section(final, finals, at_steps, building, final=True, note=note,
-                                                    reps=reps))
+                                                    reps=reps, reference=reference))
+            sections.append(_comparison_section(own, compared, at_steps, building, final=False, note=note,
+                                                reps=reps, reference=reference))
             sections += [curves, archives] + ([_rollout_section(*rendering)] if rendering else [])
-        (building / PAGE).write_text(_page(runs, sections))
+            sections.append(_runs_section(runs))
+        (building / PAGE).write_text(_page(paths, sections))
     except BaseException:
         shutil.rmtree(building, ignore_errors=True)
         raise
@@ -153,17 +161,84 @@ def compared_with_profiles(runs, *, test_set: str, at_steps: int, reference: str
     return out
 
 
-def _reference(runs) -> str:
-    labels = list(dict.fromkeys(run["label"] for run in runs))
-    return DEFAULT_REFERENCE if DEFAULT_REFERENCE in labels else labels[0]
+def choose_reference(labels: list[str], asked: str | None = None) -> tuple[str, str]:
+    """(the arm the others are compared with, why: a sentence for the page): ``asked`` if given, else
+    ``random`` (domain randomisation) when an arm has that label, else the first arm, said so."""
+    if asked is not None:
+        if asked not in labels:
+            raise ReportError(f"unknown reference {asked!r}; the runs' arms are {', '.join(labels)}")
+        return asked, f"{asked}, as asked (--reference)"
+    if DEFAULT_REFERENCE in labels:
+        return DEFAULT_REFERENCE, f"{DEFAULT_REFERENCE} (domain randomisation), the default reference"
+    return labels[0], (f"{labels[0]}, the first arm given, since no arm is labelled {DEFAULT_REFERENCE} "
+                       "(choose another with --reference)")
 
 
-def _start_comparisons(pool, runs, at_steps, *, reps: int, seed: int) -> dict:
+def _start_comparisons(pool, runs, at_steps, *, reference: str, reps: int, seed: int) -> dict:
     """{test set: future} of the comparisons of ``runs`` on each test set they share."""
     runs = [{key: value for key, value in run.items() if key != "answers_at"} for run in runs]  # rebuilt there
     return {test_set: pool.submit(compared_with_profiles, runs, test_set=test_set, at_steps=at_steps,
-                                  reference=_reference(runs), seed=seed, reps=reps)
+                                  reference=reference, seed=seed, reps=reps)
             for test_set in available_test_sets(runs)}
+
+
+# The summary's order: success first (upright and at least 1 m, the primary metric), the hard set first.
+SUMMARY_METRICS = ("success", "distance", "falls")
+SUMMARY_TEST_SETS = ("hard", "handmade", "broad")
+
+
+def headline(table, metric: str) -> str:
+    """One sentence of a comparison's table (``poet.analysis.comparisons.compare``) on one test set: the arm
+    likeliest to beat the reference, that probability with its interval, and both arms' IQM with theirs."""
+    reference = str(table["reference"].iloc[0])
+    ref = table[table["algorithm"] == reference].iloc[0]
+    others = table.dropna(subset=["improvement"]) if "improvement" in table else table.iloc[:0]
+    if others.empty:
+        return f"{reference} alone, IQM {_interval(ref, metric)}"
+    best = others.loc[others["improvement"].idxmax()]
+    verdict = ("clearly better" if best.improvement_low > 0.5 else "none clearly better"
+               if best.improvement_high < 0.5 else "not told apart")
+    return (f"{best.algorithm} likeliest to beat {reference}, P = {best.improvement:.2f} "
+            f"[{best.improvement_low:.2f}, {best.improvement_high:.2f}], {verdict}; IQM {_interval(best, metric)} "
+            f"against {_interval(ref, metric)}")
+
+
+def _interval(row, metric: str) -> str:
+    """A row's IQM and its interval: metres for distance, per cent for the rates."""
+    if metric == "distance":
+        return f"{row.iqm:.2f} m [{row.iqm_low:.2f}, {row.iqm_high:.2f}]"
+    return f"{100 * row.iqm:.1f}% [{100 * row.iqm_low:.1f}, {100 * row.iqm_high:.1f}]"
+
+
+SUMMARY_NAMES = {"success": "success", "distance": "distance", "falls": "falls (lower is better)"}
+
+
+def _summary_section(runs, at_steps: int, reference: str, why: str, note: str, *, own: dict, final) -> str:
+    arms = list(dict.fromkeys(run["label"] for run in runs))
+    going = sum(not run["finished"] for run in runs)
+    parts = [f"<section id=summary><h2>Summary</h2><p>{len(runs)} runs of {len(arms)} arms "
+             f"({html.escape(', '.join(arms))}), compared at {at_steps:,} env steps"
+             + (f"; <span class=going>{going} still in progress</span>" if going else "") + ". "
+             f"Reference: {html.escape(why)}. Each line: the arm likeliest to score better than the reference "
+             "on a random test terrain, that probability P, and both arms' interquartile means (IQM over runs x "
+             "terrains), each with its 95% stratified bootstrap interval.</p>"]
+    if note:
+        parts.append(f"<p class=going>{html.escape(note)}</p>")
+    compared = [(futures, title) for futures, title in
+                ((final, "On the final tests (each run's agents at its budget, poet final-test)"),
+                 (own, "On the runs' own tests")) if futures]
+    for index, (futures, title) in enumerate(compared):
+        lines = []
+        for test_set in sorted(futures, key=lambda t: SUMMARY_TEST_SETS.index(t) if t in SUMMARY_TEST_SETS else 9):
+            results = futures[test_set].result()
+            lines += [f"<li><b>{html.escape(test_set)}, {SUMMARY_NAMES[metric]}</b>: "
+                      f"{html.escape(headline(results[metric][0], metric))}</li>" for metric in SUMMARY_METRICS]
+        if index == 0:
+            parts.append(f"<h3>{title}</h3><ul>{''.join(lines)}</ul>")
+        else:  # the own tests under the final ones: fewer episodes, the same question
+            parts.append(f"<details><summary>{title}</summary><ul>{''.join(lines)}</ul></details>")
+    parts.append("</section>")
+    return "\n".join(parts)
 
 
 # ---------------------------------------------------------------------------------------------- sections
@@ -181,9 +256,9 @@ def _runs_section(runs: list[dict]) -> str:
             "status": "finished" if run["finished"] else f"in progress ({run['reached']:,} of {budget:,} env steps)",
             "env steps": run["reached"],
             "loop time (h)": round(float(metrics["wall_time_s"].iloc[-1]) / 3600, 2) if not metrics.empty else 0.0,
-            "commit": (provenance.get("commit") or "not recorded")[:10],
+            "commit": provenance.get("commit") or "not recorded",
             "machine": provenance.get("host") or arithmetic.get("machine") or "not recorded",
-            "cpu": provenance.get("cpu", ""),
+            "cpu": provenance.get("cpu") or "not recorded",
             "version": info.get("project_version", ""),
             "run": str(run["path"]),
         })
@@ -192,14 +267,13 @@ def _runs_section(runs: list[dict]) -> str:
     mark = f" <span class=going>{unfinished} still in progress</span>" if unfinished else ""
     algorithms = ", ".join(dict.fromkeys(run["label"] for run in runs))
     return (f"<h2>What was run</h2><p>{len(runs)} runs of {html.escape(algorithms)}.{mark}</p>"
-            + _table(table))
+            + _folded(table, f"each run: budget, status, loop time, commit, machine ({len(table)} rows)"))
 
 
-def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: bool, note: str, reps: int) -> str:
+def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: bool, note: str, reps: int,
+                        reference: str) -> str:
     """The comparisons on every shared test set and metric (``futures`` from ``_start_comparisons``)."""
     import pandas as pd
-
-    reference = _reference(runs)
 
     tag = "final" if final else "own"
     labels = list(dict.fromkeys(run["label"] for run in runs))
@@ -223,18 +297,29 @@ def _comparison_section(futures: dict, runs, at_steps, folder: Path, *, final: b
         pngs = plot_comparison(figures, folder / f"{tag}_{metric}.png", metric=metric)
         table = pd.concat(tables, ignore_index=True)
         table.to_csv(folder / f"{tag}_{metric}.csv", index=False)
-        parts.append(f"<h3>{html.escape(COMPARE_METRICS[metric][2])}</h3>")
-        parts.extend(_image(path.name, f"{metric}, {tag} tests") for path in pngs)
-        parts.append(_table(table[["test_set", "algorithm", "runs", "terrains", "iqm", "iqm_low", "iqm_high", "mean",
-                                   "update_share", "improvement", "improvement_low", "improvement_high"]
-                                  if "improvement" in table else ["test_set", "algorithm", "runs", "iqm"]]))
+        name = COMPARE_METRICS[metric][2]
+        lower = "" if COMPARE_METRICS[metric][1] else " (lower is better)"
+        parts.append(f"<h3>{html.escape(name)}</h3>")
+        parts.append(_figure(pngs[0].name, f"{name}, {tag} tests",
+                             f"Top: each arm's interquartile mean of the {name}{lower} over runs x terrains, the bar "
+                             "its 95% interval, the black tick the IQM. Bottom: the probability that the arm scores "
+                             f"better than {reference} on a random test terrain; 0.5 (dashed) is neither better, an "
+                             "interval wholly on one side a clear difference. One column per test set."))
+        parts.append(_figure(pngs[1].name, f"{name} profiles, {tag} tests",
+                             f"Performance profiles: the share of run x terrain scores above each value of the {name}, "
+                             "shaded its 95% interval; a curve above another is better everywhere."
+                             + (" For the fall rate, a lower curve is better." if lower else "")))
+        parts.append(_folded(table[["test_set", "algorithm", "runs", "terrains", "iqm", "iqm_low", "iqm_high", "mean",
+                                    "update_share", "improvement", "improvement_low", "improvement_high"]
+                                   if "improvement" in table else ["test_set", "algorithm", "runs", "iqm"]],
+                             f"the numbers ({tag}_{metric}.csv)", always=True))
     for test_set, (matrices, terrains) in found.items():
         place = per_terrain(matrices, terrains, reference)
         place.to_csv(folder / f"{tag}_distance_per_terrain_{test_set}.csv", index=False)
         wide = place.pivot(index="terrain", columns="algorithm", values="mean").reindex(terrains)[labels]
         wide.columns.name = None
-        parts.append(f"<h3>Distance per {html.escape(test_set)} test terrain (mean over runs, m)</h3>")
-        parts.append(_table(wide.reset_index()))
+        parts.append(_folded(wide.reset_index(), f"distance per {test_set} test terrain, each arm's mean over "
+                             f"runs in m ({len(wide)} terrains)", always=True))
     return "\n".join(parts)
 
 
@@ -249,7 +334,9 @@ def _curves_section(runs: list[dict], folder: Path) -> str:
         table.to_csv(folder / f"curves_{test_set}.csv", index=False)
         path = plot_compare(table, summaries, folder / f"curves_{test_set}.png", x="env_steps", metric="distance",
                             test_set=test_set)
-        parts.append(_image(path.name, f"learning curves, {test_set} test set"))
+        parts.append(_figure(path.name, f"learning curves, {test_set} test set",
+                             f"The {test_set} test set: each arm's interquartile mean distance over seeds x terrains "
+                             "at each test, against the env steps charged to it, shaded its 95% interval."))
     return "\n".join(parts)
 
 
@@ -269,7 +356,8 @@ def _archive_section(runs: list[dict]) -> str:
     numbers = [c for c in table.columns if c not in ("algorithm", "dominant_type") and pd.api.types.is_numeric_dtype(table[c])]
     mean = table.groupby(["algorithm", "dominant_type"], sort=False)[numbers].mean().reset_index()
     return ("<h2>What each algorithm trained on</h2><p>Each run's terrain archive by dominant type, the mean over "
-            "an algorithm's runs (<code>poet archive RUN --by-type</code>).</p>" + _table(mean))
+            "an algorithm's runs (<code>poet archive RUN --by-type</code>).</p>"
+            + _folded(mean, f"the archives by type ({len(mean)} rows)"))
 
 
 def _start_rollouts(pool, runs, at_steps, folder: Path):
@@ -334,32 +422,56 @@ def best_agent(runs: list[dict], label: str, at_steps: int) -> tuple[Path, str]:
 
 # ---------------------------------------------------------------------------------------------- HTML
 STYLE = """
-body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1200px; color: #222; }
-h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+body { font-family: system-ui, sans-serif; margin: 1em auto; max-width: 1240px; padding: 0 1em; color: #222; }
+h1 { font-size: 1.5em; margin: .3em 0; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 1.6em; }
+#summary h2 { margin-top: .5em; } #summary li { margin: .15em 0; } .made { color: #666; margin: 0; }
+details { margin: .5em 0; } summary { cursor: pointer; color: #245; }
 table { border-collapse: collapse; font-size: .85em; margin: .8em 0; }
 td, th { border: 1px solid #ddd; padding: .25em .5em; text-align: right; }
 th { background: #f3f3f3; } td:first-child, th:first-child { text-align: left; }
 img { max-width: 100%; border: 1px solid #eee; margin: .5em 0; }
 .going { color: #a60; } .gifs { display: flex; flex-wrap: wrap; gap: 1em; }
-figure { margin: 0; } figcaption { font-size: .8em; max-width: 256px; }
+figure { margin: .8em 0; } figcaption { font-size: .9em; color: #444; max-width: 1200px; }
+.gifs figcaption { font-size: .8em; max-width: 256px; }
 """
 
 
-def _page(runs: list[dict], sections: list[str]) -> str:
+def _page(paths, sections: list[str]) -> str:
     made = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    paths = sorted({str(Path(run["path"]).parent) for run in runs})
+    given = ", ".join(map(str, paths))
     body = "\n".join(section for section in sections if section)
     return (f"<!doctype html>\n<html lang=en><head><meta charset=utf-8><meta name=generator content='poet report'>"
-            f"<title>poet report: {html.escape(', '.join(paths))}</title><style>{STYLE}</style></head><body>"
-            f"<h1>poet report</h1><p>{html.escape(', '.join(paths))}; made {made}.</p>\n{body}\n</body></html>\n")
+            f"<title>poet report: {html.escape(given)}</title><style>{STYLE}</style></head><body>"
+            f"<h1>poet report</h1><p class=made>{html.escape(given)}; made {made}.</p>\n{body}\n</body></html>\n")
+
+
+# A table longer than this is folded (``<details>``), so that the figures stay near their sections' headings.
+SHORT_TABLE = 12
 
 
 def _table(frame) -> str:
-    return frame.to_html(index=False, border=0, na_rep="", float_format=lambda x: f"{x:.3g}", escape=True)
+    return frame.to_html(index=False, border=0, na_rep="", float_format=_number, escape=True)
 
 
-def _image(name: str, alt: str) -> str:
-    return f"<p><img src='{html.escape(name)}' alt='{html.escape(alt)}'></p>"
+def _folded(frame, caption: str, *, always: bool = False) -> str:
+    """``frame`` as a table, inside ``<details>`` under ``caption`` when it is long (or ``always``)."""
+    if not always and len(frame) <= SHORT_TABLE:
+        return _table(frame)
+    return f"<details><summary>{html.escape(caption)}</summary>{_table(frame)}</details>"
+
+
+def _number(value: float) -> str:
+    """A number whole, never in exponent form: thousands grouped, small ones to three significant digits."""
+    if abs(value) >= 100:
+        return f"{value:,.0f}"
+    if value == 0 or abs(value) >= 0.001:
+        return f"{value:.3g}" if abs(value) >= 1 else f"{value:.3f}".rstrip("0").rstrip(".")
+    return f"{value:.6f}".rstrip("0")
+
+
+def _figure(name: str, alt: str, caption: str) -> str:
+    return (f"<figure><img src='{html.escape(name)}' alt='{html.escape(alt)}'><figcaption>{html.escape(caption)}"
+            "</figcaption></figure>")
 
 
 __all__ = ["ReportError", "best_agent", "load_runs", "write_report"]

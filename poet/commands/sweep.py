@@ -26,9 +26,9 @@ from poet.curricula.engine.loop import CurriculumRun
 from poet.curricula.engine.run_config import CurriculumConfig, resolve
 from poet.curricula.interface.registry import teacher, teachers
 from poet.records.config import layered
+from poet.records.run_folders import SWEEP_FILE
 from poet.records.rundir import run_progress, run_status
 
-SWEEP_FILE = "sweep.json"
 SWEEP_KIND = "poet-sweep"
 
 

@@ -9,6 +9,7 @@ import pytest
 from poet.analysis.archives import archive_by_type, archive_table, lineage, read_archive
 from poet.analysis.curves import aggregate, compare_table
 from poet.analysis.runs import AnalysisError, find_runs, label_runs, read_run
+from poet.records.run_folders import FoundRun
 from tests.helpers import ROOT, run_poet, run_tiny, shared_fixture
 
 TEST_COLUMNS = ["iteration", "env_steps", "agent", "terrain", "terrain_seed", "episode", "reward", "distance_m", "fell",
@@ -60,7 +61,7 @@ def two_algorithms(tmp_path):
 
 
 def test_the_best_agent_per_terrain_answers_and_seeds_aggregate_without_extrapolating(two_algorithms):
-    runs = find_runs([two_algorithms / name for name in ("pop0", "pop1", "gen0")])
+    runs = [two_algorithms / name for name in ("pop0", "pop1", "gen0")]
     table, summaries = compare_table(runs, metric="distance", x="env_steps")
     pop = table[table["algorithm"] == "pop"].set_index("env_steps")
     # pop0 at 0 steps: t1 best is a (1.0), t2 best is b (0.5): mean 0.75; pop1: (1.0 + 0.5) / 2 = 0.75.
@@ -111,7 +112,7 @@ def test_curves_against_the_steps_that_went_into_updates(tmp_path):
 def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):
     from poet.analysis.plots import _all_seeds_and_tail
 
-    runs = find_runs([two_algorithms / name for name in ("pop0", "pop1")])
+    runs = [two_algorithms / name for name in ("pop0", "pop1")]
     table, _ = compare_table(runs, metric="distance", x="env_steps")
     full, tail = _all_seeds_and_tail(table)
     # pop1 stopped at 50 env steps: the band ends there, and the dotted tail (pop0 alone) starts there.
@@ -123,7 +124,7 @@ def test_the_curve_beyond_a_seeds_end_is_drawn_apart(two_algorithms):
 def test_a_log_x_axis_keeps_the_start_in_view(two_algorithms, tmp_path):
     from poet.analysis.plots import _log_x, _pyplot
 
-    table, summaries = compare_table(find_runs([two_algorithms / "pop0"]), metric="distance", x="env_steps")
+    table, summaries = compare_table([two_algorithms / "pop0"], metric="distance", x="env_steps")
     figure, axis = _pyplot().subplots()
     _log_x([axis], table, "env_steps")
     # Linear up to a tenth of the shortest curve (pop0 ends at 100 env steps), so x = 0 can be drawn.
@@ -136,7 +137,7 @@ def test_a_log_x_axis_keeps_the_start_in_view(two_algorithms, tmp_path):
 
 def test_aggregate_refuses_unknown_axes_and_metrics(two_algorithms):
     with pytest.raises(AnalysisError, match="unknown metric"):
-        compare_table(find_runs([two_algorithms / "gen0"]), metric="speed")
+        compare_table([two_algorithms / "gen0"], metric="speed")
     with pytest.raises(AnalysisError, match="unknown x axis"):
         aggregate([], x="time")
 
@@ -165,7 +166,8 @@ def test_bad_directories_are_one_line(tmp_path, two_algorithms):
     empty_run = tmp_path / "no_tests"
     write_run(empty_run, algorithm="gen", seed=0, tests={})
     for args, message in [
-        (["plot", "compare", str(tmp_path / "empty"), "--out", str(tmp_path / "x.png")], "neither a run"),
+        (["plot", "compare", str(tmp_path / "empty"), "--out", str(tmp_path / "x.png")], "holds no run"),
+        (["plot", "compare", str(tmp_path / "nowhere"), "--out", str(tmp_path / "x.png")], "does not exist"),
         (["plot", "compare", str(empty_run), "--out", str(tmp_path / "x.png")], "no test-set row yet"),
         (["plot", "compare", str(two_algorithms / "gen0"), "--metric", "speed", "--out", str(tmp_path / "x.png")],
          "argument --metric: invalid choice: 'speed'"),
@@ -339,7 +341,7 @@ def test_variants_of_one_algorithm_are_drawn_apart_and_their_seeds_together(tmp_
     for name, seed, step in [("a0", 0, "batched"), ("a1", 1, "batched"), ("b0", 0, "sequential")]:
         write_run(tmp_path / name, algorithm="open-generalist", seed=seed, tests=tests,
                   config={"generalist_step": step, "ars": {"directions": 32}})
-    table, summaries = compare_table(find_runs([tmp_path / n for n in ("a0", "a1", "b0")]))
+    table, summaries = compare_table([tmp_path / n for n in ("a0", "a1", "b0")])
     assert sorted(set(table["algorithm"])) == ["open-generalist (generalist_step=batched)",
                                                "open-generalist (generalist_step=sequential)"]
     batched = table[table["algorithm"] == "open-generalist (generalist_step=batched)"]
@@ -394,10 +396,10 @@ def test_a_folder_of_runs_is_read_as_its_runs(tmp_path):
     (tmp_path / "specialists" / "notes.txt").write_text("not a run")
     (tmp_path / "specialists" / "seed_2").mkdir()  # started, killed before its first test: nothing to draw yet
     (tmp_path / "specialists" / "seed_2" / "run.json").write_text(json.dumps({"algorithm": "specialists"}))
-    assert find_runs([tmp_path / "specialists"]) == [tmp_path / "specialists" / "seed_0",
-                                                    tmp_path / "specialists" / "seed_1"]
+    assert find_runs([tmp_path / "specialists"]) == [FoundRun(tmp_path / "specialists" / "seed_0", "specialists"),
+                                                    FoundRun(tmp_path / "specialists" / "seed_1", "specialists")]
     (tmp_path / "empty").mkdir()
-    with pytest.raises(AnalysisError, match="nor a folder of runs"):
+    with pytest.raises(AnalysisError, match="holds no run"):
         find_runs([tmp_path / "empty"])
 
 

@@ -213,7 +213,7 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
     seeds = run_poet("status", str(out / "random"))
     assert seeds.returncode == 0 and "random               0  finished" in seeds.stdout
     (tmp_path / "empty").mkdir()
-    for bad, message in [(tmp_path / "empty", "neither a sweep directory"), (tmp_path / "nowhere", "neither")]:
+    for bad, message in [(tmp_path / "empty", "holds no run"), (tmp_path / "nowhere", "does not exist")]:
         result = run_poet("status", str(bad))
         assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
     (out / "sweep.json").write_text("{")
