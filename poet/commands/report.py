@@ -1,12 +1,15 @@
 """``poet report``: one self-contained HTML page of runs and sweeps.
 
 ``FOLDER/index.html`` and what it shows sit in one folder (figures, rollouts and the tables as CSV beside the
-page), so it opens with no network and travels as one folder: what was run (algorithms, seeds, budget,
-commit, machine, loop time); the comparisons at equal env steps (``poet compare``'s interval estimates of the
-interquartile mean, probability of improvement over a reference and performance profiles, for distance,
-success and falls, on the runs' own tests and, where every run has one, on its final test); learning curves
-with their bands; per-terrain tables; what each algorithm trained on (its archive by type); and a rollout
-of each algorithm's best agent on the hardest hand-made test terrain.
+page), so it opens with no network and travels as one folder.  It opens with a summary computed from the
+comparisons (``headline``: for each test set and metric, the arm likeliest to beat the reference, with the
+probability's and both IQMs' intervals) and names the reference and why (``choose_reference``); then the
+comparisons at equal env steps (``poet compare``'s interval estimates of the interquartile mean, probability
+of improvement over the reference and performance profiles, for success, distance and falls, on the final
+test where every run has one and on the runs' own tests), each figure captioned; learning curves with their
+bands; per-terrain tables; what each arm trained on (its archive by type); a rollout of each arm's best agent
+on the hardest hand-made test terrain; and last what was run (arms, seeds, budget, commit, machine, loop
+time).  Long tables are folded (``<details>``).
 
 A run still going is shown as far as it is and marked so: in the curves, and in the comparisons once it has
 passed the env steps they are made at (the smallest budget); if no run has got there, the comparisons are
@@ -474,4 +477,4 @@ def _figure(name: str, alt: str, caption: str) -> str:
             "</figcaption></figure>")
 
 
-__all__ = ["ReportError", "best_agent", "load_runs", "write_report"]
+__all__ = ["ReportError", "best_agent", "choose_reference", "headline", "load_runs", "write_report"]

@@ -12,6 +12,7 @@ without a step twice and without a gap.
 
 from __future__ import annotations
 
+import fnmatch
 import math
 import os
 import time
@@ -20,6 +21,46 @@ from pathlib import Path
 import numpy as np
 
 from terrains import ENCODING_NAMES
+
+_TEST_SCORES = {"distance_m": "the mean distance walked in 7 s (m), over the terrains, of the agent that answers for "
+                "each terrain (for a population, chosen on held-out terrain seeds)",
+                "success": "the share of answering episodes upright at the end and at least 1 m forward (the "
+                "toolkit's success rule)",
+                "falls": "the share of answering episodes that fell"}
+# What each tag means, shown by TensorBoard under the chart's information icon: (pattern, text), first match.
+TAG_DESCRIPTIONS = (
+    *((f"test/*/{score}", f"The periodic test of the run's agents (every test_every iterations and once more after "
+                          f"the last iteration): {text}. The run's closing line prints the hand-made set's last one, "
+                          "taken one iteration past the budget.")
+      for score, text in _TEST_SCORES.items()),
+    *((f"budget_test/*/{score}", f"The test at the budget: the agents of the last iteration that ended within "
+                                 f"budget_env_steps (saved in agents_at_budget/, what poet final-test scores), on "
+                                 f"the whole test set: {text}. Runs compare at equal cost here, not at the last "
+                                 "test.") for score, text in _TEST_SCORES.items()),
+    ("steps/charged", "All env steps charged to the run so far (the x axis of every chart)."),
+    ("steps/test", "Env steps spent on tests, which the budget does not charge."),
+    ("steps/*", "Env steps charged to this purpose so far."),
+    ("rollout/objective_*", "The ARS rollouts of the iteration: the training objective per episode (the reward with "
+                            "the fall penalty and the progress term), mean or best."),
+    ("rollout/reward_*", "The ARS rollouts of the iteration: the env reward per episode, mean or best."),
+    ("rollout/falls", "The ARS rollouts of the iteration that fell."),
+    ("archive/size", "Environments in the run's archive (all it has made)."),
+    ("archive/active_envs", "Environments the teacher trains on now."),
+    ("archive/admitted", "Environments added to the archive in the iteration."),
+    ("archive/agents_replaced", "Agents replaced in the iteration (a transfer, or a new member of a population)."),
+    ("archive/spread", "The archive over the encoding space, one panel per terrain type (its two parameters); "
+                       "filled dots train now, rings are retired."),
+    ("time/loop_s", "Seconds of the run's loop so far (a resumed run's earlier attempts included)."),
+    ("teacher/*", "The teacher's own progress numbers (also in its progress.csv)."),
+    ("eval/*", "Pre-training's evaluation episodes of the current policy."),
+    ("ars/*", "Pre-training's ARS settings and spread of rewards at the iteration."),
+    ("train/*", "Pre-training's training episodes' settings."),
+)
+
+
+def describe(tag: str) -> str:
+    """The description of ``tag`` (TAG_DESCRIPTIONS), or an empty string."""
+    return next((text for pattern, text in TAG_DESCRIPTIONS if fnmatch.fnmatchcase(tag, pattern)), "")
 
 
 class RunEvents:
@@ -42,6 +83,7 @@ class RunEvents:
             from tensorboardX.proto.event_pb2 import Event, SessionLog
 
             self._write(Event(step=int(resumed_at_step) + 1, session_log=SessionLog(status=SessionLog.START)))
+        self.described: set[str] = set()  # tags whose description this file holds (with their first value)
         self.flush()
 
     def _write(self, event) -> None:
@@ -62,13 +104,19 @@ class RunEvents:
                 continue
             number = float(value)
             if math.isfinite(number):
-                self._summary(scalar(tag, number), step)
+                text = "" if tag in self.described else describe(tag)
+                self.described.add(tag)
+                self._summary(scalar(tag, number, summary_description=text), step)
 
     def image(self, tag: str, image, step: int) -> None:
         """An (height, width, 3) uint8 picture at ``step``."""
         from tensorboardX.summary import image as image_summary
 
-        self._summary(image_summary(tag, image, dataformats="HWC"), step)
+        summary = image_summary(tag, image, dataformats="HWC")
+        if tag not in self.described:
+            self.described.add(tag)
+            summary.value[0].metadata.summary_description = describe(tag)
+        self._summary(summary, step)
 
     def flush(self) -> None:
         self.writer.flush()

@@ -24,6 +24,13 @@ def test_a_wheel_install_finds_its_grid_test_sets_and_policies_from_any_folder(t
                            timeout=600)
     assert built.returncode == 0, built.stderr
     (wheel,) = wheels.glob("poet_locomotion-*.whl")
+    # The main install brings TensorBoard's viewer, not only the event writer (the README says to watch runs live).
+    import zipfile
+
+    with zipfile.ZipFile(wheel) as archive:
+        metadata = archive.read(next(n for n in archive.namelist() if n.endswith(".dist-info/METADATA"))).decode()
+    required = [line.split(":", 1)[1].strip() for line in metadata.splitlines() if line.startswith("Requires-Dist:")]
+    assert any(r.startswith("tensorboard>=") and "extra" not in r for r in required), required
     installed = subprocess.run([*pip, "install", "--no-deps", "--target", str(site), str(wheel)], capture_output=True,
                                text=True, timeout=600)
     assert installed.returncode == 0, installed.stderr

@@ -59,3 +59,33 @@ def test_a_resumed_writer_drops_the_steps_after_its_checkpoint(tmp_path):
     resumed.close()
     assert event_scalars(tmp_path)["steps/charged"] == [(10, 10.0), (20, 20.0), (30, 31.0)]
     assert isinstance(run_events(tmp_path, enabled=False), NoEvents)
+
+
+def test_every_tag_a_run_writes_carries_its_description_for_tensorboard(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    from poet.records.run_events import describe
+
+    events = RunEvents(tmp_path)
+    for step in (10, 20):
+        events.scalars({"test/handmade/distance_m": 1.2, "budget_test/handmade/distance_m": 1.3}, step)
+    events.close()
+    read = EventAccumulator(str(tmp_path))
+    read.Reload()
+    periodic = read.SummaryMetadata("test/handmade/distance_m").summary_description
+    at_budget = read.SummaryMetadata("budget_test/handmade/distance_m").summary_description
+    assert periodic.startswith("The periodic test") and at_budget.startswith("The test at the budget")
+    assert "agents_at_budget" in at_budget and "closing line" in periodic  # the two told apart
+    # Every tag the engine (poet.curricula.engine.loop's _iteration_scalars) and pre-training write has one.
+    from poet.learner.pretrain import EVENT_TAGS
+    from poet.records.budget import PURPOSES
+
+    tags = [f"steps/{p}" for p in PURPOSES] + ["steps/charged", "rollout/objective_mean", "rollout/objective_max",
+                                                "rollout/falls", "archive/size", "archive/active_envs",
+                                                "archive/admitted", "archive/agents_replaced", "archive/spread",
+                                                "time/loop_s", "teacher/anything",
+                                                *(f"{g}/{n}" for g, n in EVENT_TAGS),
+                                                *(f"{p}/{s}/{m}" for p in ("test", "budget_test")
+                                                  for s in ("handmade", "broad") for m in ("distance_m", "success",
+                                                                                            "falls"))]
+    assert [tag for tag in tags if not describe(tag)] == []
