@@ -13,6 +13,7 @@ def cmd_compare(args) -> int:
     import pandas as pd
 
     from poet.analysis.comparisons import (
+        DEFAULT_REFERENCE,
         available_test_sets,
         compare,
         load_comparison,
@@ -30,6 +31,10 @@ def cmd_compare(args) -> int:
     test_sets = [args.test_set] if args.test_set else available_test_sets(runs)
     if not test_sets:
         raise UserError("the runs share no test set")
+    arms = list(dict.fromkeys(run["label"] for run in runs))
+    if args.reference is None and DEFAULT_REFERENCE not in arms:
+        print(f"reference: {arms[0]}, the first arm given, since no arm is labelled {DEFAULT_REFERENCE} "
+              "(choose another with --reference)")
     tables, figures, places = [], [], []
     for test_set in test_sets:
         table, matrices, terrains = compare(runs, metric=args.metric, test_set=test_set, at_steps=at_steps,

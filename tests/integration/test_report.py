@@ -139,7 +139,9 @@ def test_a_folder_of_arms_is_named_by_its_folders_and_the_page_says_which_is_the
     shutil.copytree(sweep / "levels", arms / "levels_deep")
     compared = run_poet("compare", str(arms), "--reps", "200")
     assert compared.returncode == 0, compared.stderr
-    assert "box" in compared.stdout and "levels_deep" in compared.stdout and "random" not in compared.stdout
+    assert "box" in compared.stdout and "levels_deep" in compared.stdout
+    assert not re.search(r"^\s+random\b", compared.stdout, re.M)  # the arm's folder, not its algorithm
+    assert compared.stdout.startswith("reference: box, the first arm given, since no arm is labelled random")
     labelled = run_poet("compare", str(arms / "box"), str(arms / "levels_deep"), "--label", "a", "--label", "b",
                         "--reference", "b", "--reps", "200")
     assert labelled.returncode == 0 and re.search(r"^\s+a\b", labelled.stdout, re.M), labelled.stdout
