@@ -19,8 +19,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from poet.records.rundir import RUN_FILE
-
+RUN_FILE = "run.json"  # what marks a run directory (poet.records.rundir writes it)
 SWEEP_FILE = "sweep.json"  # what poet sweep writes in its folder
 
 

@@ -26,9 +26,9 @@ from envs import libm
 from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
 from poet import __version__
 from poet.records.budget import CHARGED, Budget
+from poet.records.run_folders import RUN_FILE
 from policies.files import atomic_save_npz
 
-RUN_FILE = "run.json"
 CHECKPOINT_FILE = "checkpoint.npz"
 # The folder holding poet/, envs/ and policies/: a checkout, or site-packages for an installed toolkit.
 PROJECT_ROOT = Path(__file__).resolve().parents[2]

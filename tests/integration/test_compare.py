@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 
 import numpy as np
 import pytest
@@ -186,7 +187,8 @@ def test_final_agents_of_two_budgets_compare_each_at_its_own_budget(tmp_path):
             writer.writeheader()
             writer.writerows({**r, "at_budget": 1, "test_set": test_set} for test_set in ("handmade", "broad")
                              for r in rows)  # a final test holds both sets
-    dirs = [str(tmp_path / "small"), str(tmp_path / "large")]
+    # The runs named one by one: labelled by the budget they differ in (as folders, by the folders' names).
+    dirs = [str(tmp_path / "small" / "seed_0"), str(tmp_path / "large" / "seed_0")]
     result = run_poet("compare", *dirs, "--final", "--test-set", "handmade", "--reps", "100",
                       "--csv", str(tmp_path / "budgets.csv"))
     assert result.returncode == 0, result.stderr
@@ -197,6 +199,9 @@ def test_final_agents_of_two_budgets_compare_each_at_its_own_budget(tmp_path):
     large = next(row for label, row in table.items() if "budget=large" in label)
     assert (float(small["iqm"]), int(small["env_steps_max"])) == (1.0, 100)
     assert (float(large["iqm"]), int(large["env_steps_max"])) == (2.0, 400)
+    folders = run_poet("compare", str(tmp_path / "small"), str(tmp_path / "large"), "--final", "--test-set",
+                       "handmade", "--reps", "100")
+    assert folders.returncode == 0 and re.search(r"^\s+small\s+1 run", folders.stdout, re.M), folders.stdout
     # Held to one point of env steps, the smaller budget does not reach it: refused, as without --final.
     result = run_poet("compare", *dirs, "--final", "--test-set", "handmade", "--at-steps", "400", "--reps", "100")
     assert result.returncode == 2 and "does not reach --at-steps 400" in result.stderr
