@@ -159,7 +159,7 @@ def cmd_plot_compare(args) -> int:
     if args.csv:
         write_csv(table, args.csv)
     running = sum(not s["finished"] for s in summaries)
-    print(f"wrote {args.out}: {len(summaries)} runs of {len(set(s['algorithm'] for s in summaries))} algorithm(s)"
+    print(f"wrote {args.out}: {len(summaries)} runs of {len(set(s['algorithm'] for s in summaries))} arm(s)"
           + (f", {running} still in progress" if running else "") + (f"; table in {args.csv}" if args.csv else ""))
     return 0
 
