@@ -398,6 +398,7 @@ class Study:
                 for index in list(running):
                     if running[index].poll(study):
                         del running[index]
+                        self.write_outputs(study)  # the tables as they stand, for a study that runs for days
         finally:
             for process in running.values():
                 process.stop()

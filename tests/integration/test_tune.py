@@ -72,6 +72,24 @@ def test_a_study_killed_during_a_trial_resumes_to_the_uninterrupted_study(tmp_pa
     assert all(t.user_attrs.get("cut_short") for t in study.trials if t.state.name == "FAIL")  # cut short, not counted
 
 
+@pytest.mark.slow
+def test_the_tables_follow_the_study_while_it_runs(tmp_path, whole):
+    inputs(tmp_path)
+    out = tmp_path / "running"
+    process = subprocess.Popen([sys.executable, "-m", "poet", *study_args(tmp_path, out)], cwd=ROOT,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline, seen = time.time() + 600, None
+    while time.time() < deadline and process.poll() is None and seen is None:
+        if (out / "trials.csv").is_file():
+            seen = finished_trials(out)
+        time.sleep(0.1)
+    process.wait(timeout=600)
+    assert seen is not None and 1 <= len(seen) < 3, seen  # written when the first trial ended, the study going on
+    whole_rows = {row["trial"]: row for row in finished_trials(whole / "whole")}
+    assert all(row == whole_rows[row["trial"]] for row in seen)  # the trial that ended first, as it ends
+    assert process.returncode == 0 and finished_trials(out) == finished_trials(whole / "whole")
+
+
 def test_the_best_settings_run_with_poet_run_config(tmp_path, whole):
     rows = finished_trials(whole / "whole")
     assert len(rows) == 3 and {row["state"] for row in rows} == {"complete"}
