@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Issue 52: are the hard levels that no run of the hard comparison solved beyond a blind policy? A specialist
+# per level: domain randomisation (`poet run random`) on that one level alone (runs/student/specialists/LEVEL.json,
+# a region whose low and high are the level's encoding; its terrain seeds vary as any run's do), at quick,
+# seed 0, from a worktree pinned at the commit that added the levels, each run on one core without Ray, then its
+# final test (the hard set is there: read the level's own rows). hard_06, the level most runs solved, is the
+# control.
+#   experiments/student/specialists.sh [LEVEL ...]    the levels (default: all five), one after another, resumable
+# Runs go to results/student/specialists/LEVEL with their log beside them.
+. "$(dirname "$0")/../pinned_worktree.sh"
+commit=${PIN:-d011257}
+pin=$root/outputs/pinned/$commit
+pinned_worktree $commit "$pin" || exit 1
+levels=${*:-"hard_14 hard_01 hard_02 hard_04 hard_06"}
+
+for level in $levels; do
+  out=$root/results/student/specialists/$level
+  mkdir -p "$(dirname "$out")"
+  (
+    cd "$pin" && . .venv/bin/activate
+    if ! (poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished"); then
+      if [ -f "$out/run.json" ]; then
+        poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1 || exit 1
+      else
+        poet run random --budget quick --config "runs/student/specialists/${level}_config.json" --seed 0 \
+          --out "$out" --local --no-progress > "$out.log" 2>&1 || exit 1
+      fi
+    fi
+    [ -f "$out/final_test.csv" ] || poet final-test "$out" --local >> "$out.log" 2>&1
+  ) || echo "$(date -u +%FT%TZ) $level failed, see $out.log"
+done
