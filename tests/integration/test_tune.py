@@ -45,12 +45,18 @@ def finished_trials(out) -> list[dict]:
         return list(csv.DictReader(stream))
 
 
-@pytest.mark.slow
-def test_a_study_killed_during_a_trial_resumes_to_the_uninterrupted_study(tmp_path, whole):
+def start_study(tmp_path, name):
+    """The tiny study into ``tmp_path/name``, in the background: (its process, its folder)."""
     inputs(tmp_path)
-    out = tmp_path / "killed"
+    out = tmp_path / name
     process = subprocess.Popen([sys.executable, "-m", "poet", *study_args(tmp_path, out)], cwd=ROOT,
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return process, out
+
+
+@pytest.mark.slow
+def test_a_study_killed_during_a_trial_resumes_to_the_uninterrupted_study(tmp_path, whole):
+    process, out = start_study(tmp_path, "killed")
     deadline = time.time() + 300
     trial = out / "trials" / "0000"
     while time.time() < deadline and process.poll() is None and not (trial / "checkpoint.npz").exists():
@@ -74,10 +80,7 @@ def test_a_study_killed_during_a_trial_resumes_to_the_uninterrupted_study(tmp_pa
 
 @pytest.mark.slow
 def test_the_tables_follow_the_study_while_it_runs(tmp_path, whole):
-    inputs(tmp_path)
-    out = tmp_path / "running"
-    process = subprocess.Popen([sys.executable, "-m", "poet", *study_args(tmp_path, out)], cwd=ROOT,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    process, out = start_study(tmp_path, "running")
     deadline, seen = time.time() + 600, None
     while time.time() < deadline and process.poll() is None and seen is None:
         if (out / "trials.csv").is_file():
