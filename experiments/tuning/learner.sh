@@ -5,6 +5,9 @@
 # tables read (run.json, metrics.csv, test.csv, archive.csv): its checkpoint and agents go.
 #   experiments/tuning/learner.sh          the study, in the background (log: outputs/tuning_learner.log)
 #   experiments/tuning/learner.sh tidy     tidy the finished trials (run it before committing)
+#   experiments/tuning/learner.sh baseline the untuned learner as a trial runs (seed 0, quick, scored on the
+#                                          validation sets), into results/tuning/learner_baseline: what the study
+#                                          must beat (poet compare results/tuning/learner_baseline --metric success)
 . "$(dirname "$0")/../pinned_worktree.sh"
 commit=3b7e0c3
 pin=$root/outputs/pinned/$commit
@@ -30,13 +33,26 @@ PY
   )
 }
 
+baseline() {
+  local run=$root/results/tuning/learner_baseline/seed_0
+  mkdir -p "$(dirname "$run")"
+  (cd "$pin" && . .venv/bin/activate
+   if [ -f "$run/run.json" ]; then
+     poet run random --out "$run" --resume --local --no-progress >> "$run.log" 2>&1
+   else
+     poet run random --budget quick --config "$root/runs/student/validation_sets.json" --seed 0 --out "$run" --local \
+       --no-progress > "$run.log" 2>&1
+   fi)
+}
+
 case ${1:-} in
   tidy) tidy ;;
+  baseline) baseline ;;
   "")
     mkdir -p "$root/outputs" "$(dirname "$out")"
     resume=""; [ -f "$out/tune.json" ] && resume="--resume"
     (cd "$pin" && . .venv/bin/activate && nohup poet tune random --space learner --trials 60 --budget quick \
       --workers 2 --seed 0 --out "$out" $resume >> "$root/outputs/tuning_learner.log" 2>&1 &)
     echo "the study runs in the background; watch it with: poet status $out/trials/NNNN, or $out/trials.csv" ;;
-  *) sed -n '2,7p' "$0"; exit 2 ;;
+  *) sed -n '2,10p' "$0"; exit 2 ;;
 esac
