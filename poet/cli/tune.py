@@ -10,7 +10,8 @@ def cmd_tune(args) -> int:
 
     base = read_config_object(args.config, "config file") if args.config else None
     study = Study(args.algorithm, args.out, trials=args.trials, budget=args.budget, space=args.space, config=base,
-                  seed=args.seed, workers=args.workers, address=args.address, resume=args.resume)
+                  seed=args.seed, workers=args.workers, address=args.address, resume=args.resume,
+                  baseline=args.baseline)
     summary = study.run()
     print(f"done: {summary['trials']} trials of {args.algorithm} at {args.budget} ({summary['complete']} complete, "
           f"{summary['pruned']} pruned, {summary['failed']} failed); study in {args.out}/study.db")
@@ -35,4 +36,6 @@ def add_parsers(commands) -> None:
     tune.add_argument("--workers", type=int, default=1, help="trials side by side, each on one core (default 1)")
     tune.add_argument("--address", help="a Ray cluster HOST:PORT each trial joins instead of running on one core")
     tune.add_argument("--resume", action="store_true", help="go on with the study in DIR")
+    tune.add_argument("--baseline", action="store_true", help="trial 0 runs the untuned settings (the budget's, "
+                      "under --config), so the study measures what its best has to beat")
     tune.set_defaults(handler=cmd_tune)

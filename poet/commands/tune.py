@@ -163,19 +163,46 @@ def check_space(parameters: list[Parameter], algorithm: str, budget: str, base: 
                 raise TuneError(f"the space's {parameter.key} = {value!r} is not a valid value: {error}") from None
 
 
+def base_values(parameters: list[Parameter], algorithm: str, budget: str, base: dict) -> dict:
+    """Each parameter's value in the settings a run at ``budget`` on ``base`` has (the untuned settings), for
+    the baseline trial; TuneError (one line) for a value the space does not hold."""
+    from poet.curricula.engine.run_config import resolve
+
+    config, settings = resolve(budget, base, algorithms=(algorithm,))
+    values = {}
+    for parameter in parameters:
+        head, dot, tail = parameter.key.partition(".")
+        if parameter.key == TOP_FRACTION:
+            value = config.ars.top_directions / config.ars.directions
+        elif dot:
+            value = getattr(settings[algorithm] if head == algorithm else getattr(config, head), tail)
+        else:
+            value = getattr(config, parameter.key)
+        if parameter.kind == "choice":
+            held = [c for c in parameter.choices if c == value or (isinstance(c, float) and abs(c - value) < 1e-9)]
+            inside, value = bool(held), held[0] if held else value
+        else:
+            inside = parameter.low <= value <= parameter.high
+        if not inside:
+            raise TuneError(f"--baseline: the untuned {parameter.key} = {value!r} lies outside the space; widen "
+                            "the space or leave --baseline out")
+        values[parameter.key] = value
+    return values
+
+
 # ------------------------------------------------------------------ the study's identity
 def study_identity(algorithm: str, budget: str, parameters: list[Parameter], base: dict, seed: int,
-                   trials: int, lag: int) -> dict:
+                   trials: int, lag: int, baseline: bool = False) -> dict:
     identity = {"kind": "poet-tune", "algorithm": algorithm, "budget": budget, "seed": seed, "trials": trials,
                 "lag": lag, "objective": OBJECTIVE, "base_config": base,
-                "space": {p.key: dataclasses.asdict(p) for p in parameters}}
+                "space": {p.key: dataclasses.asdict(p) for p in parameters}, "baseline": baseline}
     return json.loads(json.dumps(identity))  # as tune.json holds it, to compare with a stored one
 
 
 def check_resume(stored: dict, wanted: dict, out: Path) -> None:
     """TuneError unless the stored study is the one asked for (its trials may grow)."""
-    for key in ("algorithm", "budget", "space", "base_config", "seed"):
-        if stored.get(key) != wanted[key]:
+    for key in ("algorithm", "budget", "space", "base_config", "seed", "baseline"):
+        if stored.get(key, False if key == "baseline" else None) != wanted[key]:  # older studies: no baseline
             shown = key.replace("_", " ")
             raise TuneError(f"{out} holds a study of another {shown} ({stored.get(key)!r} there); start a new "
                             "study in another folder")
@@ -277,7 +304,7 @@ class Study:
 
     def __init__(self, algorithm: str, out, *, trials: int, budget: str = "quick", space=None, config=None,
                  seed: int = 0, workers: int = 1, address: str | None = None, resume: bool = False,
-                 poll_s: float = 2.0):
+                 poll_s: float = 2.0, baseline: bool = False):
         from poet.curricula.engine.run_config import resolve
         from poet.curricula.interface.registry import teacher
 
@@ -296,7 +323,10 @@ class Study:
         except ConfigError as error:
             raise TuneError(f"--config: {error}") from None
         check_space(self.parameters, algorithm, budget, self.base)
-        identity = study_identity(algorithm, budget, self.parameters, self.base, self.seed, int(trials), self.workers)
+        # Trial 0 runs the untuned settings, so that the study measures what its best has to beat.
+        self.baseline = base_values(self.parameters, algorithm, budget, self.base) if baseline else None
+        identity = study_identity(algorithm, budget, self.parameters, self.base, self.seed, int(trials), self.workers,
+                                  baseline=bool(baseline))
         stored = self._stored()
         if stored is None:
             if resume:
@@ -406,7 +436,9 @@ class Study:
 
     def _start(self, study, index: int, params: dict | None) -> "TrialProcess":
         history = self.history(study, index)
-        if params is None:
+        if params is None and index == 0 and self.baseline is not None:
+            params = dict(self.baseline)
+        elif params is None:
             params = draw_settings(history, self.parameters, trial_seed(self.seed, index))
         study.enqueue_trial(params, user_attrs={"index": index})
         trial = study.ask({p.key: p.distribution() for p in self.parameters})

@@ -93,6 +93,25 @@ def test_the_tables_follow_the_study_while_it_runs(tmp_path, whole):
     assert process.returncode == 0 and finished_trials(out) == finished_trials(whole / "whole")
 
 
+def test_a_baseline_study_runs_the_untuned_settings_first(tmp_path):
+    inputs(tmp_path)
+    out = tmp_path / "baseline"
+    args = study_args(tmp_path, out)
+    args[args.index("--trials") + 1] = "1"
+    done = run_poet(*args, "--baseline", timeout=900)
+    assert done.returncode == 0, done.stderr
+    (row,) = finished_trials(out)
+    stored = json.loads((out / "trials" / "0000.json").read_text())  # what the trial ran
+    from poet.curricula.engine.run_config import resolve
+
+    config, settings = resolve("smoke", TINY, algorithms=("random",))
+    assert float(row["ars.step_size"]) == stored["ars"]["step_size"] == config.ars.step_size
+    assert int(row["random.population"]) == stored["random"]["population"] == settings["random"].population
+    assert json.loads((out / "tune.json").read_text())["baseline"] is True
+    again = run_poet(*args, "--resume", timeout=300)  # the same folder, asked without a baseline
+    assert again.returncode == 2 and "another baseline" in again.stderr
+
+
 def test_the_best_settings_run_with_poet_run_config(tmp_path, whole):
     rows = finished_trials(whole / "whole")
     assert len(rows) == 3 and {row["state"] for row in rows} == {"complete"}

@@ -10,10 +10,14 @@ import pytest
 from poet.commands.tune import (
     Parameter,
     TuneError,
+    base_values,
+    check_resume,
     draw_settings,
     overrides_of,
     read_space,
     should_prune,
+    space_file,
+    study_identity,
     trial_scores,
 )
 from terrains.test_set import TEST_SETS, VALIDATION_SETS, load_encodings
@@ -106,3 +110,25 @@ def test_a_test_not_yet_followed_by_its_metrics_row_is_not_read(tmp_path):
     assert trial_scores(run, 1000) == ({1: 1.0}, None)
     (run / "metrics.csv").write_text("iteration,wall_time_s\n4,1.0\n")
     assert trial_scores(run, 1000) == ({1: 1.0, 3: 1.0}, None)
+
+
+def test_the_baseline_is_the_untuned_settings_and_must_lie_in_the_space():
+    from poet.curricula.engine.run_config import resolve
+
+    config, _ = resolve("quick", {}, algorithms=("random",))
+    values = base_values(read_space(space_file("learner", "random")), "random", "quick", {})
+    assert values["ars.step_size"] == config.ars.step_size and values["fall_penalty"] == config.fall_penalty
+    assert values["ars.top_fraction"] == config.ars.top_directions / config.ars.directions
+    assert base_values(read_space(space_file("random", "random")), "random", "quick",
+                       {"random": {"population": 12}}) == {"random.population": 12, "random.random_type_probability": 0.5}
+    narrow = [Parameter("ars.step_size", "float", low=0.01, high=0.03)]
+    with pytest.raises(TuneError, match=r"untuned ars.step_size = 0.003 lies outside the space"):
+        base_values(narrow, "random", "quick", {})
+
+
+def test_a_study_with_a_baseline_resumes_only_as_one(tmp_path):
+    wanted = study_identity("random", "quick", SPACE, {}, 0, 4, 2, baseline=True)
+    with pytest.raises(TuneError, match="another baseline"):
+        check_resume({**wanted, "baseline": False}, wanted, tmp_path)
+    older = {key: value for key, value in wanted.items() if key != "baseline"}  # a tune.json from before it
+    check_resume(older, {**wanted, "baseline": False}, tmp_path)
