@@ -159,5 +159,4 @@ def listed_terrains(run: dict, test_set: str):
     where neither says (then the names in the run's test rows stand for them)."""
     if test_set in TEST_SET_KEYS:
         return run["info"].get(TEST_SET_KEYS[test_set])
-
     return named_test_set(test_set)
