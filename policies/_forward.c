@@ -9,12 +9,12 @@
 #include <Python.h>
 #include <math.h>
 
-#define HIDDEN 8
+#define MAX_HIDDEN 64
 #define PROPRIO 29
 #define OBS 43
 #define MLP 64
 #define ACTIONS 16
-#define NUM_PARAMETERS (3 * HIDDEN * PROPRIO + 3 * HIDDEN * HIDDEN + MLP * (HIDDEN + OBS) + MLP * MLP + ACTIONS * MLP)
+#define NUM_PARAMETERS(H) (3 * (H) * PROPRIO + 3 * (H) * (H) + MLP * ((H) + OBS) + MLP * MLP + ACTIONS * MLP)
 
 static double dot(const double *row, const double *x, int n) {
     double sum = row[0] * x[0];
@@ -37,15 +37,22 @@ static int get(PyObject *object, Py_buffer *view, Py_ssize_t count, int writable
     return 0;
 }
 
-/* step(params, x, hidden, action): x (43,) the normalised observation; hidden (8,) updated in place;
- * action (16,) written. */
+/* step(params, x, hidden, action): x (43,) the normalised observation; hidden (H,) updated in place, its
+ * length the GRU's hidden size H (1 to 64), which params must fit; action (16,) written. */
 static PyObject *step(PyObject *self, PyObject *args) {
     PyObject *p_obj, *x_obj, *h_obj, *a_obj;
     if (!PyArg_ParseTuple(args, "OOOO", &p_obj, &x_obj, &h_obj, &a_obj)) return NULL;
+    Py_ssize_t length = PyObject_Length(h_obj);
+    if (length < 0) return NULL;
+    if (length < 1 || length > MAX_HIDDEN) {
+        PyErr_Format(PyExc_ValueError, "hidden must hold 1 to %d values, got %zd", MAX_HIDDEN, length);
+        return NULL;
+    }
+    const int HIDDEN = (int)length;
     Py_buffer pv, xv, hv, av;
-    if (get(p_obj, &pv, NUM_PARAMETERS, 0, "params") < 0) return NULL;
-    if (get(x_obj, &xv, OBS, 0, "x") < 0) { PyBuffer_Release(&pv); return NULL; }
-    if (get(h_obj, &hv, HIDDEN, 1, "hidden") < 0) { PyBuffer_Release(&pv); PyBuffer_Release(&xv); return NULL; }
+    if (get(h_obj, &hv, HIDDEN, 1, "hidden") < 0) return NULL;
+    if (get(p_obj, &pv, NUM_PARAMETERS(HIDDEN), 0, "params") < 0) { PyBuffer_Release(&hv); return NULL; }
+    if (get(x_obj, &xv, OBS, 0, "x") < 0) { PyBuffer_Release(&pv); PyBuffer_Release(&hv); return NULL; }
     if (get(a_obj, &av, ACTIONS, 1, "action") < 0) {
         PyBuffer_Release(&pv); PyBuffer_Release(&xv); PyBuffer_Release(&hv); return NULL;
     }
@@ -54,8 +61,8 @@ static PyObject *step(PyObject *self, PyObject *args) {
     const double *gru_input = p, *gru_hidden = gru_input + 3 * HIDDEN * PROPRIO;
     const double *mlp_0 = gru_hidden + 3 * HIDDEN * HIDDEN, *mlp_1 = mlp_0 + MLP * (HIDDEN + OBS);
     const double *mlp_2 = mlp_1 + MLP * MLP;
-    double from_input[3 * HIDDEN], gates[2 * HIDDEN], reset_h[HIDDEN], candidate[HIDDEN];
-    double features[HIDDEN + OBS], y0[MLP], y1[MLP];
+    double from_input[3 * MAX_HIDDEN], gates[2 * MAX_HIDDEN], reset_h[MAX_HIDDEN], candidate[MAX_HIDDEN];
+    double features[MAX_HIDDEN + OBS], y0[MLP], y1[MLP];
 
     for (int i = 0; i < 3 * HIDDEN; i++) from_input[i] = dot(gru_input + i * PROPRIO, x, PROPRIO);
     for (int i = 0; i < 2 * HIDDEN; i++) {
@@ -89,6 +96,6 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_forward", "The poli
 
 PyMODINIT_FUNC PyInit__forward(void) {
     PyObject *m = PyModule_Create(&module);
-    if (m != NULL) PyModule_AddIntConstant(m, "NUM_PARAMETERS", NUM_PARAMETERS);
+    if (m != NULL) PyModule_AddIntConstant(m, "MAX_HIDDEN", MAX_HIDDEN);
     return m;
 }

@@ -1,6 +1,6 @@
 """Policy files: one ``.npz`` (loaded with ``allow_pickle=False``) plus a JSON metadata entry.
 
-Arrays: ``params`` (NUM_PARAMETERS,), ``obs_count`` (), ``obs_mean`` (43,),
+Arrays: ``params`` (as many as the GRU's hidden size gives: 9272 for the shipped 8), ``obs_count`` (), ``obs_mean`` (43,),
 ``obs_m2`` (43,), and ``metadata``: a JSON string with the parameter layout,
 the observation layout version, the training config and seed, and the
 project version.
@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from envs.observation import OBSERVATION_SIZE, OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
-from policies.network import NUM_PARAMETERS, layout_as_json
+from policies.network import hidden_size_of, layout_as_json
 from policies.normalizer import RunningStats
 
 FILE_FORMAT = "poet-policy-v1"
@@ -65,11 +65,11 @@ def project_version() -> str:
 
 def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -> None:
     params = np.asarray(params, dtype=np.float64)
-    if params.shape != (NUM_PARAMETERS,):
-        raise ValueError(f"policy parameters must have shape ({NUM_PARAMETERS},)")
+    if params.ndim != 1:
+        raise ValueError(f"policy parameters must be a flat vector, got shape {params.shape}")
     full = {
         "format": FILE_FORMAT,
-        "layout": layout_as_json(),
+        "layout": layout_as_json(hidden_size_of(params.size)),
         "observation_version": OBSERVATION_VERSION,
         "project_version": project_version(),
         **metadata,
@@ -116,10 +116,15 @@ def load_policy(path, *, observation_version: str = OBSERVATION_VERSION) -> tupl
         raise PolicyFileError(
             f"policy file {path} was trained on observation layout {found!r}, this code has {observation_version!r}"
         )
-    if metadata.get("layout") != layout_as_json():
-        raise PolicyFileError(f"policy file {path} has parameter layout {metadata.get('layout')}, this code has {layout_as_json()}")
     params = arrays["params"]
-    if params.shape != (NUM_PARAMETERS,) or arrays["obs_mean"].shape != (OBSERVATION_SIZE,) or arrays["obs_m2"].shape != (OBSERVATION_SIZE,):
+    try:
+        layout = layout_as_json(hidden_size_of(params.size)) if params.ndim == 1 else None
+    except ValueError:
+        layout = None
+    if layout is None or metadata.get("layout") != layout:
+        raise PolicyFileError(f"policy file {path} has parameter layout {metadata.get('layout')} and "
+                              f"{params.size} parameters: this code has no such layout")
+    if arrays["obs_mean"].shape != (OBSERVATION_SIZE,) or arrays["obs_m2"].shape != (OBSERVATION_SIZE,):
         raise PolicyFileError(f"policy file {path} has arrays of the wrong shape")
     if not (np.all(np.isfinite(params)) and np.all(np.isfinite(arrays["obs_mean"])) and np.all(np.isfinite(arrays["obs_m2"]))):
         raise PolicyFileError(f"policy file {path} holds non-finite numbers")

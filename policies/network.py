@@ -1,15 +1,18 @@
 """The GRU + MLP policy as one flat parameter vector with a named layout.
 
-Shapes (no biases, as in the thesis), 9272 parameters in all:
+Shapes (no biases, as in the thesis) for the GRU's hidden size H (8 in the thesis and the shipped
+policies: 9272 parameters in all):
 
-* ``gru_input``  (24, 29): update, reset and candidate weights on the
+* ``gru_input``  (3H, 29): update, reset and candidate weights on the
   normalised proprioceptive observation (its first 29 values);
-* ``gru_hidden`` (24, 8): the same three gates on the hidden state;
-* ``mlp_0`` (64, 51): hidden state (8) + whole normalised observation (43);
+* ``gru_hidden`` (3H, H): the same three gates on the hidden state;
+* ``mlp_0`` (64, H + 43): hidden state + whole normalised observation (43);
 * ``mlp_1`` (64, 64);
 * ``mlp_2`` (16, 64): tanh outputs, the action.
 
-With all parameters zero the GRU state stays zero and the action is zero.
+The parameter count fixes H (it grows with H), so a flat vector says its own layout.  With all parameters
+zero the GRU state stays zero and the action is zero; ``grow_hidden`` gives a policy more hidden units that
+act exactly as it did until training moves their zero weights.
 """
 
 from __future__ import annotations
@@ -25,29 +28,50 @@ from envs.observation import (
     YAW_RATE_COMMAND_INDEX,
 )
 
-HIDDEN_SIZE = 8
+HIDDEN_SIZE = 8  # the thesis's, and every shipped policy's
+MAX_HIDDEN_SIZE = 64  # the compiled step's buffers
 MLP_SIZES = (64, 64)
-POLICY_LAYOUT = (
-    ("gru_input", (3 * HIDDEN_SIZE, PROPRIOCEPTIVE_SIZE)),
-    ("gru_hidden", (3 * HIDDEN_SIZE, HIDDEN_SIZE)),
-    ("mlp_0", (MLP_SIZES[0], HIDDEN_SIZE + OBSERVATION_SIZE)),
-    ("mlp_1", (MLP_SIZES[1], MLP_SIZES[0])),
-    ("mlp_2", (ACTION_SIZE, MLP_SIZES[1])),
-)
-NUM_PARAMETERS = sum(int(np.prod(shape)) for _, shape in POLICY_LAYOUT)
+
+
+def policy_layout(hidden_size: int = HIDDEN_SIZE) -> tuple:
+    """The named shapes of the flat vector for a GRU of ``hidden_size`` units."""
+    return (
+        ("gru_input", (3 * hidden_size, PROPRIOCEPTIVE_SIZE)),
+        ("gru_hidden", (3 * hidden_size, hidden_size)),
+        ("mlp_0", (MLP_SIZES[0], hidden_size + OBSERVATION_SIZE)),
+        ("mlp_1", (MLP_SIZES[1], MLP_SIZES[0])),
+        ("mlp_2", (ACTION_SIZE, MLP_SIZES[1])),
+    )
+
+
+def num_parameters(hidden_size: int = HIDDEN_SIZE) -> int:
+    return sum(int(np.prod(shape)) for _, shape in policy_layout(hidden_size))
+
+
+POLICY_LAYOUT = policy_layout(HIDDEN_SIZE)
+NUM_PARAMETERS = num_parameters(HIDDEN_SIZE)
+_HIDDEN_SIZE_OF = {num_parameters(h): h for h in range(1, MAX_HIDDEN_SIZE + 1)}
+
+
+def hidden_size_of(count: int) -> int:
+    """The GRU's hidden size of a flat vector of ``count`` parameters; ValueError if no layout has that many."""
+    if count not in _HIDDEN_SIZE_OF:
+        raise ValueError(f"policy parameters must number {NUM_PARAMETERS} (a GRU of {HIDDEN_SIZE} units) or as "
+                         f"many as another hidden size from 1 to {MAX_HIDDEN_SIZE} gives, got {count}")
+    return _HIDDEN_SIZE_OF[count]
 
 
 TRAINABLE_CHOICES = ("all", "yaw_rate_command", "command_bias", *[name for name, _ in POLICY_LAYOUT])
 
 
-def input_column(index: int) -> np.ndarray:
+def input_column(index: int, hidden_size: int = HIDDEN_SIZE) -> np.ndarray:
     """Indices into the flat vector (64,) of the first MLP layer's weights on observation value ``index``."""
-    views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
-    return views["mlp_0"][:, HIDDEN_SIZE + index].astype(int)
+    views = unflatten(np.arange(num_parameters(hidden_size), dtype=np.float64))
+    return views["mlp_0"][:, hidden_size + index].astype(int)
 
 
-def parameter_mask(trainable: str = "all") -> np.ndarray:
-    """Which parameters (bool, (NUM_PARAMETERS,)) ARS may change.
+def parameter_mask(trainable: str = "all", hidden_size: int = HIDDEN_SIZE) -> np.ndarray:
+    """Which parameters (bool, (num_parameters(hidden_size),)) ARS may change.
 
     ``"all"``; ``"yaw_rate_command"``: only the first MLP layer's 64 weights
     on the yaw-rate command input, so that at a zero command the policy acts
@@ -56,15 +80,16 @@ def parameter_mask(trainable: str = "all") -> np.ndarray:
     which is always 1 and so acts as the first layer's bias; or
     comma-separated layer names of ``POLICY_LAYOUT`` and these.
     """
-    mask = np.zeros(NUM_PARAMETERS, dtype=bool)
-    views = unflatten(np.arange(NUM_PARAMETERS, dtype=np.float64))
+    count = num_parameters(hidden_size)
+    mask = np.zeros(count, dtype=bool)
+    views = unflatten(np.arange(count, dtype=np.float64))
     for part in (p.strip() for p in trainable.split(",")):
         if part == "all":
             mask[:] = True
         elif part == "yaw_rate_command":
-            mask[input_column(YAW_RATE_COMMAND_INDEX)] = True
+            mask[input_column(YAW_RATE_COMMAND_INDEX, hidden_size)] = True
         elif part == "command_bias":
-            mask[input_column(FORWARD_SPEED_INDEX)] = True
+            mask[input_column(FORWARD_SPEED_INDEX, hidden_size)] = True
         elif part in views:
             mask[views[part].astype(int).ravel()] = True
         else:
@@ -72,21 +97,44 @@ def parameter_mask(trainable: str = "all") -> np.ndarray:
     return mask
 
 
-def layout_as_json() -> list:
-    return [[name, list(shape)] for name, shape in POLICY_LAYOUT]
+def layout_as_json(hidden_size: int = HIDDEN_SIZE) -> list:
+    return [[name, list(shape)] for name, shape in policy_layout(hidden_size)]
 
 
 def unflatten(params: np.ndarray) -> dict[str, np.ndarray]:
-    """Views of the flat vector (NUM_PARAMETERS,) as the named weight matrices."""
+    """Views of the flat vector (num_parameters(H),) as the named weight matrices; its length says H."""
     params = np.asarray(params, dtype=np.float64)
-    if params.shape != (NUM_PARAMETERS,):
-        raise ValueError(f"policy parameters must have shape ({NUM_PARAMETERS},), got {params.shape}")
+    if params.ndim != 1:
+        raise ValueError(f"policy parameters must be a flat vector, got shape {params.shape}")
     weights, start = {}, 0
-    for name, shape in POLICY_LAYOUT:
+    for name, shape in policy_layout(hidden_size_of(params.size)):
         size = int(np.prod(shape))
         weights[name] = params[start : start + size].reshape(shape)
         start += size
     return weights
+
+
+def grow_hidden(params: np.ndarray, hidden_size: int) -> np.ndarray:
+    """``params`` with a GRU of ``hidden_size`` units (at least its own): every old weight where its unit now
+    sits and the new units' weights zero, so that the grown policy's actions are bit for bit the old one's
+    (a new unit's state stays zero: its update gate is one half and its candidate tanh(0)) until training
+    moves them.  ValueError for a smaller size."""
+    old = unflatten(params)
+    old_size = old["gru_hidden"].shape[1]
+    if not old_size <= hidden_size <= MAX_HIDDEN_SIZE:
+        raise ValueError(f"a policy's GRU can grow from its {old_size} units up to {MAX_HIDDEN_SIZE}, "
+                         f"not to {hidden_size}")
+    grown = np.zeros(num_parameters(hidden_size))
+    new = unflatten(grown)  # views into ``grown``
+    for gate in range(3):  # update, reset, candidate: each gate's rows are one block of hidden_size
+        rows, old_rows = slice(gate * hidden_size, gate * hidden_size + old_size), slice(gate * old_size, (gate + 1) * old_size)
+        new["gru_input"][rows] = old["gru_input"][old_rows]
+        new["gru_hidden"][rows, :old_size] = old["gru_hidden"][old_rows]
+    new["mlp_0"][:, :old_size] = old["mlp_0"][:, :old_size]
+    new["mlp_0"][:, hidden_size:] = old["mlp_0"][:, old_size:]
+    for name in ("mlp_1", "mlp_2"):
+        new[name][:] = old[name]
+    return grown
 
 
 try:  # the compiled step (setup.py); the NumPy one below gives the same bits, slower
@@ -107,20 +155,21 @@ class GRUPolicy:
 
     def __init__(self, params: np.ndarray, normalizer, *, compiled: bool = True):
         weights = unflatten(params)
+        self.hidden_size = hidden_size = weights["gru_hidden"].shape[1]
         self.normalizer = normalizer
         self.params = np.ascontiguousarray(params, dtype=np.float64)
         self.compiled = compiled and _forward is not None
-        self.hidden = np.zeros(HIDDEN_SIZE)
+        self.hidden = np.zeros(hidden_size)
         if self.compiled:  # the C step reads the flat vector; the transposes below are the NumPy step's
             return
         # Transposed weights for portable_math.matvec, which sums along the slow axis.
         self.gru_input_t = np.ascontiguousarray(weights["gru_input"].T)
-        self.gru_hidden_gates_t = np.ascontiguousarray(weights["gru_hidden"][: 2 * HIDDEN_SIZE].T)
-        self.gru_hidden_candidate_t = np.ascontiguousarray(weights["gru_hidden"][2 * HIDDEN_SIZE :].T)
+        self.gru_hidden_gates_t = np.ascontiguousarray(weights["gru_hidden"][: 2 * hidden_size].T)
+        self.gru_hidden_candidate_t = np.ascontiguousarray(weights["gru_hidden"][2 * hidden_size :].T)
         self.mlp_t = tuple(np.ascontiguousarray(weights[name].T) for name in ("mlp_0", "mlp_1", "mlp_2"))
 
     def reset(self) -> None:
-        self.hidden = np.zeros(HIDDEN_SIZE)
+        self.hidden = np.zeros(self.hidden_size)
 
     def act(self, observation: np.ndarray) -> np.ndarray:
         x = np.ascontiguousarray(self.normalizer.normalize(observation), dtype=np.float64)
@@ -129,11 +178,11 @@ class GRUPolicy:
             _forward.step(self.params, x, self.hidden, action)
             return action
         matvec, tanh = portable_math.matvec, portable_math.tanh
-        h = self.hidden
+        h, size = self.hidden, self.hidden_size
         from_input = matvec(self.gru_input_t, x[:PROPRIOCEPTIVE_SIZE])
-        gates = portable_math.sigmoid(from_input[: 2 * HIDDEN_SIZE] + matvec(self.gru_hidden_gates_t, h))
-        update, reset = gates[:HIDDEN_SIZE], gates[HIDDEN_SIZE:]
-        candidate = tanh(from_input[2 * HIDDEN_SIZE :] + matvec(self.gru_hidden_candidate_t, reset * h))
+        gates = portable_math.sigmoid(from_input[: 2 * size] + matvec(self.gru_hidden_gates_t, h))
+        update, reset = gates[:size], gates[size:]
+        candidate = tanh(from_input[2 * size :] + matvec(self.gru_hidden_candidate_t, reset * h))
         h = (1.0 - update) * h + update * candidate
         self.hidden = h
         layer_0, layer_1, layer_2 = self.mlp_t

@@ -44,7 +44,7 @@ from poet.records.rundir import (
     write_run_json,
 )
 from policies.files import load_policy, save_policy
-from policies.network import NUM_PARAMETERS
+from policies.network import HIDDEN_SIZE, num_parameters
 from policies.normalizer import RunningStats
 from terrains import FLAT
 
@@ -145,7 +145,10 @@ class Pretraining:
             self.init_policy_metadata = stored.get("init_policy")
         elif self.config.init_policy:
             params, stats, init_metadata = load_policy(self.config.init_policy)
-            self._init_state = (params, stats)
+            try:
+                self._init_state = (self.config.sized(params), stats)
+            except ValueError as error:
+                raise ConfigError(f"{self.config.init_policy}: {error}") from None
             self.init_policy_metadata = init_policy_record(self.config.init_policy, init_metadata)
 
     # ------------------------------------------------------------------ state
@@ -162,7 +165,7 @@ class Pretraining:
     def _start_fresh(self, pool) -> dict:
         write_run_json(self.out, {"config": to_dict(self.config), "seed": self.seed,
                                   "init_policy": self.init_policy_metadata})
-        params = np.zeros(NUM_PARAMETERS)
+        params = np.zeros(num_parameters(self.config.hidden_size or HIDDEN_SIZE))
         stats = RunningStats()
         steps = 0
         if self._init_state is not None:

@@ -7,9 +7,12 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
 from envs.commands import HEADING_GAIN
 from poet.learner.ars import ARSConfig
 from poet.learner.rollout import Shaping
+from policies.network import MAX_HIDDEN_SIZE, grow_hidden, hidden_size_of
 
 
 @dataclasses.dataclass
@@ -35,6 +38,9 @@ class TrainingSettings:
     tracking_weight: float = 0.0  # per step, times max(0, 1 - |unwrapped heading error| / pi)
     eval_episodes: int = 2
     episode_steps: int = 420  # shorter only for tests
+    # The policy's GRU units: 0 keeps the init policy's (8 for the shipped ones); more grows it
+    # (policies.network.grow_hidden: the new units start silent, so training starts from the same gait).
+    hidden_size: int = 0
 
     def check_training_settings(self) -> None:
         """ValueError (one line) for a shared setting out of its range."""
@@ -46,6 +52,15 @@ class TrainingSettings:
             raise ValueError("heading_gain, heading_weight and tracking_weight must be at least 0")
         if self.eval_episodes < 1 or self.episode_steps < 1:
             raise ValueError("eval_episodes and episode_steps must be at least 1")
+        if not 0 <= self.hidden_size <= MAX_HIDDEN_SIZE:
+            raise ValueError(f"hidden_size must be 0 (the init policy's) or 1 to {MAX_HIDDEN_SIZE}")
+
+    def sized(self, params: np.ndarray) -> np.ndarray:
+        """The init policy's ``params`` with ``hidden_size`` GRU units (grown; as they are for 0 or their own
+        size); ValueError (one line) for fewer units than they have."""
+        if self.hidden_size in (0, hidden_size_of(len(params))):
+            return params
+        return grow_hidden(params, self.hidden_size)
 
     def shaping(self, *, reward_shift: float = 0.0):
         """The objective's shaping (``poet.learner.rollout.Shaping``) these settings give."""

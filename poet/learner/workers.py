@@ -19,7 +19,7 @@ import numpy as np
 
 from envs import A1TerrainEnv, libm
 from poet.learner.rollout import NO_SHAPING, Shaping, run_episode
-from policies.network import NUM_PARAMETERS, GRUPolicy, parameter_mask
+from policies.network import NUM_PARAMETERS, GRUPolicy, hidden_size_of, parameter_mask
 from policies.normalizer import Normalizer, RunningStats
 
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
@@ -34,24 +34,26 @@ class ClusterError(ValueError):
     """A Ray cluster address that is malformed or where nothing answers; the message is one line."""
 
 
-def perturbation(run_seed: int, iteration: int, pair: int, direction: int, trainable: str = "all") -> np.ndarray:
-    """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (NUM_PARAMETERS,).
+def perturbation(run_seed: int, iteration: int, pair: int, direction: int, trainable: str = "all",
+                 size: int = NUM_PARAMETERS) -> np.ndarray:
+    """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (size,), the policy's
+    parameter count (``policies.network.num_parameters``).
 
     Zero outside the ``trainable`` parameters (``policies.network.parameter_mask``).
     """
-    delta = np.random.default_rng([run_seed, iteration, pair, direction, 0xA55]).standard_normal(NUM_PARAMETERS)
+    delta = np.random.default_rng([run_seed, iteration, pair, direction, 0xA55]).standard_normal(size)
     if trainable != "all":
-        delta *= _mask(trainable)
+        delta *= _mask(trainable, size)
     return delta
 
 
 _MASKS: dict = {}
 
 
-def _mask(trainable: str) -> np.ndarray:
-    if trainable not in _MASKS:
-        _MASKS[trainable] = parameter_mask(trainable)
-    return _MASKS[trainable]
+def _mask(trainable: str, size: int) -> np.ndarray:
+    if (trainable, size) not in _MASKS:
+        _MASKS[trainable, size] = parameter_mask(trainable, hidden_size_of(size))
+    return _MASKS[trainable, size]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -122,7 +124,8 @@ class RolloutWorker:
     def _policy(self, batch: PolicyBatch, spec: EpisodeSpec) -> GRUPolicy:
         params = np.asarray(batch.params[spec.policy], dtype=np.float64)
         if spec.direction is not None:
-            delta = perturbation(batch.run_seed, batch.iteration, spec.policy, spec.direction, batch.trainable)
+            delta = perturbation(batch.run_seed, batch.iteration, spec.policy, spec.direction, batch.trainable,
+                                 params.size)
             params = params + spec.sign * batch.noise * delta
         return GRUPolicy(params, Normalizer(batch.stats[spec.policy]))
 

@@ -32,7 +32,8 @@ VARIANTS = {"random-on-the-hard-region": ("random", {"random": {"region": "hard"
             "sfl-scored-by-own-rollouts": ("sfl", {"sfl": {"refresh_every": 2, "keep": 2, "score_from": "rollouts",
                                                            "candidates": 3, "scoring_steps": 1}}),
             "plr-training-on-new-levels": ("plr", {"plr": {"buffer_size": 3, "new_levels_train": True}}),
-            "accel-training-on-new-levels": ("accel", {"accel": {"buffer_size": 3, "new_levels_train": True}})}
+            "accel-training-on-new-levels": ("accel", {"accel": {"buffer_size": 3, "new_levels_train": True}}),
+            "random-with-a-grown-gru": ("random", {"hidden_size": 16})}
 
 
 @pytest.fixture
@@ -476,9 +477,15 @@ def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, varia
     if algorithm == "random":  # every terrain it trained on lies in the region
         from poet.curricula.parts.sources import load_region
 
-        region = load_region("hard")
-        archive = rows(whole / "archive.csv")
-        assert archive and all(region.contains([float(row[name]) for name in ENCODING_NAMES]) for row in archive)
+        if "region" in section.get("random", {}):
+            region = load_region("hard")
+            archive = rows(whole / "archive.csv")
+            assert archive and all(region.contains([float(row[name]) for name in ENCODING_NAMES]) for row in archive)
+    if "hidden_size" in section:  # the shipped policy's 8 units grown to 16, and trained so
+        from policies import load_policy
+
+        params, _, metadata = load_policy(whole / "agents" / "generalist.npz")
+        assert params.size == 11056 and metadata["layout"][1] == ["gru_hidden", [48, 16]]
 
 
 def test_bad_regions_and_sfl_options_are_one_line_and_write_nothing(tmp_path):
@@ -491,7 +498,9 @@ def test_bad_regions_and_sfl_options_are_one_line_and_write_nothing(tmp_path):
                       {"outside": "outside [0, 1]^8", "crossed": "lower bound is above", "empty": "is empty"}[name]))
     cases += [("sfl", {"sfl": {"score_from": "rollouts", "keep": 9, "candidates": 4}}, "cannot exceed the candidates"),
               ("sfl", {"sfl": {"buffer_probability": 2.0}}, "buffer_probability must be in [0, 1]"),
-              ("random", {"random": {"region": "nowhere"}}, "does not exist")]
+              ("random", {"random": {"region": "nowhere"}}, "does not exist"),
+              ("random", {"hidden_size": 4}, "can grow from its 8 units up to 64, not to 4"),
+              ("random", {"hidden_size": 65}, "hidden_size must be 0 (the init policy's) or 1 to 64")]
     out = tmp_path / "out"
     for index, (algorithm, section, message) in enumerate(cases):
         config = tmp_path / f"config_{index}.json"

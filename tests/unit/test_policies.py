@@ -6,9 +6,17 @@ import pytest
 
 from envs import OBSERVATION_SIZE
 from poet.learner.rollout import run_episode
-from policies import GRUPolicy, Normalizer, PolicyFileError, RunningStats, load_policy, save_policy
+from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, PolicyFileError, RunningStats, load_policy, save_policy
 from policies.files import atomic_save_npz
-from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, unflatten
+from policies.network import (
+    NUM_PARAMETERS,
+    POLICY_LAYOUT,
+    grow_hidden,
+    hidden_size_of,
+    layout_as_json,
+    num_parameters,
+    unflatten,
+)
 from tests.helpers import rewrite
 
 
@@ -20,6 +28,43 @@ def test_parameter_count_and_layout():
     params = np.arange(NUM_PARAMETERS, dtype=np.float64)
     weights = unflatten(params)
     assert weights["gru_input"][0, 0] == 0 and weights["mlp_2"][-1, -1] == NUM_PARAMETERS - 1
+
+
+def test_the_parameter_count_says_the_hidden_size():
+    assert [num_parameters(h) for h in (1, 8, 16)] == [29 * 3 + 3 + 64 * 44 + 64 * 64 + 16 * 64, 9272, 11056]
+    assert hidden_size_of(11056) == 16 and hidden_size_of(9272) == 8
+    assert dict(zip(("gru_input", "gru_hidden", "mlp_0"), (w.shape for w in unflatten(np.zeros(11056)).values()))) \
+        == {"gru_input": (48, 29), "gru_hidden": (48, 16), "mlp_0": (64, 59)}
+    for count in (9271, 9273, 0):
+        with pytest.raises(ValueError, match="policy parameters must number 9272"):
+            hidden_size_of(count)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_a_grown_gru_acts_bit_for_bit_as_before_and_its_new_units_stay_silent(compiled):
+    params, stats, _ = load_policy(PRETRAINED_FLAT)
+    grown = grow_hidden(params, 16)
+    assert grown.size == num_parameters(16) and np.count_nonzero(grown) == np.count_nonzero(params)
+    old, new = GRUPolicy(params, Normalizer(stats), compiled=compiled), GRUPolicy(grown, Normalizer(stats), compiled=compiled)
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        observation = stats.mean + rng.normal(size=OBSERVATION_SIZE)
+        assert old.act(observation).tobytes() == new.act(observation).tobytes()
+    np.testing.assert_array_equal(new.hidden[:8], old.hidden)
+    assert np.all(new.hidden[8:] == 0) and np.any(old.hidden != 0)
+    with pytest.raises(ValueError, match="can grow from its 16 units up to 64, not to 8"):
+        grow_hidden(grown, 8)
+
+
+def test_the_compiled_step_equals_the_numpy_one_at_another_hidden_size():
+    rng = np.random.default_rng(5)
+    params = rng.normal(0, 0.3, num_parameters(12))
+    compiled, portable = GRUPolicy(params, Normalizer()), GRUPolicy(params, Normalizer(), compiled=False)
+    assert compiled.compiled and not portable.compiled
+    for _ in range(20):
+        x = rng.normal(size=OBSERVATION_SIZE)
+        assert compiled.act(x).tobytes() == portable.act(x).tobytes()
+    assert compiled.hidden.tobytes() == portable.hidden.tobytes() and compiled.hidden.shape == (12,)
 
 
 def test_zero_parameters_give_the_zero_action():
@@ -110,6 +155,17 @@ def test_policy_file_round_trip(tmp_path):
     assert metadata["seed"] == 3 and metadata["config"] == {"a": 1}
     assert "project_version" in metadata and metadata["layout"][0] == ["gru_input", [24, 29]]
     assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary file
+
+
+def test_a_policy_file_of_another_hidden_size_round_trips_and_says_its_layout(tmp_path):
+    params = np.random.default_rng(6).normal(size=num_parameters(16))
+    save_policy(tmp_path / "h16.npz", params, RunningStats(), {})
+    loaded, _, metadata = load_policy(tmp_path / "h16.npz")
+    np.testing.assert_array_equal(loaded, params)
+    assert metadata["layout"][1] == ["gru_hidden", [48, 16]]
+    rewrite(tmp_path / "h16.npz", layout=layout_as_json(8))
+    with pytest.raises(PolicyFileError, match="11056 parameters: this code has no such layout"):
+        load_policy(tmp_path / "h16.npz")  # the 8-unit layout does not fit 16 units' parameters
 
 
 def test_a_json_string_is_stored_compressed_not_four_bytes_a_character(tmp_path):

@@ -127,7 +127,7 @@ class CurriculumRun:
             self.config, settings = resolve(budget, config_overrides, algorithms=(algorithm.name,))
             path = str(init_policy or PRETRAINED_FLAT)
             params, stats, metadata = load_policy(path)
-            self._init_agent = Agent("init", params, stats, origin=_init_origin(path))
+            self._init_agent = Agent("init", self._sized(params, path), stats, origin=_init_origin(path))
             self.init_metadata = init_policy_record(path, metadata)
         self.settings = settings[algorithm.name]
         # Read the grid and test sets now: a bad file fails before anything is written.
@@ -160,7 +160,14 @@ class CurriculumRun:
             raise RunDirectoryError(f"{self.out}: its init policy {self.init_metadata['path']} is missing or changed "
                                     "since the run started; start the run again")
         params, stats, _ = load_policy(path)
-        return Agent("init", params, stats, origin=_init_origin(path))
+        return Agent("init", self._sized(params, path), stats, origin=_init_origin(path))
+
+    def _sized(self, params: np.ndarray, path) -> np.ndarray:
+        """The init policy's parameters with the config's GRU size (``hidden_size``)."""
+        try:
+            return self.config.sized(params)
+        except ValueError as error:
+            raise ConfigError(f"init policy {path}: {error}") from None
 
     @property
     def log_names(self) -> list[str]:
