@@ -6,17 +6,22 @@
 #   experiments/student/run.sh lane K     lane K of 2 (the jobs whose index is K-1 mod 2), started or resumed
 #   experiments/student/run.sh all        both lanes in the background; again after a stop: it resumes
 # Runs go to results/student/quick/VARIANT/seed_SEED with their log beside them.
+# The GRU's size (gru_*) came later: those variants run from commit 9f2655c, whose settings are 6c13e7e's.
 . "$(dirname "$0")/../pinned_worktree.sh"
-commit=6c13e7e
-pin=$root/outputs/pinned/$commit
-pinned_worktree $commit "$pin" || exit 1
-variants=${VARIANTS:-"step_0.01 step_0.01_noise_0.02 fall_penalty_30 top_8 population_16"}
+pin_of() {  # the worktree a variant runs from, made if it is not there
+  local commit=6c13e7e
+  case $1 in gru_*) commit=9f2655c ;; esac
+  pinned_worktree $commit "$root/outputs/pinned/$commit" >&2 || return 1
+  echo "$root/outputs/pinned/$commit"
+}
+variants=${VARIANTS:-"step_0.01 step_0.01_noise_0.02 fall_penalty_30 top_8 population_16 gru_16 gru_32"}
 seeds=${SEEDS:-"0 1 2"}
 
 finished() { [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null) | grep -q "^all 1 run(s) finished"; }
 
 one() {  # train (or resume) and final-test one run
-  local variant=$1 seed=$2 out=$root/results/student/quick/$1/seed_$2
+  local variant=$1 seed=$2 out=$root/results/student/quick/$1/seed_$2 pin
+  pin=$(pin_of "$variant") || return 1
   mkdir -p "$(dirname "$out")"
   (
     cd "$pin" && . .venv/bin/activate
