@@ -1,7 +1,15 @@
 """Policy networks and policy files."""
 
 from policies.files import PolicyFileError, atomic_save_npz, load_policy, save_policy
-from policies.network import NUM_PARAMETERS, POLICY_LAYOUT, GRUPolicy, input_column, unflatten
+from policies.network import (
+    NUM_PARAMETERS,
+    POLICY_LAYOUT,
+    GRUPolicy,
+    grow_hidden,
+    input_column,
+    num_parameters,
+    unflatten,
+)
 from policies.normalizer import Normalizer, RunningStats
 
 PRETRAINED_DIR = __import__("pathlib").Path(__file__).resolve().parent / "pretrained"
@@ -24,8 +32,10 @@ __all__ = [
     "PolicyFileError",
     "RunningStats",
     "atomic_save_npz",
+    "grow_hidden",
     "input_column",
     "load_policy",
+    "num_parameters",
     "save_policy",
     "unflatten",
 ]

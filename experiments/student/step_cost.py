@@ -11,12 +11,10 @@ import timeit
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-import numpy as np  # noqa: E402
 
 from envs import A1TerrainEnv  # noqa: E402
 from poet.learner.rollout import run_episode  # noqa: E402
-from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, load_policy  # noqa: E402
-from policies.network import grow_hidden  # noqa: E402
+from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, grow_hidden, load_policy  # noqa: E402
 from terrains import FLAT  # noqa: E402
 
 SIZES, ROUNDS, CALLS = (8, 16, 32), 5, 5000
