@@ -67,11 +67,15 @@ def cmd_run(args) -> int:
 
 
 def cmd_status(args) -> int:
+    from poet.cli.tune import show_study
     from poet.commands.sweep import is_sweep, loop_time_left_s, sweep_progress
+    from poet.commands.tune import is_study
     from poet.records.run_folders import RunFolderError, find_run_dirs
     from poet.records.rundir import RUN_FILE, run_progress
 
     where = Path(args.dir)
+    if is_study(where):
+        return show_study(where)
     if is_sweep(where):
         rows = sweep_progress(where)  # with the runs not started yet
     else:
@@ -167,6 +171,6 @@ def add_parsers(commands) -> None:
     sweep.set_defaults(handler=cmd_sweep)
 
     status = commands.add_parser("status", help="where a sweep or a run stands: each run's steps, loop time, "
-                                 "last test, and the loop time left (reads only)")
+                                 "last test, and the loop time left; on a poet tune study, its trials (reads only)")
     status.add_argument("dir", help=DIRS_HELP)
     status.set_defaults(handler=cmd_status)

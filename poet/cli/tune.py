@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from poet.cli.common import budget_names, read_config_object
+from poet.cli.common import UserError, budget_names, read_config_object
 
 
 def cmd_tune(args) -> int:
@@ -18,6 +18,49 @@ def cmd_tune(args) -> int:
     if "best_trial" in summary:
         print(f"best: trial {summary['best_trial']}, {summary['objective']} {summary['best_value']:.3f}; "
               f"its settings in {args.out}/best.json (poet run {args.algorithm} --config {args.out}/best.json)")
+    return 0
+
+
+def show_study(where) -> int:
+    """``poet status`` on a study folder: a row per trial, then how many are finished and the best so far."""
+    from poet.commands.tune import OBJECTIVE, TuneError, study_status
+
+    try:
+        status = study_status(where)
+    except TuneError as error:
+        raise UserError(str(error)) from None
+    identity, rows = status["identity"], status["trials"]
+    keys = list(identity.get("space", {}))
+    short = [key.rsplit(".", 1)[-1] for key in keys]
+    names = [s if short.count(s) == 1 else key for s, key in zip(short, keys)]  # the full key where two share a tail
+    print(f"study: {identity.get('algorithm')} at {identity.get('budget')}, {len(rows)} trials, seed "
+          f"{identity.get('seed')}; objective: {OBJECTIVE}")
+    header = f"{'trial':>5}  {'state':<9}{'objective':>10}{'pruned_at':>10}{'env_steps':>17}"
+    print(header + "".join(f"{name:>{max(10, len(name) + 2)}}" for name in names))
+    for row in rows:
+        if row["state"] == "waiting":  # said in the count below
+            continue
+        objective = "-" if row["objective"] is None else f"{row['objective']:.3f}"
+        pruned = "-" if row["pruned_at_step"] is None else str(row["pruned_at_step"])
+        steps = f"{row['charged']:,}"
+        if row["state"] == "running" and row["budget"]:
+            steps += f" ({100 * row['charged'] / row['budget']:.0f}%)"
+        line = f"{row['trial']:>5}  {row['state']:<9}{objective:>10}{pruned:>10}{steps:>17}"
+        for key, name in zip(keys, names):
+            value = row["params"].get(key, "")
+            text = f"{value:.4g}" if isinstance(value, float) else str(value)
+            line += f"{text:>{max(10, len(name) + 2)}}"
+        print(line)
+    counts = {state: sum(row["state"] == state for row in rows) for state in
+              ("complete", "pruned", "fail", "running", "waiting")}
+    cut = " (a trial the tuner was killed during shows as running until --resume)" if counts["running"] else ""
+    print(f"{counts['complete'] + counts['pruned'] + counts['fail']} of {len(rows)} finished ({counts['complete']} "
+          f"complete, {counts['pruned']} pruned, {counts['fail']} failed), {counts['running']} running{cut}, "
+          f"{counts['waiting']} waiting")
+    complete = [row for row in rows if row["state"] == "complete"]
+    if complete:
+        best = max(complete, key=lambda row: (row["objective"], -row["trial"]))
+        print(f"best so far: trial {best['trial']}, {best['objective']:.3f}")
     return 0
 
 

@@ -561,6 +561,57 @@ def _charged(run_dir: Path) -> int:
     return int(run_status(run_dir)["charged"])
 
 
+def is_study(path) -> bool:
+    return (Path(path) / TUNE_FILE).is_file()
+
+
+def study_status(out) -> dict:
+    """Where the study in ``out`` stands, read only (it may be running): ``identity`` (tune.json) and ``trials``,
+    a row per trial index: ``state`` (complete, pruned, fail, running or waiting), ``objective``, ``pruned_at_step``,
+    ``charged`` env steps (a running trial's so far, from its run directory), ``budget`` and its ``params``.
+    TuneError (one line) for a folder that is not a study or a database that does not open."""
+    import optuna
+    from optuna.trial import TrialState
+
+    from poet.records.rundir import run_status
+
+    out = Path(out)
+    path = out / TUNE_FILE
+    try:
+        identity = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as error:
+        raise TuneError(f"{path} is unreadable ({error})") from None
+    if not isinstance(identity, dict) or identity.get("kind") != "poet-tune":
+        raise TuneError(f"{path} is not a poet tune study")
+    counted, running = {}, {}
+    if (out / STUDY_FILE).is_file():
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        try:  # SQLite's read-only mode: a status never writes to a study, running or not
+            storage = optuna.storages.RDBStorage(f"sqlite:///file:{(out / STUDY_FILE).resolve()}?mode=ro&uri=true",
+                                                 skip_table_creation=True)
+            trials = optuna.load_study(study_name=STUDY_NAME, storage=storage).get_trials(deepcopy=False)
+        except Exception as error:  # SQLAlchemy's and Optuna's errors alike: the database is not a study's
+            raise TuneError(f"{out / STUDY_FILE} does not open as a poet tune study ({type(error).__name__})") \
+                from None
+        for trial in trials:
+            if "index" not in trial.user_attrs or trial.user_attrs.get("cut_short"):
+                continue
+            (running if trial.state == TrialState.RUNNING else counted)[int(trial.user_attrs["index"])] = trial
+    rows = []
+    for index in range(int(identity.get("trials", 0))):
+        trial = counted.get(index, running.get(index))
+        row = {"trial": index, "state": "waiting", "objective": None, "pruned_at_step": None, "charged": 0,
+               "budget": None, "params": {}}
+        if trial is not None:
+            state = "running" if trial.state == TrialState.RUNNING else trial.state.name.lower()
+            progress = run_status(out / "trials" / f"{index:04d}")
+            row.update(state=state, params=dict(trial.params), pruned_at_step=trial.user_attrs.get("pruned_at_step"),
+                       objective=None if trial.value is None or state == "pruned" else float(trial.value),
+                       charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"])
+        rows.append(row)
+    return {"identity": identity, "trials": rows}
+
+
 def plot_trials(rows: list[dict], path: Path, *, title: str) -> None:
     """The objective of each finished trial by its index (pruned ones at their last report, hollow) and the best
     complete one so far."""

@@ -1,12 +1,16 @@
 """poet tune's parts on hand-made numbers: the space file, its config layer, the median pruner against a
-history, the scores read off a trial's test.csv, and the validation terrains disjoint from every test set."""
+history, the scores read off a trial's test.csv, the validation terrains disjoint from every test set, and
+`poet status` on a hand-made study database, which it reads without writing."""
 
+import hashlib
 import json
 
 import optuna
 import pandas as pd
 import pytest
+from optuna.trial import TrialState, create_trial
 
+import poet.cli
 from poet.commands.tune import (
     Parameter,
     TuneError,
@@ -18,6 +22,7 @@ from poet.commands.tune import (
     should_prune,
     space_file,
     study_identity,
+    study_status,
     trial_scores,
 )
 from terrains.test_set import TEST_SETS, VALIDATION_SETS, load_encodings
@@ -132,3 +137,38 @@ def test_a_study_with_a_baseline_resumes_only_as_one(tmp_path):
         check_resume({**wanted, "baseline": False}, wanted, tmp_path)
     older = {key: value for key, value in wanted.items() if key != "baseline"}  # a tune.json from before it
     check_resume(older, {**wanted, "baseline": False}, tmp_path)
+
+
+def test_status_reads_a_study_as_it_stands_and_never_writes_to_it(tmp_path, capsys):
+    out = tmp_path / "study"
+    (out / "trials").mkdir(parents=True)
+    (out / "tune.json").write_text(json.dumps(study_identity("random", "quick", SPACE, {}, 0, 5, 2)))
+    study = optuna.create_study(study_name="poet-tune", storage=f"sqlite:///{out / 'study.db'}", direction="maximize")
+    distributions = {"ars.step_size": SPACE[0].distribution()}
+
+    def add(index, step_size, state, value=None, **attrs):
+        study.add_trial(create_trial(params={"ars.step_size": step_size}, distributions=distributions, value=value,
+                                     state=state, user_attrs={"index": index, **attrs}))
+
+    add(0, 0.002, TrialState.COMPLETE, 0.25, env_steps=1300)
+    add(1, 0.02, TrialState.PRUNED, pruned_at_step=3)
+    add(2, 0.005, TrialState.FAIL, cut_short=True)  # the tuner killed during it: not counted
+    running = study.ask(distributions)
+    running.set_user_attr("index", 2)  # its attempt since --resume
+    add(3, 0.004, TrialState.COMPLETE, 0.5, env_steps=1310)
+    before = hashlib.sha256((out / "study.db").read_bytes()).hexdigest()
+
+    rows = study_status(out)["trials"]
+    assert [row["state"] for row in rows] == ["complete", "pruned", "running", "complete", "waiting"]
+    assert [row["objective"] for row in rows] == [0.25, None, None, 0.5, None]
+    assert rows[1]["pruned_at_step"] == 3 and rows[0]["charged"] == 1300
+    assert rows[2]["params"]["ars.step_size"] == running.params["ars.step_size"]
+    assert poet.cli.main(["status", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "3 of 5 finished (2 complete, 1 pruned, 0 failed), 1 running" in printed and "1 waiting" in printed
+    assert "best so far: trial 3, 0.500" in printed and "step_size" in printed
+    assert hashlib.sha256((out / "study.db").read_bytes()).hexdigest() == before
+
+    (out / "tune.json").write_text(json.dumps({"kind": "something else"}))
+    with pytest.raises(TuneError, match="not a poet tune study"):
+        study_status(out)
