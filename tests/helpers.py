@@ -267,3 +267,14 @@ def event_images(run_dir) -> dict:
     reader = EventAccumulator(str(run_dir), size_guidance={"scalars": 0, "images": 0})
     reader.Reload()
     return {tag: [event.step for event in reader.Images(tag)] for tag in reader.Tags()["images"]}
+
+
+_HOLD = "import sys, time\nfrom poet.records.rundir import held\nwith held(sys.argv[1]):\n" \
+        "    print('held', flush=True)\n    time.sleep(600)\n"
+
+
+def hold_in_another_process(folder) -> subprocess.Popen:
+    """A process that holds ``folder`` as a writer does (``poet.records.rundir.held``) until it is killed."""
+    holder = subprocess.Popen([sys.executable, "-c", _HOLD, str(folder)], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "held"
+    return holder

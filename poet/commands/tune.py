@@ -24,6 +24,7 @@ settings; its attempt in the database is marked failed, never counted as finishe
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import ctypes
 import dataclasses
@@ -38,7 +39,10 @@ from pathlib import Path
 
 import numpy as np
 
+from poet.curricula.engine.run_config import resolve
+from poet.curricula.interface.registry import teacher
 from poet.records.config import ConfigError, layered
+from poet.records.rundir import RunDirectoryError, held, holds_nothing, run_status
 from poet.records.scores import answers, success
 from terrains.test_set import RUNS_DIR
 
@@ -146,8 +150,6 @@ def overrides_of(values: dict) -> dict:
 def check_space(parameters: list[Parameter], algorithm: str, budget: str, base: dict) -> None:
     """TuneError (one line) unless every parameter is a setting of ``algorithm`` whose every end (or choice) is a
     valid value at ``budget`` on top of ``base``: nothing of a study is written before this passes."""
-    from poet.curricula.engine.run_config import resolve
-
     keys = {p.key for p in parameters}
     if TOP_FRACTION in keys and "ars.directions" not in keys:
         raise TuneError(f"the space's {TOP_FRACTION} needs ars.directions in the same space")
@@ -166,8 +168,6 @@ def check_space(parameters: list[Parameter], algorithm: str, budget: str, base: 
 def base_values(parameters: list[Parameter], algorithm: str, budget: str, base: dict) -> dict:
     """Each parameter's value in the settings a run at ``budget`` on ``base`` has (the untuned settings), for
     the baseline trial; TuneError (one line) for a value the space does not hold."""
-    from poet.curricula.engine.run_config import resolve
-
     config, settings = resolve(budget, base, algorithms=(algorithm,))
     values = {}
     for parameter in parameters:
@@ -305,9 +305,6 @@ class Study:
     def __init__(self, algorithm: str, out, *, trials: int, budget: str = "quick", space=None, config=None,
                  seed: int = 0, workers: int = 1, address: str | None = None, resume: bool = False,
                  poll_s: float = 2.0, baseline: bool = False):
-        from poet.curricula.engine.run_config import resolve
-        from poet.curricula.interface.registry import teacher
-
         if trials < 1:
             raise TuneError("--trials must be at least 1")
         if workers < 1:
@@ -331,7 +328,7 @@ class Study:
         if stored is None:
             if resume:
                 raise TuneError(f"{self.out} holds no study to resume")
-            if self.out.exists() and any(self.out.iterdir()):
+            if not holds_nothing(self.out):
                 raise TuneError(f"{self.out} exists and is not empty: choose a new folder for the study")
         else:
             if not resume:
@@ -400,10 +397,18 @@ class Study:
 
     # -------------------------------------------------------------- running
     def run(self) -> dict:
-        """Every trial, ``workers`` side by side; returns the summary that ``best.json`` and the table hold."""
+        """Every trial, ``workers`` side by side; returns the summary that ``best.json`` and the table hold.  The
+        study's folder is held meanwhile: a second tuner on it is refused (``rundir.held``)."""
+        with contextlib.ExitStack() as stack:
+            try:
+                stack.enter_context(held(self.out))
+            except RunDirectoryError as error:
+                raise TuneError(str(error)) from None
+            return self._run()
+
+    def _run(self) -> dict:
         from optuna.trial import TrialState
 
-        self.out.mkdir(parents=True, exist_ok=True)
         (self.out / "trials").mkdir(exist_ok=True)
         (self.out / TUNE_FILE).write_text(json.dumps(self.identity, indent=1) + "\n")  # trials may grow on resume
         study = self._open()
@@ -556,8 +561,6 @@ def _die_with_parent() -> None:
 
 
 def _charged(run_dir: Path) -> int:
-    from poet.records.rundir import run_status
-
     return int(run_status(run_dir)["charged"])
 
 
@@ -572,8 +575,6 @@ def study_status(out) -> dict:
     TuneError (one line) for a folder that is not a study or a database that does not open."""
     import optuna
     from optuna.trial import TrialState
-
-    from poet.records.rundir import run_status
 
     out = Path(out)
     path = out / TUNE_FILE

@@ -1,7 +1,8 @@
 """Run directories, for pre-training and the curricula alike: run.json, CSV logs and the checkpoint.
 
 A new run refuses a directory that holds anything; a resumed one needs its
-``run.json``, written with the observation layout this code has.  Every
+``run.json``, written with the observation layout this code has.  A process
+that writes a directory holds it (``held``): a second one is refused.  Every
 file a resume trusts is replaced atomically (a temporary file, then
 ``os.replace``), so a killed run loses at most the iteration in flight;
 on resume the logs drop the rows written after the checkpoint.  Nothing
@@ -11,7 +12,9 @@ here loads a pickle: checkpoints are ``.npz`` read with
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import fcntl
 import hashlib
 import json
 import os
@@ -30,6 +33,7 @@ from poet.records.run_folders import RUN_FILE
 from policies.files import atomic_save_npz
 
 CHECKPOINT_FILE = "checkpoint.npz"
+LOCK_FILE = ".poet-lock"  # empty; its flock marks the directory as being written (git-ignored)
 # The folder holding poet/, envs/ and policies/: a checkout, or site-packages for an installed toolkit.
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
 
@@ -63,10 +67,36 @@ class RunDirectoryError(ValueError):
     """A run directory that cannot be used as asked; the message is one line."""
 
 
+@contextlib.contextmanager
+def held(folder):
+    """Hold ``folder`` while this process writes it: an exclusive ``flock`` on its ``LOCK_FILE``, which the
+    system releases when the process ends, however it ends (no stale lock after ``kill -9``).  A second writer
+    (a run resumed twice, a study's tuner started twice) gets RunDirectoryError, one line, before it writes."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    descriptor = os.open(folder / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(descriptor)
+        raise RunDirectoryError(f"{folder} is being written by another poet process: wait for it to end or stop "
+                                "it first") from None
+    try:
+        yield folder
+    finally:
+        os.close(descriptor)  # releases the lock
+
+
+def holds_nothing(folder: Path) -> bool:
+    """An absent or empty directory, or one holding only its lock file (a writer killed before it wrote)."""
+    folder = Path(folder)
+    return not folder.exists() or (folder.is_dir() and all(p.name == LOCK_FILE for p in folder.iterdir()))
+
+
 def require_new(out: Path) -> None:
     """A new run goes only into an absent or empty directory."""
     out = Path(out)
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+    if not holds_nothing(out):
         raise RunDirectoryError(f"{out} is not empty (it holds another run); use --resume or another --out")
 
 

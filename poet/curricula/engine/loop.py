@@ -53,6 +53,7 @@ from poet.records.rundir import (
     append_csv,
     csv_header,
     file_sha256,
+    held,
     init_policy_record,
     read_checkpoint,
     read_run_json,
@@ -190,7 +191,12 @@ class CurriculumRun:
 
     # ------------------------------------------------------------ the loop
     def run(self, pool, *, progress: bool = True, bar_position: int | None = None) -> LoopState:
-        """Iterate until the budget is spent; ``bar_position`` places the progress bar under a sweep's."""
+        """Iterate until the budget is spent; ``bar_position`` places the progress bar under a sweep's.  The run
+        directory is held meanwhile: another process that would write it is refused (``rundir.held``)."""
+        with held(self.out):
+            return self._run(pool, progress=progress, bar_position=bar_position)
+
+    def _run(self, pool, *, progress: bool, bar_position: int | None) -> LoopState:
         from tqdm import tqdm
 
         if self.resume and not self._restart:
