@@ -42,7 +42,7 @@ import numpy as np
 from poet.curricula.engine.run_config import resolve
 from poet.curricula.interface.registry import teacher
 from poet.records.config import ConfigError, layered
-from poet.records.rundir import RunDirectoryError, held, holds_nothing, run_status
+from poet.records.rundir import RunDirectoryError, charged_without_checkpoint, held, holds_nothing, run_status
 from poet.records.scores import answers, success
 from terrains.test_set import RUNS_DIR
 
@@ -606,6 +606,9 @@ def study_status(out) -> dict:
         if trial is not None:
             state = "running" if trial.state == TrialState.RUNNING else trial.state.name.lower()
             progress = run_status(out / "trials" / f"{index:04d}")
+            tidied = charged_without_checkpoint(out / "trials" / f"{index:04d}")  # a pruned trial's, its checkpoint gone
+            if tidied is not None:
+                progress = {**progress, "charged": tidied[0], "budget": tidied[1]}
             row.update(state=state, params=dict(trial.params), pruned_at_step=trial.user_attrs.get("pruned_at_step"),
                        objective=None if trial.value is None or state == "pruned" else float(trial.value),
                        charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"])

@@ -156,12 +156,16 @@ def test_status_reads_a_study_as_it_stands_and_never_writes_to_it(tmp_path, caps
     running = study.ask(distributions)
     running.set_user_attr("index", 2)  # its attempt since --resume
     add(3, 0.004, TrialState.COMPLETE, 0.5, env_steps=1310)
+    pruned = out / "trials" / "0001"  # tidied: its checkpoint gone, its metrics kept
+    pruned.mkdir()
+    (pruned / "run.json").write_text(json.dumps({"config": {"budget_env_steps": 1300}}))
+    (pruned / "metrics.csv").write_text("iteration,env_steps\n0,350\n1,700\n")
     before = hashlib.sha256((out / "study.db").read_bytes()).hexdigest()
 
     rows = study_status(out)["trials"]
     assert [row["state"] for row in rows] == ["complete", "pruned", "running", "complete", "waiting"]
     assert [row["objective"] for row in rows] == [0.25, None, None, 0.5, None]
-    assert rows[1]["pruned_at_step"] == 3 and rows[0]["charged"] == 1300
+    assert rows[1]["pruned_at_step"] == 3 and rows[0]["charged"] == 1300 and rows[1]["charged"] == 700
     assert rows[2]["params"]["ars.step_size"] == running.params["ars.step_size"]
     assert poet.cli.main(["status", str(out)]) == 0
     printed = capsys.readouterr().out
