@@ -33,6 +33,7 @@ from poet.records.config import ConfigError, from_dict, to_dict
 from poet.records.run_events import run_events
 from poet.records.rundir import (
     RunDirectoryError,
+    held,
     init_policy_record,
     read_checkpoint,
     read_run_json,
@@ -214,6 +215,11 @@ class Pretraining:
 
     # ------------------------------------------------------------------ loop
     def run(self, pool, *, progress: bool = True, tensorboard: bool = True) -> dict:
+        """Train to the iteration budget; the run directory is held meanwhile (``rundir.held``)."""
+        with held(self.out):
+            return self._run(pool, progress=progress, tensorboard=tensorboard)
+
+    def _run(self, pool, *, progress: bool, tensorboard: bool) -> dict:
         from tqdm import tqdm
 
         state = self._load_checkpoint() if self.resume else self._start_fresh(pool)

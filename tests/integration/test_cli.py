@@ -272,19 +272,20 @@ def test_every_sub_command_has_help():
         assert code == 0 and text.startswith(f"usage: poet {command}"), (command, code, text[:200])
 
 
-def test_a_run_or_study_being_written_refuses_a_second_writer_in_one_line(tmp_path):
+def test_a_run_a_study_or_a_pretraining_being_written_refuses_a_second_writer_in_one_line(tmp_path):
     from tests.helpers import hold_in_another_process
 
-    run, study = tmp_path / "run", tmp_path / "study"
-    holders = [hold_in_another_process(run), hold_in_another_process(study)]
+    run, study, pretrain = tmp_path / "run", tmp_path / "study", tmp_path / "pretrain"
+    holders = [hold_in_another_process(folder) for folder in (run, study, pretrain)]
     try:
         new = run_poet("run", "random", "--budget", "smoke", "--out", str(run), "--local", "--no-progress")
         tune = run_poet("tune", "random", "--trials", "1", "--budget", "smoke", "--out", str(study))
+        pre = run_poet("pretrain", "--iterations", "1", "--out", str(pretrain), "--local", "--no-progress")
     finally:
         for holder in holders:
             holder.kill()
             holder.wait()
-    for result, folder in ((new, run), (tune, study)):
+    for result, folder in ((new, run), (tune, study), (pre, pretrain)):
         assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1, result.stderr
         assert "being written by another poet process" in result.stderr
         assert [path.name for path in folder.iterdir()] == [".poet-lock"]  # nothing written
