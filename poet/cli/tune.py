@@ -40,7 +40,7 @@ def show_study(where) -> int:
     for row in rows:
         if row["state"] == "waiting":  # said in the count below
             continue
-        objective = "-" if row["objective"] is None else f"{row['objective']:.3f}"
+        objective = "-" if row["objective"] is None or row["state"] == "pruned" else f"{row['objective']:.3f}"
         pruned = "-" if row["pruned_at_step"] is None else str(row["pruned_at_step"])
         steps = f"{row['charged']:,}"
         if row["state"] == "running" and row["budget"]:

@@ -7,7 +7,8 @@ A study directory holds
 * ``study.db``: the Optuna study in SQLite (``optuna-dashboard sqlite:///DIR/study.db`` shows it);
 * ``tune.json``: what the study is (algorithm, budget, space, base config, seed, trials, lag), written once;
 * ``trials/NNNN/``: trial NNNN's run directory, ``trials/NNNN.json`` its config, ``trials/NNNN.log`` its output;
-* ``trials.csv`` and ``trials.png``: a row per trial and the objective per trial with the best so far;
+* ``trials.csv``, ``trials.png`` and ``trials_settings.png``: a row per trial, the objective per trial with the
+  best so far, and the objective against each setting;
 * ``best.json``: the best finished trial's settings, a ``poet run --config`` file.
 
 A trial's objective is its success rate (no fall and at least 1 m) at its budget test, the mean over the two
@@ -494,6 +495,8 @@ class Study:
             summary.update({"best_trial": int(best.user_attrs["index"]), "best_value": float(best.value),
                             "best_params": dict(best.params)})
         plot_trials(rows, self.out / "trials.png", title=f"poet tune {self.algorithm} ({self.budget})")
+        plot_settings(rows, self.parameters, self.out / "trials_settings.png",
+                      title=f"poet tune {self.algorithm} ({self.budget})")
         return summary
 
 
@@ -570,7 +573,8 @@ def is_study(path) -> bool:
 
 def study_status(out) -> dict:
     """Where the study in ``out`` stands, read only (it may be running): ``identity`` (tune.json) and ``trials``,
-    a row per trial index: ``state`` (complete, pruned, fail, running or waiting), ``objective``, ``pruned_at_step``,
+    a row per trial index: ``state`` (complete, pruned, fail, running or waiting), ``objective`` (a pruned trial's:
+    its last test's), ``pruned_at_step``,
     ``charged`` env steps (a running trial's so far, from its run directory), ``budget`` and its ``params``.
     TuneError (one line) for a folder that is not a study or a database that does not open."""
     import optuna
@@ -610,7 +614,7 @@ def study_status(out) -> dict:
             if tidied is not None:
                 progress = {**progress, "charged": tidied[0], "budget": tidied[1]}
             row.update(state=state, params=dict(trial.params), pruned_at_step=trial.user_attrs.get("pruned_at_step"),
-                       objective=None if trial.value is None or state == "pruned" else float(trial.value),
+                       objective=None if trial.value is None else float(trial.value),  # pruned: its last test
                        charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"])
         rows.append(row)
     return {"identity": identity, "trials": rows}
@@ -640,6 +644,45 @@ def plot_trials(rows: list[dict], path: Path, *, title: str) -> None:
     axis.set_ylabel("validation success at the budget")
     axis.set_title(title)
     axis.legend(loc="lower right")
+    figure.tight_layout()
+    temporary = path.with_name(f".{path.stem}.tmp.png")
+    figure.savefig(temporary)
+    plt.close(figure)
+    os.replace(temporary, path)
+
+
+def plot_settings(rows: list[dict], parameters: list[Parameter], path: Path, *, title: str) -> None:
+    """The objective of each finished trial against each setting of the space, a panel per setting (complete
+    trials filled, pruned ones hollow at their last report; a log axis where the space samples on one)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    columns = min(4, max(1, len(parameters)))
+    lines = -(-len(parameters) // columns)
+    figure, axes = plt.subplots(lines, columns, figsize=(3.4 * columns, 2.8 * lines), dpi=120, squeeze=False,
+                                sharey=True)
+    for axis, parameter in zip(axes.flat, parameters):
+        for state, style in (("complete", {"color": "tab:blue"}), ("pruned", {"mfc": "none", "color": "tab:gray"})):
+            points = [(row[parameter.key], float(row["objective"])) for row in rows if row["state"] == state
+                      and row["objective"] != "" and row.get(parameter.key, "") != ""]
+            if parameter.kind == "choice":  # categories at their places in the space
+                places = {str(choice): k for k, choice in enumerate(parameter.choices)}
+                points = [(places[str(value)], objective) for value, objective in points]
+            axis.plot([float(v) for v, _ in points], [o for _, o in points], "o", **style)
+        if parameter.kind == "choice":
+            axis.set_xticks(range(len(parameter.choices)), [str(c) for c in parameter.choices])
+        elif parameter.log:
+            axis.set_xscale("log")
+            axis.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # the decades only: legible
+        axis.set_xlabel(parameter.key)
+    for axis in axes.flat[len(parameters):]:
+        axis.set_visible(False)
+    for axis in axes[:, 0]:
+        axis.set_ylabel("validation success")
+    figure.suptitle(f"{title}: the objective against each setting (hollow: pruned, at its last test)")
     figure.tight_layout()
     temporary = path.with_name(f".{path.stem}.tmp.png")
     figure.savefig(temporary)

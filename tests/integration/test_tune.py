@@ -124,6 +124,7 @@ def test_the_best_settings_run_with_poet_run_config(tmp_path, whole):
     trial_run = json.loads((whole / "whole" / "trials" / "0000" / "run.json").read_text())
     assert trial_run["config"]["test_set_file"] == "validation_hard"  # trials score on the validation sets
     assert (whole / "whole" / "trials.png").stat().st_size > 0
+    assert (whole / "whole" / "trials_settings.png").stat().st_size > 0
 
 
 def test_bad_input_is_one_line_and_writes_nothing_or_damages_no_study(tmp_path, whole):

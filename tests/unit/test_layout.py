@@ -309,7 +309,7 @@ def test_the_parser_has_every_command():
 
 # What experiment scripts may import from the project: a package's exports (its __all__) and these modules,
 # whose functions the docs name.
-PUBLIC_MODULES = {"poet.commands.evaluate", "poet.learner.rollout", "poet.learner.workers", "poet.commands.sweep", "poet.commands.robustness",
+PUBLIC_MODULES = {"poet.commands.evaluate", "poet.commands.tune", "poet.learner.rollout", "poet.learner.workers", "poet.commands.sweep", "poet.commands.robustness",
                   *(f"poet.analysis.{name}" for name in ANALYSIS_CHAIN)}
 PUBLIC_PACKAGES = {"poet", "poet.analysis", "poet.curricula", "envs", "policies", "terrains"}
 
