@@ -5,8 +5,9 @@
 # hand-made, broad and hard sets; everything from one pinned commit, recorded in results/fair_comparison/commit
 # by the student step (it stays: later steps, sessions and machines run from it).
 #   experiments/fair_comparison/run.sh student      results/fair_comparison/student.json from the learner's
-#                                                   finished study (results/tuning/learner/best.json), with
-#                                                   the single changes that won added by hand (say so in README)
+#                                                   finished study, confirmed on three seeds (the config of the
+#                                                   best mean in results/tuning/confirm.csv), with the single
+#                                                   changes that won added by hand (say so in README)
 #   experiments/fair_comparison/run.sh studies      each arm's study, one after another, two trials side by side
 #                                                   (hours: start it with nohup ... &; again after a stop: it
 #                                                   resumes)
@@ -65,7 +66,26 @@ finished = [t for t in study.get_trials(deepcopy=False) if t.state.is_finished()
 sys.exit(0 if len(finished) >= 60 else 1)
 DONE
   [ -f "$out/student.json" ] && { echo "$out/student.json exists: edit it by hand" >&2; return 1; }
-  cp "$learner/best.json" "$out/student.json" && setup
+  [ -f "$root/results/tuning/confirm.csv" ] \
+    || { echo "no results/tuning/confirm.csv: run experiments/tuning/confirm.sh first" >&2; return 1; }
+  mkdir -p "$out"
+  # The config of the highest mean over the most seeds in confirm.csv: a trial's settings (its config without
+  # the validation sets) or, if the untuned baseline wins, no change.
+  python3 - "$root/results/tuning/confirm.csv" "$learner/trials" "$out/student.json" <<'PICK' && setup
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+most = max(int(row["seeds"]) for row in rows)
+best = max((row for row in rows if int(row["seeds"]) == most), key=lambda row: float(row["mean"]))
+config = {}
+if best["config"] != "baseline":
+    config = json.load(open(f"{sys.argv[2]}/{best['config'].removeprefix('trial_')}.json"))
+    for key in ("test_set_file", "broad_test_set_file"):
+        config.pop(key, None)
+with open(sys.argv[3], "w") as stream:
+    json.dump(config, stream, indent=1)
+    stream.write("\n")
+print(f"the student: {best['config']} (mean {best['mean']} over {most} seeds)")
+PICK
 }
 
 study() {  # one arm's study, started or resumed

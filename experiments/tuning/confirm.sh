@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Issue 52: the learner's study picks its best on one seed per trial, and one seed's validation score is noisy
+# (the untuned learner scored 0.31 to 0.46 at its periodic tests), so the best of 60 single-seed scores flatters
+# itself. After the study: the top TOP complete trials' settings and the untuned baseline again at seeds 1 and 2,
+# as the trials ran (quick, the validation sets, one core each without Ray, the study's pinned commit), so that
+# the student is chosen on three seeds.
+#   experiments/tuning/confirm.sh lane K    lane K of 2 (the jobs whose index is K-1 mod 2), each started or resumed
+#   experiments/tuning/confirm.sh table     results/tuning/confirm.csv: each config's objective per seed and mean
+# Runs go to results/tuning/learner_confirm/trial_NNNN/seed_S and results/tuning/learner_baseline/seed_S.
+. "$(dirname "$0")/../pinned_worktree.sh"
+commit=3b7e0c3  # the study's (experiments/tuning/learner.sh)
+pin=$root/outputs/pinned/$commit
+pinned_worktree $commit "$pin" || exit 1
+study=$root/results/tuning/learner
+top=${TOP:-3}
+seeds=${SEEDS:-"1 2"}
+
+top_trials() {  # the indices of the TOP complete trials, best first (ties: the earlier trial)
+  (cd "$pin" && . .venv/bin/activate && python - "$study" "$top") <<'TOP'
+import sys
+import optuna
+optuna.logging.set_verbosity(optuna.logging.WARNING)
+storage = optuna.storages.RDBStorage(f"sqlite:///file:{sys.argv[1]}/study.db?mode=ro&uri=true", skip_table_creation=True)
+trials = optuna.load_study(study_name="poet-tune", storage=storage).get_trials(deepcopy=False)
+done = [t for t in trials if t.state.name == "COMPLETE" and "index" in t.user_attrs and not t.user_attrs.get("cut_short")]
+done.sort(key=lambda t: (-t.value, t.user_attrs["index"]))
+print(" ".join(f"{int(t.user_attrs['index']):04d}" for t in done[: int(sys.argv[2])]))
+TOP
+}
+
+one() {  # config (baseline or NNNN) at seed S: trained or resumed
+  local config=$1 seed=$2 out file
+  if [ "$config" = baseline ]; then
+    out=$root/results/tuning/learner_baseline/seed_$seed file=$root/runs/student/validation_sets.json
+  else
+    out=$root/results/tuning/learner_confirm/trial_$config/seed_$seed file=$study/trials/$config.json
+  fi
+  mkdir -p "$(dirname "$out")"
+  (cd "$pin" && . .venv/bin/activate
+   if [ -f "$out/run.json" ]; then
+     poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished" && exit 0
+     poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1
+   else
+     poet run random --budget quick --config "$file" --seed "$seed" --out "$out" --local --no-progress > "$out.log" 2>&1
+   fi)
+}
+
+table() {  # the objective of each run, as the study scores a trial (main's package: poet.commands.tune)
+  (cd "$root" && . .venv/bin/activate && python - "$study" "$root/results/tuning" > "$root/results/tuning/confirm.csv") <<'TABLE'
+import statistics
+import sys
+from pathlib import Path
+from poet.commands.tune import study_status, trial_scores
+study, folder = Path(sys.argv[1]), Path(sys.argv[2])
+budget = 1300000
+runs = {"baseline": sorted((folder / "learner_baseline").glob("seed_*"))}
+for trial in sorted((folder / "learner_confirm").glob("trial_*")):
+    runs[trial.name] = [study / "trials" / trial.name.removeprefix("trial_"), *sorted(trial.glob("seed_*"))]
+print("config,seeds,objectives,mean")
+for config, paths in runs.items():
+    scores = [trial_scores(path, budget)[1] for path in paths if (path / "run.json").is_file()]
+    scores = [s for s in scores if s is not None]  # a run still going has no score at its budget yet
+    if scores:
+        print(f"{config},{len(scores)},{' '.join(f'{s:.3f}' for s in scores)},{statistics.mean(scores):.3f}")
+TABLE
+}
+
+case ${1:-} in
+  lane)
+    jobs=()
+    for config in baseline $(top_trials); do for seed in $seeds; do jobs+=("$config $seed"); done; done
+    for index in "${!jobs[@]}"; do
+      if [ $((index % 2)) -eq $(( ${2:?lane 1 or 2} - 1 )) ]; then
+        echo "$(date -u +%FT%TZ) lane $2: ${jobs[$index]}"
+        one ${jobs[$index]} || echo "$(date -u +%FT%TZ) lane $2: ${jobs[$index]} failed, see its log"
+      fi
+    done ;;
+  table) table ;;
+  *) sed -n '2,9p' "$0"; exit 2 ;;
+esac
