@@ -18,6 +18,7 @@ from poet.commands.tune import (
     check_resume,
     draw_settings,
     overrides_of,
+    plot_settings,
     read_space,
     should_prune,
     space_file,
@@ -176,3 +177,21 @@ def test_status_reads_a_study_as_it_stands_and_never_writes_to_it(tmp_path, caps
     (out / "tune.json").write_text(json.dumps({"kind": "something else"}))
     with pytest.raises(TuneError, match="not a poet tune study"):
         study_status(out)
+
+
+def test_the_settings_figure_draws_every_kind_of_setting_and_skips_what_it_cannot_place(tmp_path):
+    parameters = [SPACE[0], Parameter("random.population", "int", low=4, high=24),
+                  Parameter("levels.generalist_step", "choice", choices=("sequential", "batched"))]
+    rows = [{"trial": 0, "state": "complete", "objective": 0.25, "ars.step_size": 0.002, "random.population": 8,
+             "levels.generalist_step": "batched"},
+            {"trial": 1, "state": "pruned", "objective": 0.0, "ars.step_size": 0.02, "random.population": 12,
+             "levels.generalist_step": "sequential"},
+            {"trial": 2, "state": "fail", "objective": "", "ars.step_size": 0.01, "random.population": 4,
+             "levels.generalist_step": ""},
+            {"trial": 3, "state": "running", "objective": "", "ars.step_size": "", "random.population": "",
+             "levels.generalist_step": ""}]
+    path = tmp_path / "settings.png"
+    plot_settings(rows, parameters, path, title="a study")
+    with open(path, "rb") as stream:
+        assert stream.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert not list(tmp_path.glob(".*.tmp.png"))  # written whole, then moved into place
