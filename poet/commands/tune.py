@@ -25,7 +25,6 @@ settings; its attempt in the database is marked failed, never counted as finishe
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import ctypes
 import dataclasses
@@ -43,7 +42,7 @@ import numpy as np
 from poet.curricula.engine.run_config import resolve
 from poet.curricula.interface.registry import teacher
 from poet.records.config import ConfigError, layered
-from poet.records.rundir import RunDirectoryError, charged_without_checkpoint, held, holds_nothing, run_status
+from poet.records.rundir import charged_without_checkpoint, held, holds_nothing, run_status
 from poet.records.scores import answers, success
 from terrains.test_set import RUNS_DIR
 
@@ -345,13 +344,7 @@ class Study:
             if (self.out / STUDY_FILE).exists():
                 raise TuneError(f"{self.out / STUDY_FILE} has no {TUNE_FILE} beside it: not a poet tune study")
             return None
-        try:
-            stored = json.loads(path.read_text())
-        except (OSError, json.JSONDecodeError) as error:
-            raise TuneError(f"{path} is unreadable ({error})") from None
-        if not isinstance(stored, dict) or stored.get("kind") != "poet-tune":
-            raise TuneError(f"{path} is not a poet tune study")
-        return stored
+        return read_identity(path)
 
     def _check_database(self, existing: bool) -> None:
         """TuneError unless an existing study's database opens and holds the study (read only)."""
@@ -400,11 +393,7 @@ class Study:
     def run(self) -> dict:
         """Every trial, ``workers`` side by side; returns the summary that ``best.json`` and the table hold.  The
         study's folder is held meanwhile: a second tuner on it is refused (``rundir.held``)."""
-        with contextlib.ExitStack() as stack:
-            try:
-                stack.enter_context(held(self.out))
-            except RunDirectoryError as error:
-                raise TuneError(str(error)) from None
+        with held(self.out):
             return self._run()
 
     def _run(self) -> dict:
@@ -571,6 +560,17 @@ def is_study(path) -> bool:
     return (Path(path) / TUNE_FILE).is_file()
 
 
+def read_identity(path: Path) -> dict:
+    """A study's ``tune.json``; TuneError (one line) if it is unreadable or not a study's."""
+    try:
+        stored = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as error:
+        raise TuneError(f"{path} is unreadable ({error})") from None
+    if not isinstance(stored, dict) or stored.get("kind") != "poet-tune":
+        raise TuneError(f"{path} is not a poet tune study")
+    return stored
+
+
 def study_status(out) -> dict:
     """Where the study in ``out`` stands, read only (it may be running): ``identity`` (tune.json) and ``trials``,
     a row per trial index: ``state`` (complete, pruned, fail, running or waiting), ``objective`` (a pruned trial's:
@@ -581,13 +581,7 @@ def study_status(out) -> dict:
     from optuna.trial import TrialState
 
     out = Path(out)
-    path = out / TUNE_FILE
-    try:
-        identity = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as error:
-        raise TuneError(f"{path} is unreadable ({error})") from None
-    if not isinstance(identity, dict) or identity.get("kind") != "poet-tune":
-        raise TuneError(f"{path} is not a poet tune study")
+    identity = read_identity(out / TUNE_FILE)
     counted, running = {}, {}
     if (out / STUDY_FILE).is_file():
         optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -609,10 +603,9 @@ def study_status(out) -> dict:
                "budget": None, "params": {}}
         if trial is not None:
             state = "running" if trial.state == TrialState.RUNNING else trial.state.name.lower()
-            progress = run_status(out / "trials" / f"{index:04d}")
-            tidied = charged_without_checkpoint(out / "trials" / f"{index:04d}")  # a pruned trial's, its checkpoint gone
-            if tidied is not None:
-                progress = {**progress, "charged": tidied[0], "budget": tidied[1]}
+            run_dir = out / "trials" / f"{index:04d}"
+            tidied = charged_without_checkpoint(run_dir)  # a finished trial's, its checkpoint gone (a pruned one too)
+            progress = run_status(run_dir) if tidied is None else {"charged": tidied[0], "budget": tidied[1]}
             row.update(state=state, params=dict(trial.params), pruned_at_step=trial.user_attrs.get("pruned_at_step"),
                        objective=None if trial.value is None else float(trial.value),  # pruned: its last test
                        charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"])
@@ -644,11 +637,7 @@ def plot_trials(rows: list[dict], path: Path, *, title: str) -> None:
     axis.set_ylabel("validation success at the budget")
     axis.set_title(title)
     axis.legend(loc="lower right")
-    figure.tight_layout()
-    temporary = path.with_name(f".{path.stem}.tmp.png")
-    figure.savefig(temporary)
-    plt.close(figure)
-    os.replace(temporary, path)
+    _save(figure, path)
 
 
 def plot_settings(rows: list[dict], parameters: list[Parameter], path: Path, *, title: str) -> None:
@@ -683,6 +672,13 @@ def plot_settings(rows: list[dict], parameters: list[Parameter], path: Path, *, 
     for axis in axes[:, 0]:
         axis.set_ylabel("validation success")
     figure.suptitle(f"{title}: the objective against each setting (hollow: pruned, at its last test)")
+    _save(figure, path)
+
+
+def _save(figure, path: Path) -> None:
+    """The figure to ``path`` whole (a temporary file, then ``os.replace``), then closed."""
+    import matplotlib.pyplot as plt
+
     figure.tight_layout()
     temporary = path.with_name(f".{path.stem}.tmp.png")
     figure.savefig(temporary)
