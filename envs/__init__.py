@@ -6,6 +6,8 @@ from envs.errors import EnvSettingsError
 from envs.locomotion import A1TerrainEnv
 from envs.observation import (
     ACTION_SIZE,
+    FOOT_CONTACT_SLICE,
+    FOOT_CONTACTS_VERSION,
     OBSERVATION_SIZE,
     OBSERVATION_SLICES,
     OBSERVATION_VERSION,
@@ -22,6 +24,8 @@ __all__ = [
     "A1TerrainEnv",
     "ENV_ID",
     "EnvSettingsError",
+    "FOOT_CONTACTS_VERSION",
+    "FOOT_CONTACT_SLICE",
     "OBSERVATION_SIZE",
     "OBSERVATION_SLICES",
     "OBSERVATION_VERSION",

@@ -14,6 +14,8 @@ Observation space: ``Box(-inf, inf, (43,))``, laid out in
 velocities, roll, pitch and body rates (the 29 proprioceptive values), phase
 features, body-frame base velocity and the command (forward, sideways, yaw
 rate), whose yaw rate is what the policy is told to turn at.
+With ``foot_contacts`` (off by default) ``Box(-inf, inf, (47,))``: the same 43 values and then each foot's
+contact, 1 or 0 (layout ``a1-pmtg-obs-v3-contacts``; ``observation_version`` says which).
 
 Commands and heading (``envs.commands``): with ``heading_gain`` > 0 (the
 default) the heading loop holds ``target_heading`` (rad, world frame,
@@ -130,7 +132,14 @@ from envs.commands import (
 )
 from envs.errors import EnvSettingsError
 from envs.kinematics import inverse_kinematics
-from envs.observation import ACTION_SIZE, OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, wrap_angle
+from envs.observation import (
+    ACTION_SIZE,
+    FOOT_CONTACT_SLICE,
+    OBSERVATION_SIZE,
+    OBSERVATION_SLICES,
+    observation_version_of,
+    wrap_angle,
+)
 from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
 from envs.portable_math import rotate_transposed
 from envs.rewards import REWARDS
@@ -149,7 +158,6 @@ _COMMAND = OBSERVATION_SLICES["command"]
 
 class A1TerrainEnv(gymnasium.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": a1.POLICY_HZ}
-    observation_version = OBSERVATION_VERSION
 
     def __init__(
         self,
@@ -177,6 +185,7 @@ class A1TerrainEnv(gymnasium.Env):
         loop_probability: float = 0.0,
         max_turn_rate: float = 0.5,
         max_steps: int = a1.EPISODE_STEPS,
+        foot_contacts: bool = False,
         terrain_cache_size: int = 64,
         render_mode: str | None = None,
     ):
@@ -214,7 +223,8 @@ class A1TerrainEnv(gymnasium.Env):
         self.render_mode = render_mode
 
         self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACTION_SIZE,), dtype=np.float32)
-        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (OBSERVATION_SIZE,), dtype=np.float32)
+        self.foot_contacts = bool(foot_contacts)
+        self._set_observation_space()
 
         self.terrain_cache = TerrainCache(capacity=terrain_cache_size)
         self.dt = 1.0 / a1.POLICY_HZ
@@ -229,8 +239,13 @@ class A1TerrainEnv(gymnasium.Env):
         "push_force", "push_time", "push_direction", "strong_push_probability",
         "strong_push_force", "payload", "target_heading", "start_yaw_range", "heading_gain",
         "max_yaw_rate_command", "yaw_rate_command", "turn_probability", "loop_probability", "max_turn_rate",
-        "max_steps",
+        "max_steps", "foot_contacts",
     )
+
+    def _set_observation_space(self) -> None:
+        size = FOOT_CONTACT_SLICE.stop if self.foot_contacts else OBSERVATION_SIZE
+        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (size,), dtype=np.float32)
+        self.observation_version = observation_version_of(size)
 
     def _check_commands(self) -> None:
         check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,
@@ -263,6 +278,8 @@ class A1TerrainEnv(gymnasium.Env):
         for name in ("heading_gain", "max_yaw_rate_command", "yaw_rate_command", "turn_probability",
                      "loop_probability", "max_turn_rate"):
             setattr(self, name, float(getattr(self, name)))
+        self.foot_contacts = bool(self.foot_contacts)
+        self._set_observation_space()
         self._check_commands()
 
     # ----------------------------------------------------------------- set-up
@@ -523,7 +540,15 @@ class A1TerrainEnv(gymnasium.Env):
         else:
             self.yaw_rate_command_now = self._constant_rate
         observation[_COMMAND] = command_inputs(self.yaw_rate_command_now)
+        if self.foot_contacts:
+            observation = np.concatenate([observation, self._foot_contacts()])
         return observation, {"velocity": velocity, "angular_velocity": angular, "roll": roll, "pitch": pitch}
+
+    def _foot_contacts(self) -> np.ndarray:
+        """1 or 0 per foot (FR FL RR RL): whether its toe touches the terrain after the last physics step."""
+        touching = {point[3] for point in pybullet.getContactPoints(self.robot, self.terrain_body,
+                                                                     physicsClientId=self._cid)}
+        return np.array([1.0 if toe in touching else 0.0 for toe in self.toe_ids], dtype=np.float32)
 
     @property
     def _path_turns(self) -> bool:

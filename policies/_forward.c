@@ -11,10 +11,10 @@
 
 #define MAX_HIDDEN 64
 #define PROPRIO 29
-#define OBS 43
+#define MAX_OBS 64
 #define MLP 64
 #define ACTIONS 16
-#define NUM_PARAMETERS(H) (3 * (H) * PROPRIO + 3 * (H) * (H) + MLP * ((H) + OBS) + MLP * MLP + ACTIONS * MLP)
+#define NUM_PARAMETERS(H, OBS) (3 * (H) * PROPRIO + 3 * (H) * (H) + MLP * ((H) + (OBS)) + MLP * MLP + ACTIONS * MLP)
 
 static double dot(const double *row, const double *x, int n) {
     double sum = row[0] * x[0];
@@ -37,8 +37,9 @@ static int get(PyObject *object, Py_buffer *view, Py_ssize_t count, int writable
     return 0;
 }
 
-/* step(params, x, hidden, action): x (43,) the normalised observation; hidden (H,) updated in place, its
- * length the GRU's hidden size H (1 to 64), which params must fit; action (16,) written. */
+/* step(params, x, hidden, action): x (O,) the normalised observation, O its length (43, or 47 with foot
+ * contacts; the GRU reads its first 29); hidden (H,) updated in place, its length the GRU's hidden size H
+ * (1 to 64); params must fit H and O; action (16,) written. */
 static PyObject *step(PyObject *self, PyObject *args) {
     PyObject *p_obj, *x_obj, *h_obj, *a_obj;
     if (!PyArg_ParseTuple(args, "OOOO", &p_obj, &x_obj, &h_obj, &a_obj)) return NULL;
@@ -49,9 +50,16 @@ static PyObject *step(PyObject *self, PyObject *args) {
         return NULL;
     }
     const int HIDDEN = (int)length;
+    Py_ssize_t x_length = PyObject_Length(x_obj);
+    if (x_length < 0) return NULL;
+    if (x_length < PROPRIO || x_length > MAX_OBS) {
+        PyErr_Format(PyExc_ValueError, "x must hold %d to %d values, got %zd", PROPRIO, MAX_OBS, x_length);
+        return NULL;
+    }
+    const int OBS = (int)x_length;
     Py_buffer pv, xv, hv, av;
     if (get(h_obj, &hv, HIDDEN, 1, "hidden") < 0) return NULL;
-    if (get(p_obj, &pv, NUM_PARAMETERS(HIDDEN), 0, "params") < 0) { PyBuffer_Release(&hv); return NULL; }
+    if (get(p_obj, &pv, NUM_PARAMETERS(HIDDEN, OBS), 0, "params") < 0) { PyBuffer_Release(&hv); return NULL; }
     if (get(x_obj, &xv, OBS, 0, "x") < 0) { PyBuffer_Release(&pv); PyBuffer_Release(&hv); return NULL; }
     if (get(a_obj, &av, ACTIONS, 1, "action") < 0) {
         PyBuffer_Release(&pv); PyBuffer_Release(&xv); PyBuffer_Release(&hv); return NULL;
@@ -62,7 +70,7 @@ static PyObject *step(PyObject *self, PyObject *args) {
     const double *mlp_0 = gru_hidden + 3 * HIDDEN * HIDDEN, *mlp_1 = mlp_0 + MLP * (HIDDEN + OBS);
     const double *mlp_2 = mlp_1 + MLP * MLP;
     double from_input[3 * MAX_HIDDEN], gates[2 * MAX_HIDDEN], reset_h[MAX_HIDDEN], candidate[MAX_HIDDEN];
-    double features[MAX_HIDDEN + OBS], y0[MLP], y1[MLP];
+    double features[MAX_HIDDEN + MAX_OBS], y0[MLP], y1[MLP];
 
     for (int i = 0; i < 3 * HIDDEN; i++) from_input[i] = dot(gru_input + i * PROPRIO, x, PROPRIO);
     for (int i = 0; i < 2 * HIDDEN; i++) {

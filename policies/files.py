@@ -1,7 +1,8 @@
 """Policy files: one ``.npz`` (loaded with ``allow_pickle=False``) plus a JSON metadata entry.
 
-Arrays: ``params`` (as many as the GRU's hidden size gives: 9272 for the shipped 8), ``obs_count`` (), ``obs_mean`` (43,),
-``obs_m2`` (43,), and ``metadata``: a JSON string with the parameter layout,
+Arrays: ``params`` (as many as the GRU's hidden size and the observation's size give: 9272 for the shipped
+8 units on 43 values), ``obs_count`` (), ``obs_mean`` (O,), ``obs_m2`` (O,) for an observation of O values
+(43, or 47 with foot contacts: the metadata's ``observation_version`` says which), and ``metadata``: a JSON string with the parameter layout,
 the observation layout version, the training config and seed, and the
 project version.
 """
@@ -17,7 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.observation import OBSERVATION_SIZE, OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
+from envs.observation import (
+    CURRENT_LAYOUTS,
+    OBSERVATION_SIZE,
+    PREVIOUS_OBSERVATION_VERSIONS,
+    observation_size_of,
+    observation_version_of,
+)
 from policies.network import hidden_size_of, layout_as_json
 from policies.normalizer import RunningStats
 
@@ -69,8 +76,8 @@ def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -
         raise ValueError(f"policy parameters must be a flat vector, got shape {params.shape}")
     full = {
         "format": FILE_FORMAT,
-        "layout": layout_as_json(hidden_size_of(params.size)),
-        "observation_version": OBSERVATION_VERSION,
+        "layout": layout_as_json(hidden_size_of(params.size, stats.size), stats.size),
+        "observation_version": observation_version_of(stats.size),
         "project_version": project_version(),
         **metadata,
     }
@@ -84,10 +91,11 @@ def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -
     )
 
 
-def load_policy(path, *, observation_version: str = OBSERVATION_VERSION) -> tuple[np.ndarray, RunningStats, dict]:
+def load_policy(path, *, observation_version: str | None = None) -> tuple[np.ndarray, RunningStats, dict]:
     """Read a policy file: (params, observation statistics, metadata); PolicyFileError if it is not usable.
 
-    ``observation_version`` other than this code's is for ``policies.migrate`` only.
+    Any of today's observation layouts (``envs.observation.CURRENT_LAYOUTS``: with or without foot contacts)
+    by default; an older ``observation_version`` is for ``policies.migrate`` only.
     """
     path = Path(path)
     if not path.is_file():
@@ -107,26 +115,28 @@ def load_policy(path, *, observation_version: str = OBSERVATION_VERSION) -> tupl
     if metadata.get("format") != FILE_FORMAT:
         raise PolicyFileError(f"policy file {path} has format {metadata.get('format')!r}, expected {FILE_FORMAT!r}")
     found = metadata.get("observation_version")
-    if found != observation_version:
-        if observation_version == OBSERVATION_VERSION and found in PREVIOUS_OBSERVATION_VERSIONS:
+    wanted = tuple(CURRENT_LAYOUTS.values()) if observation_version is None else (observation_version,)
+    if found not in wanted:
+        if observation_version is None and found in PREVIOUS_OBSERVATION_VERSIONS:
             raise PolicyFileError(
                 f"policy file {path} has the old observation layout {found!r} (it has no yaw-rate command input); "
                 f"migrate it with 'poet policy migrate {path} --out NEW.npz' or retrain it"
             )
         raise PolicyFileError(
-            f"policy file {path} was trained on observation layout {found!r}, this code has {observation_version!r}"
+            f"policy file {path} was trained on observation layout {found!r}, this code has {' or '.join(map(repr, wanted))}"
         )
+    size = observation_size_of(found) if found in CURRENT_LAYOUTS.values() else OBSERVATION_SIZE  # older ones had 43
     params = arrays["params"]
     try:
-        layout = layout_as_json(hidden_size_of(params.size)) if params.ndim == 1 else None
+        layout = layout_as_json(hidden_size_of(params.size, size), size) if params.ndim == 1 else None
     except ValueError:
         layout = None
     if layout is None or metadata.get("layout") != layout:
         raise PolicyFileError(f"policy file {path} has parameter layout {metadata.get('layout')} and "
                               f"{params.size} parameters: this code has no such layout")
-    if arrays["obs_mean"].shape != (OBSERVATION_SIZE,) or arrays["obs_m2"].shape != (OBSERVATION_SIZE,):
+    if arrays["obs_mean"].shape != (size,) or arrays["obs_m2"].shape != (size,):
         raise PolicyFileError(f"policy file {path} has arrays of the wrong shape")
     if not (np.all(np.isfinite(params)) and np.all(np.isfinite(arrays["obs_mean"])) and np.all(np.isfinite(arrays["obs_m2"]))):
         raise PolicyFileError(f"policy file {path} holds non-finite numbers")
-    stats = RunningStats(OBSERVATION_SIZE, float(arrays["obs_count"]), arrays["obs_mean"], arrays["obs_m2"])
+    stats = RunningStats(size, float(arrays["obs_count"]), arrays["obs_mean"], arrays["obs_m2"])
     return params.astype(np.float64), stats, metadata

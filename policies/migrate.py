@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.observation import FORWARD_SPEED_INDEX, OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
+from envs.observation import FORWARD_SPEED_INDEX, PREVIOUS_OBSERVATION_VERSIONS
 from policies.files import PolicyFileError, load_policy, save_policy
 from policies.network import input_column
 
@@ -65,8 +65,8 @@ def migrate_policy_file(source, destination, *, overwrite: bool = False) -> dict
         except PolicyFileError:
             continue
     else:
-        load_policy(source)  # raises what is wrong with the file (missing, corrupt, unknown layout) ...
-        raise PolicyFileError(f"policy file {source} already has observation layout {OBSERVATION_VERSION!r}")  # ... or this
+        current = load_policy(source)[2]["observation_version"]  # raises what is wrong with the file, if anything ...
+        raise PolicyFileError(f"policy file {source} already has observation layout {current!r}")  # ... or this
     new_params, exact = migrate_params(params, version)
     kept = {key: value for key, value in metadata.items() if key not in ("format", "layout", "observation_version", "project_version")}
     new_metadata = {**kept, "kind": "migrated",

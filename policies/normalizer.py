@@ -12,11 +12,12 @@ VARIANCE_FLOOR = 1e-4  # std at least 0.01: constant inputs (the command) normal
 class RunningStats:
     """Count, mean and sum of squared deviations (M2) of vectors of one size."""
 
-    def __init__(self, size: int = OBSERVATION_SIZE, count: float = 0.0, mean=None, m2=None):
-        self.size = size
+    def __init__(self, size: int | None = None, count: float = 0.0, mean=None, m2=None):
+        # The size is the mean's when one is given, else ``size``, else the observation's without foot contacts.
+        self.size = len(mean) if mean is not None else (OBSERVATION_SIZE if size is None else int(size))
         self.count = float(count)
-        self.mean = np.zeros(size) if mean is None else np.array(mean, dtype=np.float64)
-        self.m2 = np.zeros(size) if m2 is None else np.array(m2, dtype=np.float64)
+        self.mean = np.zeros(self.size) if mean is None else np.array(mean, dtype=np.float64)
+        self.m2 = np.zeros(self.size) if m2 is None else np.array(m2, dtype=np.float64)
 
     def push_batch(self, samples: np.ndarray) -> None:
         """Add samples of shape (n, size)."""

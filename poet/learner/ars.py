@@ -243,7 +243,8 @@ def ars_iteration(pool, pairs: list[Pair], *, config: ARSConfig, run_seed: int, 
         # A direction's rewards: the means over its episodes (with one episode, exactly the probe's values).
         objective_plus = probe_plus.reshape(directions, m).mean(axis=1)
         objective_minus = probe_minus.reshape(directions, m).mean(axis=1)
-        deltas = np.stack([perturbation(run_seed, iteration, index, d, config.trainable, batch.params[index].size)
+        deltas = np.stack([perturbation(run_seed, iteration, index, d, config.trainable, batch.params[index].size,
+                                        batch.stats[index].size)
                            for d in range(directions)])
         new_params, sigma = ars_step(
             pair.params, deltas, objective_plus, objective_minus,

@@ -147,7 +147,7 @@ class Pretraining:
         elif self.config.init_policy:
             params, stats, init_metadata = load_policy(self.config.init_policy)
             try:
-                self._init_state = (self.config.sized(params), stats)
+                self._init_state = self.config.fitted(params, stats)
             except ValueError as error:
                 raise ConfigError(f"{self.config.init_policy}: {error}") from None
             self.init_policy_metadata = init_policy_record(self.config.init_policy, init_metadata)
@@ -165,9 +165,11 @@ class Pretraining:
 
     def _start_fresh(self, pool) -> dict:
         write_run_json(self.out, {"config": to_dict(self.config), "seed": self.seed,
-                                  "init_policy": self.init_policy_metadata})
-        params = np.zeros(num_parameters(self.config.hidden_size or HIDDEN_SIZE))
-        stats = RunningStats()
+                                  "init_policy": self.init_policy_metadata},
+                       observation_size=self.config.observation_size)
+        size = self.config.observation_size
+        params = np.zeros(num_parameters(self.config.hidden_size or HIDDEN_SIZE, size))
+        stats = RunningStats(size)
         steps = 0
         if self._init_state is not None:
             params, stats = self._init_state

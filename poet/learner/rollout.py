@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from envs.a1 import POLICY_HZ
-from envs.observation import ACTION_SIZE, OBSERVATION_SLICES
+from envs.observation import ACTION_SIZE, FOOT_CONTACT_SLICE, OBSERVATION_SLICES
 
 
 class ZeroPolicy:
@@ -82,7 +82,7 @@ class EpisodeResult:
     its first ``TRACKING_SKIP_S`` seconds (the start from standing) divided by
     that time, ``mean_yaw_rate_command`` the mean command over the same steps:
     their difference is how well a constant command was tracked.
-    ``observations`` (steps + 1, 43) is kept only when asked for.
+    ``observations`` (steps + 1, 43 or 47) is kept only when asked for.
     """
 
     seed: int
@@ -124,8 +124,13 @@ def run_episode(
     ``shaping`` turns the env reward into the optimised objective (see
     ``Shaping``); ``reward`` is always the env reward.  ``observer(env, info)``,
     if given, is called after every step (to measure the gait, for example).  With ``frames_dir``,
-    writes every ``frame_every``-th frame there as ``frame_NNNN.png``.
+    writes every ``frame_every``-th frame there as ``frame_NNNN.png``.  A policy with an
+    ``observation_size`` (a ``GRUPolicy``: 43, or 47 with foot contacts) switches the env's ``foot_contacts``
+    to give it what it reads, so that no caller can pair a policy with the wrong observation.
     """
+    wanted = getattr(policy, "observation_size", None)
+    if wanted is not None:
+        env.configure(foot_contacts=wanted == FOOT_CONTACT_SLICE.stop)
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
     total, tilt, heading_cost, max_heading, parts = 0.0, 0.0, 0.0, 0.0, {}

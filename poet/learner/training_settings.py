@@ -10,9 +10,11 @@ import dataclasses
 import numpy as np
 
 from envs.commands import HEADING_GAIN
+from envs.observation import FOOT_CONTACT_SLICE, OBSERVATION_SIZE
 from poet.learner.ars import ARSConfig
 from poet.learner.rollout import Shaping
-from policies.network import MAX_HIDDEN_SIZE, grow_hidden, hidden_size_of
+from policies.network import MAX_HIDDEN_SIZE, add_foot_contacts, grow_hidden, hidden_size_of
+from policies.normalizer import RunningStats
 
 
 @dataclasses.dataclass
@@ -41,6 +43,9 @@ class TrainingSettings:
     # The policy's GRU units: 0 keeps the init policy's (8 for the shipped ones); more grows it
     # (policies.network.grow_hidden: the new units start silent, so training starts from the same gait).
     hidden_size: int = 0
+    # Foot contacts in the observation (envs.observation: four more values, read by the MLP); an init policy
+    # without them gets their inputs with zero weights (policies.network.add_foot_contacts: the same gait).
+    foot_contacts: bool = False
 
     def check_training_settings(self) -> None:
         """ValueError (one line) for a shared setting out of its range."""
@@ -55,12 +60,25 @@ class TrainingSettings:
         if not 0 <= self.hidden_size <= MAX_HIDDEN_SIZE:
             raise ValueError(f"hidden_size must be 0 (the init policy's) or 1 to {MAX_HIDDEN_SIZE}")
 
-    def sized(self, params: np.ndarray) -> np.ndarray:
-        """The init policy's ``params`` with ``hidden_size`` GRU units (grown; as they are for 0 or their own
-        size); ValueError (one line) for fewer units than they have."""
-        if self.hidden_size in (0, hidden_size_of(len(params))):
-            return params
-        return grow_hidden(params, self.hidden_size)
+    @property
+    def observation_size(self) -> int:
+        """The observation's size a policy trained with these settings reads."""
+        return FOOT_CONTACT_SLICE.stop if self.foot_contacts else OBSERVATION_SIZE
+
+    def fitted(self, params: np.ndarray, stats: RunningStats) -> tuple[np.ndarray, RunningStats]:
+        """The init policy (``params``, ``stats``) as these settings train it: ``hidden_size`` GRU units (grown;
+        as they are for 0 or their own size) and foot-contact inputs if ``foot_contacts`` (added with zero
+        weights).  ValueError (one line) for fewer units than it has, or for a policy with foot contacts when
+        the settings have none."""
+        if stats.size != self.observation_size:
+            if self.foot_contacts:
+                params, stats = add_foot_contacts(params, stats)
+            else:
+                raise ValueError(f"the policy reads foot contacts ({stats.size} observation values); "
+                                 "set foot_contacts to true to train it")
+        if self.hidden_size not in (0, hidden_size_of(len(params), stats.size)):
+            params = grow_hidden(params, self.hidden_size, stats.size)
+        return params, stats
 
     def shaping(self, *, reward_shift: float = 0.0):
         """The objective's shaping (``poet.learner.rollout.Shaping``) these settings give."""

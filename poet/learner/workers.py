@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from envs import A1TerrainEnv, libm
+from envs import OBSERVATION_SIZE, A1TerrainEnv, libm
 from poet.learner.rollout import NO_SHAPING, Shaping, run_episode
 from policies.network import NUM_PARAMETERS, GRUPolicy, hidden_size_of, parameter_mask
 from policies.normalizer import Normalizer, RunningStats
@@ -35,25 +35,26 @@ class ClusterError(ValueError):
 
 
 def perturbation(run_seed: int, iteration: int, pair: int, direction: int, trainable: str = "all",
-                 size: int = NUM_PARAMETERS) -> np.ndarray:
+                 size: int = NUM_PARAMETERS, observation_size: int = OBSERVATION_SIZE) -> np.ndarray:
     """The ARS search direction for (run, iteration, pair, direction): N(0, 1) of shape (size,), the policy's
-    parameter count (``policies.network.num_parameters``).
+    parameter count (``policies.network.num_parameters``) for a policy reading ``observation_size`` values.
 
     Zero outside the ``trainable`` parameters (``policies.network.parameter_mask``).
     """
     delta = np.random.default_rng([run_seed, iteration, pair, direction, 0xA55]).standard_normal(size)
     if trainable != "all":
-        delta *= _mask(trainable, size)
+        delta *= _mask(trainable, size, observation_size)
     return delta
 
 
 _MASKS: dict = {}
 
 
-def _mask(trainable: str, size: int) -> np.ndarray:
-    if (trainable, size) not in _MASKS:
-        _MASKS[trainable, size] = parameter_mask(trainable, hidden_size_of(size))
-    return _MASKS[trainable, size]
+def _mask(trainable: str, size: int, observation_size: int) -> np.ndarray:
+    key = trainable, size, observation_size
+    if key not in _MASKS:
+        _MASKS[key] = parameter_mask(trainable, hidden_size_of(size, observation_size), observation_size)
+    return _MASKS[key]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -125,7 +126,7 @@ class RolloutWorker:
         params = np.asarray(batch.params[spec.policy], dtype=np.float64)
         if spec.direction is not None:
             delta = perturbation(batch.run_seed, batch.iteration, spec.policy, spec.direction, batch.trainable,
-                                 params.size)
+                                 params.size, batch.stats[spec.policy].size)
             params = params + spec.sign * batch.noise * delta
         return GRUPolicy(params, Normalizer(batch.stats[spec.policy]))
 
@@ -142,7 +143,7 @@ class RolloutWorker:
         )
         stats = None
         if spec.collect_stats:
-            stats = RunningStats()
+            stats = RunningStats(result.observations.shape[1])
             stats.push_batch(result.observations)
         self._episode_seconds += time.perf_counter() - started
         return EpisodeOutcome(result.reward, result.objective, result.distance, result.fell, result.steps, stats,

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from envs import libm
-from envs.observation import OBSERVATION_VERSION, PREVIOUS_OBSERVATION_VERSIONS
+from envs.observation import CURRENT_LAYOUTS, OBSERVATION_SIZE, PREVIOUS_OBSERVATION_VERSIONS, observation_version_of
 from poet import __version__
 from poet.records.budget import CHARGED, Budget
 from poet.records.run_folders import RUN_FILE
@@ -115,9 +115,9 @@ def read_run_json(out: Path, *, required=("seed", "config"), advice: str = "") -
         raise RunDirectoryError(f"{path} is unreadable ({error})") from None
     if missing:
         raise RunDirectoryError(f"{path} is unreadable (it lacks {', '.join(missing)})")
-    if layout != OBSERVATION_VERSION:
+    if layout not in CURRENT_LAYOUTS.values():
         raise RunDirectoryError(f"{out} was trained on observation layout {layout!r}; this code has "
-                                f"{OBSERVATION_VERSION!r}: it cannot be resumed{advice}")
+                                f"{' and '.join(map(repr, CURRENT_LAYOUTS.values()))}: it cannot be resumed{advice}")
     return stored
 
 
@@ -135,12 +135,13 @@ def warn_if_other_arithmetic(out: Path, stored: dict) -> None:
               f"uninterrupted one", file=sys.stderr)
 
 
-def write_run_json(out: Path, document: dict) -> None:
-    """``run.json`` (the directory made if needed), with the project and observation versions and the C
-    library's maths (``envs.libm.describe``: equal on machines that compute a run alike) added."""
+def write_run_json(out: Path, document: dict, *, observation_size: int = OBSERVATION_SIZE) -> None:
+    """``run.json`` (the directory made if needed), with the project version, the observation layout of
+    ``observation_size`` values and the C library's maths (``envs.libm.describe``: equal on machines that
+    compute a run alike) added."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    document = {**document, "project_version": __version__, "observation_version": OBSERVATION_VERSION,
+    document = {**document, "project_version": __version__, "observation_version": observation_version_of(observation_size),
                 "arithmetic": libm.describe(), "provenance": provenance()}
     temporary = out / f".{RUN_FILE}.tmp"
     temporary.write_text(json.dumps(document, indent=2))

@@ -33,7 +33,8 @@ VARIANTS = {"random-on-the-hard-region": ("random", {"random": {"region": "hard"
                                                            "candidates": 3, "scoring_steps": 1}}),
             "plr-training-on-new-levels": ("plr", {"plr": {"buffer_size": 3, "new_levels_train": True}}),
             "accel-training-on-new-levels": ("accel", {"accel": {"buffer_size": 3, "new_levels_train": True}}),
-            "random-with-a-grown-gru": ("random", {"hidden_size": 16})}
+            "random-with-a-grown-gru": ("random", {"hidden_size": 16}),
+            "random-with-foot-contacts": ("random", {"foot_contacts": True})}
 
 
 @pytest.fixture
@@ -486,6 +487,27 @@ def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, varia
 
         params, _, metadata = load_policy(whole / "agents" / "generalist.npz")
         assert params.size == 11056 and metadata["layout"][1] == ["gru_hidden", [48, 16]]
+    if "foot_contacts" in section:  # the shipped policy given the four contact inputs, and trained on them
+        from policies import load_policy
+
+        params, stats, metadata = load_policy(whole / "agents" / "generalist.npz")
+        assert metadata["observation_version"] == "a1-pmtg-obs-v3-contacts" and stats.size == 47
+        assert json.loads((whole / "run.json").read_text())["observation_version"] == "a1-pmtg-obs-v3-contacts"
+        assert 0.0 < stats.mean[43:].min() and stats.mean[43:].max() < 1.0  # it saw the feet touch and lift
+        from policies.network import unflatten
+
+        mlp_0 = unflatten(params, 47)["mlp_0"]
+        assert (mlp_0[:, 8 + 43:] != 0.0).any()  # ARS moved the contacts' weights
+        final = run_poet("final-test", str(whole), "--terrain-seeds", "1", "--broad-terrain-seeds", "1",
+                         "--hard-terrain-seeds", "0", "--episodes", "1", "--local")
+        assert final.returncode == 0, final.stderr
+        # The final test reads the agents from their files and gets the budget test's episodes again: the
+        # files' layout, not a setting, gave the policy its contacts.
+        again = {(r["test_set"], r["terrain"], r["terrain_seed"], r["episode"]): r["distance_m"]
+                 for r in rows(whole / "final_test.csv")}
+        budget = [r for r in rows(whole / "test.csv") if r["iteration"] == rows(whole / "final_test.csv")[0]["iteration"]]
+        assert budget and all(again[r["test_set"], r["terrain"], r["terrain_seed"], r["episode"]] == r["distance_m"]
+                              for r in budget)
 
 
 def test_bad_regions_and_sfl_options_are_one_line_and_write_nothing(tmp_path):
@@ -500,7 +522,8 @@ def test_bad_regions_and_sfl_options_are_one_line_and_write_nothing(tmp_path):
               ("sfl", {"sfl": {"buffer_probability": 2.0}}, "buffer_probability must be in [0, 1]"),
               ("random", {"random": {"region": "nowhere"}}, "does not exist"),
               ("random", {"hidden_size": 4}, "can grow from its 8 units up to 64, not to 4"),
-              ("random", {"hidden_size": 65}, "hidden_size must be 0 (the init policy's) or 1 to 64")]
+              ("random", {"hidden_size": 65}, "hidden_size must be 0 (the init policy's) or 1 to 64"),
+              ("random", {"foot_contacts": 1}, "foot_contacts")]
     out = tmp_path / "out"
     for index, (algorithm, section, message) in enumerate(cases):
         config = tmp_path / f"config_{index}.json"

@@ -3,7 +3,15 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
-from envs import OBSERVATION_SIZE, OBSERVATION_SLICES, OBSERVATION_VERSION, PROPRIOCEPTIVE_SIZE, A1TerrainEnv
+from envs import (
+    FOOT_CONTACT_SLICE,
+    FOOT_CONTACTS_VERSION,
+    OBSERVATION_SIZE,
+    OBSERVATION_SLICES,
+    OBSERVATION_VERSION,
+    PROPRIOCEPTIVE_SIZE,
+    A1TerrainEnv,
+)
 from envs.a1 import EPISODE_STEPS
 from envs.commands import HEADING_GAIN
 from envs.rewards import THESIS_WEIGHTS
@@ -28,6 +36,32 @@ def test_gymnasium_env_checker():
     env = A1TerrainEnv()
     check_env(env, skip_render_check=True)
     env.close()
+
+
+def test_gymnasium_env_checker_with_foot_contacts():
+    env = A1TerrainEnv(foot_contacts=True)
+    assert env.observation_space.shape == (47,) and env.observation_version == FOOT_CONTACTS_VERSION
+    check_env(env, skip_render_check=True)
+    env.close()
+
+
+def test_foot_contacts_follow_the_other_values_and_change_none_of_them():
+    plain, touching = A1TerrainEnv(encoding=ROUGH), A1TerrainEnv(encoding=ROUGH)
+    touching.configure(foot_contacts=True)
+    without, with_contacts = rollout_observations(plain, 3), rollout_observations(touching, 3)
+    assert with_contacts.shape == (without.shape[0], 47)
+    np.testing.assert_array_equal(with_contacts[:, :OBSERVATION_SIZE], without)  # the same episode, bit for bit
+    assert set(np.unique(with_contacts[:, FOOT_CONTACT_SLICE])) == {0.0, 1.0}
+    assert np.all(with_contacts[0, FOOT_CONTACT_SLICE] == 0.0)  # spawned above the ground
+    # Stepping in place on flat ground (the generators alone), the feet touch down in diagonal pairs: a trot.
+    touching.reset(seed=0, options={"encoding": (0.0,) * 8, "terrain_seed": 0})
+    patterns = [tuple(touching.step(np.zeros(16))[0][FOOT_CONTACT_SLICE]) for _ in range(240)]
+    common = sorted(set(patterns), key=patterns.count)[-2:]
+    assert sorted(common) == [(0, 1, 1, 0), (1, 0, 0, 1)] and sum(map(patterns.count, common)) > 0.6 * len(patterns)
+    touching.configure(foot_contacts=False)
+    assert touching.reset(seed=0)[0].shape == (OBSERVATION_SIZE,) and touching.observation_version == OBSERVATION_VERSION
+    plain.close()
+    touching.close()
 
 
 def test_registered_with_gymnasium():

@@ -10,6 +10,7 @@ from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, PolicyFileError, Ru
 from policies.files import atomic_save_npz
 from policies.network import (
     NUM_PARAMETERS,
+    add_foot_contacts,
     POLICY_LAYOUT,
     grow_hidden,
     hidden_size_of,
@@ -36,8 +37,13 @@ def test_the_parameter_count_says_the_hidden_size():
     assert dict(zip(("gru_input", "gru_hidden", "mlp_0"), (w.shape for w in unflatten(np.zeros(11056)).values()))) \
         == {"gru_input": (48, 29), "gru_hidden": (48, 16), "mlp_0": (64, 59)}
     for count in (9271, 9273, 0):
-        with pytest.raises(ValueError, match="policy parameters must number 9272"):
+        with pytest.raises(ValueError, match="must number 9272"):
             hidden_size_of(count)
+    # With foot contacts the first MLP layer reads 4 more values: the count alone no longer says the size.
+    assert num_parameters(8, 47) == 9272 + 4 * 64 and hidden_size_of(9528, 47) == 8
+    assert num_parameters(18) == num_parameters(17, 47) and hidden_size_of(num_parameters(17, 47), 47) == 17
+    with pytest.raises(ValueError, match="43 or 47 values, not 44"):
+        num_parameters(8, 44)
 
 
 @pytest.mark.parametrize("compiled", [True, False])
@@ -65,6 +71,35 @@ def test_the_compiled_step_equals_the_numpy_one_at_another_hidden_size():
         x = rng.normal(size=OBSERVATION_SIZE)
         assert compiled.act(x).tobytes() == portable.act(x).tobytes()
     assert compiled.hidden.tobytes() == portable.hidden.tobytes() and compiled.hidden.shape == (12,)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_foot_contact_inputs_start_silent_and_the_policy_acts_bit_for_bit_as_before(compiled):
+    params, stats, _ = load_policy(PRETRAINED_FLAT)
+    wide, wide_stats = add_foot_contacts(grow_hidden(params, 12), stats)
+    assert wide.size == num_parameters(12, 47) and wide_stats.size == 47 and wide_stats.count == stats.count
+    np.testing.assert_array_equal(wide_stats.mean[:43], stats.mean)
+    old = GRUPolicy(grow_hidden(params, 12), Normalizer(stats), compiled=compiled)
+    new = GRUPolicy(wide, Normalizer(wide_stats), compiled=compiled)
+    assert (old.observation_size, new.observation_size) == (43, 47)
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        observation = stats.mean + rng.normal(size=OBSERVATION_SIZE)
+        contacts = rng.integers(0, 2, size=4).astype(np.float64)
+        assert old.act(observation).tobytes() == new.act(np.concatenate([observation, contacts])).tobytes()
+    with pytest.raises(ValueError, match="reads 47 observation values, not the 43"):
+        add_foot_contacts(wide, wide_stats)
+
+
+def test_the_compiled_step_equals_the_numpy_one_with_foot_contacts():
+    rng = np.random.default_rng(8)
+    params, stats = rng.normal(0, 0.3, num_parameters(5, 47)), RunningStats(47)
+    compiled, portable = GRUPolicy(params, Normalizer(stats)), GRUPolicy(params, Normalizer(stats), compiled=False)
+    for _ in range(20):
+        x = rng.normal(size=47)
+        assert compiled.act(x).tobytes() == portable.act(x).tobytes()
+    with pytest.raises(ValueError, match="must number"):
+        GRUPolicy(params, Normalizer())  # 47 values' parameters with a 43-value normaliser
 
 
 def test_zero_parameters_give_the_zero_action():
@@ -166,6 +201,18 @@ def test_a_policy_file_of_another_hidden_size_round_trips_and_says_its_layout(tm
     rewrite(tmp_path / "h16.npz", layout=layout_as_json(8))
     with pytest.raises(PolicyFileError, match="11056 parameters: this code has no such layout"):
         load_policy(tmp_path / "h16.npz")  # the 8-unit layout does not fit 16 units' parameters
+
+
+def test_a_policy_file_with_foot_contacts_round_trips_and_says_its_layout(tmp_path):
+    params, stats = add_foot_contacts(np.random.default_rng(9).normal(size=NUM_PARAMETERS), RunningStats())
+    save_policy(tmp_path / "contacts.npz", params, stats, {})
+    loaded, loaded_stats, metadata = load_policy(tmp_path / "contacts.npz")
+    np.testing.assert_array_equal(loaded, params)
+    assert loaded_stats.size == 47 and metadata["observation_version"] == "a1-pmtg-obs-v3-contacts"
+    assert metadata["layout"][2] == ["mlp_0", [64, 55]]
+    rewrite(tmp_path / "contacts.npz", observation_version="a1-pmtg-obs-v3")
+    with pytest.raises(PolicyFileError, match="9528 parameters: this code has no such layout"):
+        load_policy(tmp_path / "contacts.npz")  # 43 values' layout does not fit its parameters
 
 
 def test_a_json_string_is_stored_compressed_not_four_bytes_a_character(tmp_path):

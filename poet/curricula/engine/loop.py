@@ -128,7 +128,7 @@ class CurriculumRun:
             self.config, settings = resolve(budget, config_overrides, algorithms=(algorithm.name,))
             path = str(init_policy or PRETRAINED_FLAT)
             params, stats, metadata = load_policy(path)
-            self._init_agent = Agent("init", self._sized(params, path), stats, origin=_init_origin(path))
+            self._init_agent = Agent("init", *self._fitted(params, stats, path), origin=_init_origin(path))
             self.init_metadata = init_policy_record(path, metadata)
         self.settings = settings[algorithm.name]
         # Read the grid and test sets now: a bad file fails before anything is written.
@@ -161,12 +161,12 @@ class CurriculumRun:
             raise RunDirectoryError(f"{self.out}: its init policy {self.init_metadata['path']} is missing or changed "
                                     "since the run started; start the run again")
         params, stats, _ = load_policy(path)
-        return Agent("init", self._sized(params, path), stats, origin=_init_origin(path))
+        return Agent("init", *self._fitted(params, stats, path), origin=_init_origin(path))
 
-    def _sized(self, params: np.ndarray, path) -> np.ndarray:
-        """The init policy's parameters with the config's GRU size (``hidden_size``)."""
+    def _fitted(self, params: np.ndarray, stats, path) -> tuple:
+        """The init policy's (parameters, statistics) with the config's GRU size and foot contacts."""
         try:
-            return self.config.sized(params)
+            return self.config.fitted(params, stats)
         except ValueError as error:
             raise ConfigError(f"init policy {path}: {error}") from None
 
@@ -179,7 +179,8 @@ class CurriculumRun:
         write_run_json(self.out, {
             "algorithm": self.algorithm.name, "budget": self.budget_name, "seed": self.seed,
             "config": stored_config(self.config, self.algorithm.name, self.settings),
-            "init_policy": self.init_metadata, "test_set": self.test_set, "broad_test_set": self.broad_test_set})
+            "init_policy": self.init_metadata, "test_set": self.test_set, "broad_test_set": self.broad_test_set},
+            observation_size=self.config.observation_size)
 
     def school(self, pool, budget: Budget, archive: Archive) -> School:
         return School(config=self.config, seed=self.seed, pool=pool, budget=budget, archive=archive,
