@@ -6,15 +6,16 @@
 #   experiments/student/run.sh lane K     lane K of 2 (the jobs whose index is K-1 mod 2), started or resumed
 #   experiments/student/run.sh all        both lanes in the background; again after a stop: it resumes
 # Runs go to results/student/quick/VARIANT/seed_SEED with their log beside them.
-# The GRU's size (gru_*) came later: those variants run from commit 9f2655c, whose settings are 6c13e7e's.
+# The GRU's size (gru_*) came later: those variants run from commit 9f2655c, whose settings are 6c13e7e's; the
+# foot contacts (foot_contacts) later still, from 8d902e8, whose settings are 9f2655c's with foot_contacts added.
 . "$(dirname "$0")/../pinned_worktree.sh"
 pin_of() {  # the worktree a variant runs from, made if it is not there
   local commit=6c13e7e
-  case $1 in gru_*) commit=9f2655c ;; esac
+  case $1 in gru_*) commit=9f2655c ;; foot_contacts) commit=8d902e8 ;; esac
   pinned_worktree $commit "$root/outputs/pinned/$commit" >&2 || return 1
   echo "$root/outputs/pinned/$commit"
 }
-variants=${VARIANTS:-"step_0.01 step_0.01_noise_0.02 fall_penalty_30 top_8 population_16 gru_16 gru_32"}
+variants=${VARIANTS:-"step_0.01 step_0.01_noise_0.02 fall_penalty_30 top_8 population_16 gru_16 gru_32 foot_contacts"}
 seeds=${SEEDS:-"0 1 2"}
 
 finished() { [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null) | grep -q "^all 1 run(s) finished"; }
