@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from poet.cli.common import UserError, budget_names, read_config_object
 
 
@@ -23,7 +25,7 @@ def cmd_tune(args) -> int:
 
 def show_study(where) -> int:
     """``poet status`` on a study folder: a row per trial, then how many are finished and the best so far."""
-    from poet.commands.tune import OBJECTIVE, TuneError, study_status
+    from poet.commands.tune import OBJECTIVE, RECENT_TRIALS, TuneError, study_status, study_time_left_s
 
     try:
         status = study_status(where)
@@ -61,6 +63,13 @@ def show_study(where) -> int:
     if complete:
         best = max(complete, key=lambda row: (row["objective"], -row["trial"]))
         print(f"best so far: trial {best['trial']}, {best['objective']:.3f}")
+    if counts["running"] + counts["waiting"]:
+        left = study_time_left_s(rows)
+        side = max(1, counts["running"])
+        print("no trial has finished yet to estimate the time left from" if math.isnan(left) else
+              f"about {left / 3600:.1f} h left at the pace of the last {RECENT_TRIALS} finished trials, {side} "
+              f"trial{'s' * (side > 1)} side by side, each waiting one as long as the finished ones on average "
+              "(pruned as often as so far)")
     return 0
 
 

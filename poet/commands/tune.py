@@ -42,7 +42,7 @@ import numpy as np
 from poet.curricula.engine.run_config import resolve
 from poet.curricula.interface.registry import teacher
 from poet.records.config import ConfigError, layered
-from poet.records.rundir import charged_without_checkpoint, held, holds_nothing, run_status
+from poet.records.rundir import charged_without_checkpoint, held, holds_nothing, run_progress, run_status
 from poet.records.scores import answers, success
 from terrains.test_set import RUNS_DIR
 
@@ -575,7 +575,8 @@ def study_status(out) -> dict:
     """Where the study in ``out`` stands, read only (it may be running): ``identity`` (tune.json) and ``trials``,
     a row per trial index: ``state`` (complete, pruned, fail, running or waiting), ``objective`` (a pruned trial's:
     its last test's), ``pruned_at_step``,
-    ``charged`` env steps (a running trial's so far, from its run directory), ``budget`` and its ``params``.
+    ``charged`` env steps (a running trial's so far, from its run directory), ``budget``, ``loop_s`` (its run's loop
+    seconds so far, from ``metrics.csv``) and its ``params``.
     TuneError (one line) for a folder that is not a study or a database that does not open."""
     import optuna
     from optuna.trial import TrialState
@@ -600,17 +601,40 @@ def study_status(out) -> dict:
     for index in range(int(identity.get("trials", 0))):
         trial = counted.get(index, running.get(index))
         row = {"trial": index, "state": "waiting", "objective": None, "pruned_at_step": None, "charged": 0,
-               "budget": None, "params": {}}
+               "budget": None, "loop_s": 0.0, "params": {}}
         if trial is not None:
             state = "running" if trial.state == TrialState.RUNNING else trial.state.name.lower()
             run_dir = out / "trials" / f"{index:04d}"
+            progress = run_progress(run_dir)
             tidied = charged_without_checkpoint(run_dir)  # a finished trial's, its checkpoint gone (a pruned one too)
-            progress = run_status(run_dir) if tidied is None else {"charged": tidied[0], "budget": tidied[1]}
+            if tidied is not None:
+                progress.update(charged=tidied[0], budget=tidied[1])
             row.update(state=state, params=dict(trial.params), pruned_at_step=trial.user_attrs.get("pruned_at_step"),
                        objective=None if trial.value is None else float(trial.value),  # pruned: its last test
-                       charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"])
+                       charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"],
+                       loop_s=float(progress["loop_s"]))
         rows.append(row)
     return {"identity": identity, "trials": rows}
+
+
+RECENT_TRIALS = 4  # whose pace the time left is estimated at: a study outlives machines and their load
+
+
+def study_time_left_s(rows: list[dict]) -> float:
+    """Wall seconds the study of ``rows`` (``study_status``'s) still needs, at the pace (loop seconds per charged
+    env step) of its last ``RECENT_TRIALS`` finished trials, with as many trials side by side as run now (at
+    least one): each waiting trial charged the finished trials' mean env steps (pruned as often as so far), each
+    running one the rest of its budget.  NaN if no trial has finished."""
+    finished = [row for row in rows if row["state"] in ("complete", "pruned", "fail") and row["charged"] > 0]
+    if not finished:
+        return float("nan")
+    recent = finished[-RECENT_TRIALS:]
+    pace = sum(row["loop_s"] for row in recent) / sum(row["charged"] for row in recent)
+    mean_charged = sum(row["charged"] for row in finished) / len(finished)
+    running = [row for row in rows if row["state"] == "running"]
+    steps = sum(max(0, (row["budget"] or 0) - row["charged"]) for row in running)
+    steps += mean_charged * sum(row["state"] == "waiting" for row in rows)
+    return pace * steps / max(1, len(running))
 
 
 def plot_trials(rows: list[dict], path: Path, *, title: str) -> None:
