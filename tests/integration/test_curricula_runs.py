@@ -510,6 +510,19 @@ def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, varia
                               for r in budget)
 
 
+def test_an_init_policy_that_reads_foot_contacts_needs_the_setting_and_is_refused_without_it(tmp_path):
+    from policies import PRETRAINED_FLAT, load_policy, save_policy
+    from policies.network import add_foot_contacts
+
+    params, stats, _ = load_policy(PRETRAINED_FLAT)
+    save_policy(tmp_path / "contacts.npz", *add_foot_contacts(params, stats), {})
+    out = tmp_path / "out"
+    result = run_poet("run", "random", "--init", str(tmp_path / "contacts.npz"), "--out", str(out), "--local")
+    lines = [line for line in result.stderr.splitlines() if line.startswith("poet:")]
+    assert result.returncode == 2 and len(lines) == 1 and "set foot_contacts to true" in lines[0], result.stderr
+    assert not out.exists()
+
+
 def test_bad_regions_and_sfl_options_are_one_line_and_write_nothing(tmp_path):
     regions = {"outside": {"low": [0.0] * 8, "high": [1.5] + [1.0] * 7}, "crossed": {"low": [0.6] * 8, "high": [0.5] * 8},
                "empty": {"low": [], "high": []}}
