@@ -457,21 +457,9 @@ class Study:
         from optuna.trial import TrialState
 
         attempts = self._attempts(study)
-        keys = [p.key for p in self.parameters]
-        rows = []
-        for index in sorted(attempts):
-            trial = attempts[index]
-            rows.append({"trial": index, "state": trial.state.name.lower(),
-                         "objective": "" if trial.value is None else round(float(trial.value), 4),
-                         "pruned_at_step": trial.user_attrs.get("pruned_at_step", ""),
-                         "env_steps": trial.user_attrs.get("env_steps", ""),
-                         **{key: trial.params.get(key, "") for key in keys}})
-        with open(self.out / ".trials.csv.tmp", "w", newline="") as stream:
-            writer = csv.DictWriter(stream, fieldnames=["trial", "state", "objective", "pruned_at_step",
-                                                        "env_steps", *keys])
-            writer.writeheader()
-            writer.writerows(rows)
-        os.replace(self.out / ".trials.csv.tmp", self.out / "trials.csv")
+        finished = [row for row in study_status(self.out)["trials"] if row["state"] not in ("running", "waiting")]
+        rows = trials_table(finished, self.parameters)
+        write_trials_csv(rows, self.parameters, self.out / "trials.csv")
         complete = [attempts[k] for k in sorted(attempts) if attempts[k].state == TrialState.COMPLETE]
         summary = {"algorithm": self.algorithm, "budget": self.budget, "objective": OBJECTIVE,
                    "trials": len(rows), "complete": len(complete),
@@ -618,6 +606,34 @@ def study_status(out) -> dict:
 
 
 RECENT_TRIALS = 4  # whose pace the time left is estimated at: a study outlives machines and their load
+
+
+TRIAL_COLUMNS = ("trial", "state", "objective", "pruned_at_step", "env_steps")
+
+
+def trials_table(status_rows: list[dict], parameters: list[Parameter]) -> list[dict]:
+    """``trials.csv``'s rows from ``study_status``'s: a row per trial begun (a running one's env steps so far),
+    its settings in the space's order."""
+    return [{"trial": row["trial"], "state": row["state"],
+             "objective": "" if row["objective"] is None else round(row["objective"], 4),
+             "pruned_at_step": "" if row["pruned_at_step"] is None else row["pruned_at_step"],
+             "env_steps": row["charged"], **{p.key: row["params"].get(p.key, "") for p in parameters}}
+            for row in status_rows if row["state"] != "waiting"]
+
+
+def write_trials_csv(rows: list[dict], parameters: list[Parameter], path: Path) -> None:
+    """``rows`` (``trials_table``'s) to ``path`` as CSV, atomically."""
+    temporary = path.with_name(f".{path.name}.tmp")
+    with open(temporary, "w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=[*TRIAL_COLUMNS, *(p.key for p in parameters)])
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(temporary, path)
+
+
+def space_of(identity: dict) -> list[Parameter]:
+    """The search space a study's ``tune.json`` holds."""
+    return [Parameter(**{**fields, "choices": tuple(fields.get("choices", ()))}) for fields in identity["space"].values()]
 
 
 def study_time_left_s(rows: list[dict]) -> float:
