@@ -149,11 +149,16 @@ def grow_hidden(params: np.ndarray, hidden_size: int, observation_size: int = OB
     return grown
 
 
+CONTACT_PRIOR_MEAN, CONTACT_PRIOR_VARIANCE = 0.5, 0.25  # a 0-or-1 value that is 1 half the time
+
+
 def add_foot_contacts(params: np.ndarray, stats):
     """(params, stats) of a policy on the 43-value observation, reading the 47 values with foot contacts
     (``envs.observation``): the first MLP layer's weights on the four new inputs zero, so that it acts bit for
-    bit as before until training moves them, and their statistics those of no samples yet of their own (mean 0,
-    variance 1 at the old count).  ValueError if the policy reads foot contacts already."""
+    bit as before until training moves them.  Their statistics are a trot's, a foot down half the time (mean
+    0.5, variance 0.25, at the old count, which is large): normalised, a contact is then +-1 like every other
+    input is about +-1, so that ARS's equal noise on every weight gives the new ones an equal say.  ValueError
+    if the policy reads foot contacts already."""
     if stats.size != OBSERVATION_SIZE:
         raise ValueError(f"the policy reads {stats.size} observation values, not the {OBSERVATION_SIZE} without "
                          "foot contacts")
@@ -164,8 +169,9 @@ def add_foot_contacts(params: np.ndarray, stats):
     for name in ("gru_input", "gru_hidden", "mlp_1", "mlp_2"):
         new[name][:] = old[name]
     new["mlp_0"][:, : hidden_size + OBSERVATION_SIZE] = old["mlp_0"]
-    wide_stats = type(stats)(FOOT_CONTACT_SLICE.stop, stats.count, np.concatenate([stats.mean, np.zeros(extra)]),
-                             np.concatenate([stats.m2, np.full(extra, stats.count)]))
+    wide_stats = type(stats)(FOOT_CONTACT_SLICE.stop, stats.count,
+                             np.concatenate([stats.mean, np.full(extra, CONTACT_PRIOR_MEAN)]),
+                             np.concatenate([stats.m2, np.full(extra, CONTACT_PRIOR_VARIANCE * stats.count)]))
     return wide, wide_stats
 
 

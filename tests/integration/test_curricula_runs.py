@@ -493,7 +493,7 @@ def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, varia
         params, stats, metadata = load_policy(whole / "agents" / "generalist.npz")
         assert metadata["observation_version"] == "a1-pmtg-obs-v3-contacts" and stats.size == 47
         assert json.loads((whole / "run.json").read_text())["observation_version"] == "a1-pmtg-obs-v3-contacts"
-        assert 0.0 < stats.mean[43:].min() and stats.mean[43:].max() < 1.0  # it saw the feet touch and lift
+        assert (stats.mean[43:] != 0.5).all()  # moved from the trot's prior: the contacts it saw were counted
         from policies.network import unflatten
 
         mlp_0 = unflatten(params, 47)["mlp_0"]

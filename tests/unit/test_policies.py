@@ -10,8 +10,8 @@ from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, PolicyFileError, Ru
 from policies.files import atomic_save_npz
 from policies.network import (
     NUM_PARAMETERS,
-    add_foot_contacts,
     POLICY_LAYOUT,
+    add_foot_contacts,
     grow_hidden,
     hidden_size_of,
     layout_as_json,
@@ -79,6 +79,8 @@ def test_foot_contact_inputs_start_silent_and_the_policy_acts_bit_for_bit_as_bef
     wide, wide_stats = add_foot_contacts(grow_hidden(params, 12), stats)
     assert wide.size == num_parameters(12, 47) and wide_stats.size == 47 and wide_stats.count == stats.count
     np.testing.assert_array_equal(wide_stats.mean[:43], stats.mean)
+    normalizer = Normalizer(wide_stats)
+    np.testing.assert_allclose(normalizer.normalize(np.r_[stats.mean, 0, 1, 1, 0])[43:], [-1, 1, 1, -1])
     old = GRUPolicy(grow_hidden(params, 12), Normalizer(stats), compiled=compiled)
     new = GRUPolicy(wide, Normalizer(wide_stats), compiled=compiled)
     assert (old.observation_size, new.observation_size) == (43, 47)
