@@ -7,11 +7,12 @@
 #   experiments/student/run.sh all        both lanes in the background; again after a stop: it resumes
 # Runs go to results/student/quick/VARIANT/seed_SEED with their log beside them.
 # The GRU's size (gru_*) came later: those variants run from commit 9f2655c, whose settings are 6c13e7e's; the
-# foot contacts (foot_contacts) later still, from 8d902e8, whose settings are 9f2655c's with foot_contacts added.
+# foot contacts (foot_contacts) later still, from 743fa96, whose settings are 9f2655c's with foot_contacts added
+# (foot_contacts_prior_0_1, seed 0 only: from 8d902e8, the contacts' statistics starting at mean 0, variance 1).
 . "$(dirname "$0")/../pinned_worktree.sh"
 pin_of() {  # the worktree a variant runs from, made if it is not there
   local commit=6c13e7e
-  case $1 in gru_*) commit=9f2655c ;; foot_contacts) commit=8d902e8 ;; esac
+  case $1 in gru_*) commit=9f2655c ;; foot_contacts) commit=743fa96 ;; foot_contacts_prior_0_1) commit=8d902e8 ;; esac
   pinned_worktree $commit "$root/outputs/pinned/$commit" >&2 || return 1
   echo "$root/outputs/pinned/$commit"
 }
