@@ -72,6 +72,21 @@ def test_pretrain_writes_a_run_and_evaluate_reads_it(tmp_path, tiny_config):
     assert tree_digest(out) == before
 
 
+def test_pretraining_from_zero_with_foot_contacts_writes_a_policy_that_reads_them(tmp_path):
+    config = tmp_path / "contacts.json"
+    config.write_text(json.dumps({**TINY, "foot_contacts": True}))
+    out = tmp_path / "run"
+    result = run_poet("pretrain", "--out", str(out), "--iterations", "2", "--local", "--no-progress",
+                      "--config", str(config), "--seed", "4")
+    assert result.returncode == 0, result.stderr
+    params, stats, metadata = load_policy(out / "final.npz")
+    assert metadata["observation_version"] == "a1-pmtg-obs-v3-contacts" and stats.size == 47
+    assert stats.count > 0 and 0.0 < stats.mean[43:].max() <= 1.0  # the warm-up's episodes counted the contacts
+    assert json.loads((out / "run.json").read_text())["observation_version"] == "a1-pmtg-obs-v3-contacts"
+    evaluation = run_poet("evaluate", "--policy", str(out / "final.npz"), "--episodes", "1", "--json")
+    assert evaluation.returncode == 0, evaluation.stderr
+
+
 def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path, tiny_config):
     straight = tmp_path / "straight"
     result = run_poet("pretrain", "--out", str(straight), "--iterations", "10", "--local", "--no-progress",
