@@ -140,3 +140,17 @@ def load_policy(path, *, observation_version: str | None = None) -> tuple[np.nda
         raise PolicyFileError(f"policy file {path} holds non-finite numbers")
     stats = RunningStats(size, float(arrays["obs_count"]), arrays["obs_mean"], arrays["obs_m2"])
     return params.astype(np.float64), stats, metadata
+
+
+def training_chain(metadata: dict) -> list[dict]:
+    """The phases behind a policy, itself first, each with its ``path`` (None for the file itself), ``kind``,
+    ``trained_by``, ``seed``, ``iteration`` and ``env_steps`` where recorded: its ``init_policy`` records followed
+    back to the phase that started from zero (a migrated file keeps its source's phase, so it is one link)."""
+    chain, path, record = [], None, metadata
+    while isinstance(record, dict):
+        chain.append({"path": path, **{key: record.get(key) for key in
+                                      ("kind", "trained_by", "seed", "iteration", "env_steps",
+                                       "observation_version")}})
+        init = record.get("init_policy")
+        path, record = (init.get("path"), init.get("metadata")) if isinstance(init, dict) else (None, None)
+    return chain

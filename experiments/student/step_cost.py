@@ -15,8 +15,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from envs import A1TerrainEnv  # noqa: E402
 from poet.learner.rollout import run_episode  # noqa: E402
-from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, grow_hidden, load_policy  # noqa: E402
-from policies.network import add_foot_contacts  # noqa: E402
+from policies import PRETRAINED_FLAT, GRUPolicy, Normalizer, add_foot_contacts, grow_hidden, load_policy  # noqa: E402
 from terrains import FLAT  # noqa: E402
 
 ROUNDS, CALLS = 5, 5000

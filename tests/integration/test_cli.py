@@ -157,6 +157,38 @@ def test_bench_ars_json_small():
     assert bad.returncode == 2 and "--rounds" in bad.stderr
 
 
+def test_policy_show_says_a_files_layout_and_the_phases_behind_it(tmp_path):
+    import numpy as np
+
+    from policies import PRETRAINED_FLAT, load_policy, save_policy
+    from policies.network import add_foot_contacts, grow_hidden, num_parameters
+
+    params, stats, metadata = load_policy(PRETRAINED_FLAT)
+    child = tmp_path / "child.npz"
+    save_policy(child, *add_foot_contacts(grow_hidden(params, 12), stats),
+                {"kind": "test agent", "trained_by": "a test", "seed": 7, "env_steps": 1000,
+                 "init_policy": {"path": "policies/pretrained/a1_flat.npz", "metadata": metadata}})
+    shown = run_poet("policy", "show", str(child), "--json")
+    assert shown.returncode == 0, shown.stderr
+    report = json.loads(shown.stdout)
+    assert (report["hidden_size"], report["observation_size"], report["parameters"]) == (12, 47, num_parameters(12, 47))
+    assert report["observation_version"] == "a1-pmtg-obs-v3-contacts"
+    chain = report["chain"]
+    assert chain[0] == {"path": None, "kind": "test agent", "trained_by": "a test", "seed": 7, "iteration": None,
+                        "env_steps": 1000, "observation_version": "a1-pmtg-obs-v3-contacts"}
+    assert chain[1]["path"] == "policies/pretrained/a1_flat.npz" and chain[1]["env_steps"] == metadata["env_steps"]
+    assert report["chain_env_steps"] == sum(link["env_steps"] or 0 for link in chain) > 1000 + metadata["env_steps"]
+    text = run_poet("policy", "show", str(child))
+    assert text.returncode == 0 and "a GRU of 12 units reading 47 observation values" in text.stdout
+    assert "  this file: test agent, trained by a test, seed 7, 1,000 env steps" in text.stdout
+    broken = tmp_path / "broken.npz"
+    broken.write_bytes(b"not a zip")
+    for bad in (broken, tmp_path / "missing.npz"):
+        result = run_poet("policy", "show", str(bad))
+        assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+    assert np.isfinite(report["observation_samples"])
+
+
 def test_old_layout_policy_is_refused_by_every_command_and_migrates(tmp_path):
     import numpy as np
 
