@@ -105,5 +105,6 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_forward", "The poli
 PyMODINIT_FUNC PyInit__forward(void) {
     PyObject *m = PyModule_Create(&module);
     if (m != NULL) PyModule_AddIntConstant(m, "MAX_HIDDEN", MAX_HIDDEN);
+    if (m != NULL) PyModule_AddIntConstant(m, "MAX_OBS", MAX_OBS);
     return m;
 }

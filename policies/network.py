@@ -20,6 +20,8 @@ their zero weights.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from envs import portable_math
@@ -178,6 +180,10 @@ def add_foot_contacts(params: np.ndarray, stats):
 try:  # the compiled step (setup.py); the NumPy one below gives the same bits, slower
     from policies import _forward
 except ImportError:  # a source tree that was not built
+    _forward = None
+if _forward is not None and getattr(_forward, "MAX_OBS", 0) < FOOT_CONTACT_SLICE.stop:
+    warnings.warn("policies/_forward was built from older source (no foot contacts): the NumPy step runs instead, "
+                  "with the same results, slower; rebuild it with 'pip install -e .'", stacklevel=1)
     _forward = None
 
 

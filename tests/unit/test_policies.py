@@ -104,6 +104,18 @@ def test_the_compiled_step_equals_the_numpy_one_with_foot_contacts():
         GRUPolicy(params, Normalizer())  # 47 values' parameters with a 43-value normaliser
 
 
+def test_a_compiled_step_built_before_the_foot_contacts_is_left_for_the_numpy_one_with_a_warning():
+    import subprocess
+    import sys
+
+    # A fresh interpreter whose policies._forward is an old build's: no MAX_OBS, so it knows only 43 values.
+    code = ("import sys, types; old = types.ModuleType('policies._forward'); old.MAX_HIDDEN = 64; "
+            "sys.modules['policies._forward'] = old; import policies.network as n; print(n._forward is None)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr
+    assert "built from older source" in done.stderr and "pip install -e ." in done.stderr
+
+
 def test_zero_parameters_give_the_zero_action():
     policy = GRUPolicy(np.zeros(NUM_PARAMETERS), Normalizer())
     rng = np.random.default_rng(0)
