@@ -134,9 +134,8 @@ from envs.errors import EnvSettingsError
 from envs.kinematics import inverse_kinematics
 from envs.observation import (
     ACTION_SIZE,
-    FOOT_CONTACT_SLICE,
-    OBSERVATION_SIZE,
     OBSERVATION_SLICES,
+    observation_size,
     observation_version_of,
     wrap_angle,
 )
@@ -243,9 +242,11 @@ class A1TerrainEnv(gymnasium.Env):
     )
 
     def _set_observation_space(self) -> None:
-        size = FOOT_CONTACT_SLICE.stop if self.foot_contacts else OBSERVATION_SIZE
-        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (size,), dtype=np.float32)
-        self.observation_version = observation_version_of(size)
+        size = observation_size(self.foot_contacts)
+        if getattr(self, "observation_space", None) is None or self.observation_space.shape != (size,):
+            # Rebuilt only on a change: ``configure`` runs before every worker episode.
+            self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (size,), dtype=np.float32)
+            self.observation_version = observation_version_of(size)
 
     def _check_commands(self) -> None:
         check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,

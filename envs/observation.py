@@ -79,6 +79,11 @@ YAW_RATE_COMMAND_INDEX = OBSERVATION_SLICES["command"].stop - 1
 PASS_THROUGH = OBSERVATION_SLICES["command"]
 
 
+def observation_size(foot_contacts: bool) -> int:
+    """The size of today's observation without or with foot contacts."""
+    return FOOT_CONTACT_SLICE.stop if foot_contacts else OBSERVATION_SIZE
+
+
 def observation_size_of(version: str) -> int:
     """The size of today's layout ``version``; ValueError for any other."""
     for size, name in CURRENT_LAYOUTS.items():

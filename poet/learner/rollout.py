@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from envs.a1 import POLICY_HZ
-from envs.observation import ACTION_SIZE, FOOT_CONTACT_SLICE, OBSERVATION_SLICES
+from envs.observation import ACTION_SIZE, OBSERVATION_SLICES, observation_size
 
 
 class ZeroPolicy:
@@ -129,8 +129,8 @@ def run_episode(
     to give it what it reads, so that no caller can pair a policy with the wrong observation.
     """
     wanted = getattr(policy, "observation_size", None)
-    if wanted is not None:
-        env.configure(foot_contacts=wanted == FOOT_CONTACT_SLICE.stop)
+    if wanted is not None and env.observation_space.shape != (wanted,):
+        env.configure(foot_contacts=wanted == observation_size(True))
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
     total, tilt, heading_cost, max_heading, parts = 0.0, 0.0, 0.0, 0.0, {}

@@ -10,7 +10,7 @@ import dataclasses
 import numpy as np
 
 from envs.commands import HEADING_GAIN
-from envs.observation import FOOT_CONTACT_SLICE, OBSERVATION_SIZE
+from envs.observation import observation_size
 from poet.learner.ars import ARSConfig
 from poet.learner.rollout import Shaping
 from policies.network import MAX_HIDDEN_SIZE, add_foot_contacts, grow_hidden, hidden_size_of
@@ -63,7 +63,7 @@ class TrainingSettings:
     @property
     def observation_size(self) -> int:
         """The observation's size a policy trained with these settings reads."""
-        return FOOT_CONTACT_SLICE.stop if self.foot_contacts else OBSERVATION_SIZE
+        return observation_size(self.foot_contacts)
 
     def fitted(self, params: np.ndarray, stats: RunningStats) -> tuple[np.ndarray, RunningStats]:
         """The init policy (``params``, ``stats``) as these settings train it: ``hidden_size`` GRU units (grown;
