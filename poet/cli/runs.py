@@ -96,15 +96,18 @@ def cmd_status(args) -> int:
         print(f"{row['algorithm']:<{width}}{row['seed']!s:>5}  {row['status']:<12}{row['iterations']:>11}"
               f"{row['charged']:>12,}{budget:>12}{row['loop_s'] / 60:>10.1f}{row['last_test_m']:>13.2f}"
               f"{100 * row['train_share']:>9.1f}{'scored' if row['final_tested'] else '-':>12}")
-    counts = {status: sum(r["status"] == status for r in rows) for status in ("finished", "in progress", "pending")}
+    counts = {status: sum(r["status"] == status for r in rows)
+              for status in ("finished", "in progress", "stopped", "pending")}
     if counts["finished"] == len(rows):
         print(f"all {len(rows)} run(s) finished")
         return 0
     left = loop_time_left_s(rows)
-    print(f"{counts['finished']} of {len(rows)} finished, {counts['in progress']} in progress, {counts['pending']} "
-          "pending; " + (f"about {left / 3600:.1f} h of loop time left at the finished runs' pace (per algorithm "
-                         "where one has finished)" if not math.isnan(left) else "no run has finished yet to estimate "
-                         "the time left from"))
+    stopped = (f", {counts['stopped']} stopped short of their budget without a checkpoint (--resume starts them "
+               "again)") if counts["stopped"] else ""
+    estimate = (f"about {left / 3600:.1f} h of loop time left at the finished runs' pace (per algorithm where one "
+                "has finished)") if not math.isnan(left) else "no run has finished yet to estimate the time left from"
+    print(f"{counts['finished']} of {len(rows)} finished, {counts['in progress']} in progress{stopped}, "
+          f"{counts['pending']} pending; {estimate}")
     return 0
 
 

@@ -261,7 +261,8 @@ def sweep_progress(out) -> list[dict]:
 def loop_time_left_s(rows: list[dict]) -> float:
     """Loop seconds the unfinished runs of ``rows`` still need, at the pace (loop seconds per charged env
     step) of the finished runs of the same algorithm, or of all finished runs for an algorithm none of whose
-    runs has finished; NaN if no run has finished.  A run short of its first checkpoint counts as not started.
+    runs has finished; NaN if no run has finished.  A run short of its first checkpoint, or stopped without
+    one, counts as not started.
     """
     finished = [row for row in rows if row["status"] == "finished" and row["charged"] > 0]
     if not finished:
@@ -277,5 +278,6 @@ def loop_time_left_s(rows: list[dict]) -> float:
         if row["status"] == "finished":
             continue
         own = [f for f in finished if f["algorithm"] == row["algorithm"]]
-        left += (pace(own) if own else overall) * max(0, budget - row["charged"])
+        charged = 0 if row["status"] == "stopped" else row["charged"]  # without a checkpoint it starts again
+        left += (pace(own) if own else overall) * max(0, budget - charged)
     return left

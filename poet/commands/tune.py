@@ -42,7 +42,7 @@ import numpy as np
 from poet.curricula.engine.run_config import resolve
 from poet.curricula.interface.registry import teacher
 from poet.records.config import ConfigError, layered
-from poet.records.rundir import charged_without_checkpoint, held, holds_nothing, run_progress, run_status
+from poet.records.rundir import held, holds_nothing, run_progress, run_status
 from poet.records.scores import answers, success
 from terrains.test_set import RUNS_DIR
 
@@ -593,10 +593,7 @@ def study_status(out) -> dict:
         if trial is not None:
             state = "running" if trial.state == TrialState.RUNNING else trial.state.name.lower()
             run_dir = out / "trials" / f"{index:04d}"
-            progress = run_progress(run_dir)
-            tidied = charged_without_checkpoint(run_dir)  # a finished trial's, its checkpoint gone (a pruned one too)
-            if tidied is not None:
-                progress.update(charged=tidied[0], budget=tidied[1])
+            progress = run_progress(run_dir)  # a tidied trial's (its checkpoint gone) by its metrics.csv
             row.update(state=state, params=dict(trial.params), pruned_at_step=trial.user_attrs.get("pruned_at_step"),
                        objective=None if trial.value is None else float(trial.value),  # pruned: its last test
                        charged=int(trial.user_attrs.get("env_steps", progress["charged"])), budget=progress["budget"],

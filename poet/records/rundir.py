@@ -243,17 +243,20 @@ def charged_without_checkpoint(run_dir: Path) -> tuple[int, int] | None:
 
 
 def run_status(run_dir: Path) -> dict:
-    """``{"status": "pending" | "in progress" | "finished", "charged": env steps, "budget": env steps}``.
+    """``{"status": "pending" | "in progress" | "stopped" | "finished", "charged": env steps, "budget": env steps}``.
 
     A run without a checkpoint whose ``metrics.csv`` reaches its budget is finished (a finished run's
-    checkpoint may leave the tree); without one and short of it, it was killed before its first checkpoint.
+    checkpoint may leave the tree); one without a checkpoint and short of it, with iterations logged, is stopped
+    (a study's pruned trial, tidied; ``--resume`` starts it again from the beginning), its charged steps those of
+    its last logged iteration; one with neither was killed before its first iteration ended (or is in it).
     """
     run_dir = Path(run_dir)
     if not (run_dir / "run.json").is_file():
         return {"status": "pending", "charged": 0, "budget": None}
     copied = charged_without_checkpoint(run_dir)
-    if copied is not None and copied[0] >= copied[1]:
-        return {"status": "finished", "charged": copied[0], "budget": copied[1]}
+    if copied is not None:
+        return {"status": "finished" if copied[0] >= copied[1] else "stopped", "charged": copied[0],
+                "budget": copied[1]}
     try:
         budget = Budget.from_json(read_checkpoint(run_dir, with_arrays=False)[0]["budget"])
     except (RunDirectoryError, KeyError):  # killed before its first checkpoint: it will start again
