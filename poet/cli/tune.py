@@ -64,12 +64,14 @@ def show_study(where) -> int:
         best = max(complete, key=lambda row: (row["objective"], -row["trial"]))
         print(f"best so far: trial {best['trial']}, {best['objective']:.3f}")
     if counts["running"] + counts["waiting"]:
-        left = study_time_left_s(rows)
-        side = max(1, counts["running"])
-        print("no trial has finished yet to estimate the time left from" if math.isnan(left) else
-              f"about {left / 3600:.1f} h left at the pace of the last {RECENT_TRIALS} finished trials, {side} "
-              f"trial{'s' * (side > 1)} side by side, each waiting one as long as the finished ones on average "
-              "(pruned as often as so far)")
+        # A trial waits for the trials up to ``lag`` before it, so between one and ``lag`` run at once.
+        most = max(1, min(int(identity.get("lag", 1)), counts["running"] + counts["waiting"]))
+        slowest, fastest = study_time_left_s(rows, 1), study_time_left_s(rows, most)
+        between = f"{fastest / 3600:.1f}-{slowest / 3600:.1f}" if most > 1 else f"{slowest / 3600:.1f}"
+        side = f"{most} trials side by side to one at a time" if most > 1 else "one trial at a time"
+        print("no trial has finished yet to estimate the time left from" if math.isnan(slowest) else
+              f"about {between} h left at the pace of the last {RECENT_TRIALS} finished trials, {side} "
+              "(each waiting trial as long as the finished ones on average, pruned as often as so far)")
     return 0
 
 

@@ -633,21 +633,20 @@ def space_of(identity: dict) -> list[Parameter]:
     return [Parameter(**{**fields, "choices": tuple(fields.get("choices", ()))}) for fields in identity["space"].values()]
 
 
-def study_time_left_s(rows: list[dict]) -> float:
-    """Wall seconds the study of ``rows`` (``study_status``'s) still needs, at the pace (loop seconds per charged
-    env step) of its last ``RECENT_TRIALS`` finished trials, with as many trials side by side as run now (at
-    least one): each waiting trial charged the finished trials' mean env steps (pruned as often as so far), each
-    running one the rest of its budget.  NaN if no trial has finished."""
+def study_time_left_s(rows: list[dict], side: int = 1) -> float:
+    """Wall seconds the study of ``rows`` (``study_status``'s) still needs with ``side`` trials at once, at the
+    pace (loop seconds per charged env step) of its last ``RECENT_TRIALS`` finished trials: each waiting trial
+    charged the finished trials' mean env steps (pruned as often as so far), each running one the rest of its
+    budget.  NaN if no trial has finished."""
     finished = [row for row in rows if row["state"] in ("complete", "pruned", "fail") and row["charged"] > 0]
     if not finished:
         return float("nan")
     recent = finished[-RECENT_TRIALS:]
     pace = sum(row["loop_s"] for row in recent) / sum(row["charged"] for row in recent)
     mean_charged = sum(row["charged"] for row in finished) / len(finished)
-    running = [row for row in rows if row["state"] == "running"]
-    steps = sum(max(0, (row["budget"] or 0) - row["charged"]) for row in running)
+    steps = sum(max(0, (row["budget"] or 0) - row["charged"]) for row in rows if row["state"] == "running")
     steps += mean_charged * sum(row["state"] == "waiting" for row in rows)
-    return pace * steps / max(1, len(running))
+    return pace * steps / max(1, side)
 
 
 def plot_trials(rows: list[dict], path: Path, *, title: str) -> None:

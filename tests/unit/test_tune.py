@@ -174,7 +174,7 @@ def test_status_reads_a_study_as_it_stands_and_never_writes_to_it(tmp_path, caps
     printed = capsys.readouterr().out
     assert "3 of 5 finished (2 complete, 1 pruned, 0 failed), 1 running" in printed and "1 waiting" in printed
     assert "best so far: trial 3, 0.500" in printed and "step_size" in printed
-    assert "h left at the pace of the last 4 finished trials, 1 trial side by side" in printed
+    assert "h left at the pace of the last 4 finished trials, 2 trials side by side to one at a time" in printed
     assert hashlib.sha256((out / "study.db").read_bytes()).hexdigest() == before
 
     (out / "tune.json").write_text(json.dumps({"kind": "something else"}))
@@ -182,7 +182,7 @@ def test_status_reads_a_study_as_it_stands_and_never_writes_to_it(tmp_path, caps
         study_status(out)
 
 
-def test_the_time_left_is_at_the_recent_trials_pace_with_as_many_side_by_side_as_run_now():
+def test_the_time_left_is_at_the_recent_trials_pace_with_the_trials_side_by_side_it_is_given():
     def row(state, charged, loop_s=0.0, budget=1000):
         return {"state": state, "charged": charged, "loop_s": loop_s, "budget": budget}
 
@@ -191,8 +191,9 @@ def test_the_time_left_is_at_the_recent_trials_pace_with_as_many_side_by_side_as
               row("fail", 500, 50.0)]  # 0.1 s a step
     rows = slow + recent + [row("running", 400), row("running", 900), row("waiting", 0), row("waiting", 0)]
     # (600 + 100 steps of the running two, 2 x 800 of the waiting: every finished trial's mean) x 0.1 s, two at once
-    assert study_time_left_s(rows) == pytest.approx((700 + 1600) * 0.1 / 2)
-    assert study_time_left_s(recent + [row("waiting", 0)]) == pytest.approx(75.0)  # none running: one at a time
+    assert study_time_left_s(rows, 2) == pytest.approx((700 + 1600) * 0.1 / 2)
+    assert study_time_left_s(rows) == pytest.approx((700 + 1600) * 0.1)  # one at a time by default
+    assert study_time_left_s(recent + [row("waiting", 0)], 2) == pytest.approx(37.5)
     assert np.isnan(study_time_left_s([row("running", 10), row("waiting", 0)]))
 
 
