@@ -104,8 +104,10 @@ def cmd_status(args) -> int:
     left = loop_time_left_s(rows)
     stopped = (f", {counts['stopped']} stopped short of their budget without a checkpoint (--resume starts them "
                "again)") if counts["stopped"] else ""
-    estimate = (f"about {left / 3600:.1f} h of loop time left at the finished runs' pace (per algorithm where one "
-                "has finished)") if not math.isnan(left) else "no run has finished yet to estimate the time left from"
+    pace = ("the finished runs' pace (per algorithm where one has finished)" if counts["finished"] else
+            "the pace so far of the runs in progress (their first iterations, a periodic test among them)")
+    estimate = (f"about {left / 3600:.1f} h of loop time left at {pace}" if not math.isnan(left) else
+                "no run has charged a step yet to estimate the time left from")
     print(f"{counts['finished']} of {len(rows)} finished, {counts['in progress']} in progress{stopped}, "
           f"{counts['pending']} pending; {estimate}")
     return 0

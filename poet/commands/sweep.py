@@ -261,18 +261,19 @@ def sweep_progress(out) -> list[dict]:
 def loop_time_left_s(rows: list[dict]) -> float:
     """Loop seconds the unfinished runs of ``rows`` still need, at the pace (loop seconds per charged env
     step) of the finished runs of the same algorithm, or of all finished runs for an algorithm none of whose
-    runs has finished; NaN if no run has finished.  A run short of its first checkpoint, or stopped without
-    one, counts as not started.
+    runs has finished; while none has finished, at the pace so far of the runs in progress; NaN if no run has
+    charged a step.  A run short of its first checkpoint, or stopped without one, counts as not started.
     """
     finished = [row for row in rows if row["status"] == "finished" and row["charged"] > 0]
-    if not finished:
+    measured = finished or [row for row in rows if row["status"] == "in progress" and row["charged"] > 0]
+    if not measured:
         return float("nan")
 
     def pace(group):
         return sum(row["loop_s"] for row in group) / sum(row["charged"] for row in group)
 
-    overall = pace(finished)
-    budget = max(row["budget"] for row in finished)  # a sweep has one budget
+    overall = pace(measured)
+    budget = max(row["budget"] for row in measured)  # a sweep has one budget
     left = 0.0
     for row in rows:
         if row["status"] == "finished":

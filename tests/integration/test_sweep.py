@@ -191,7 +191,9 @@ def test_sweep_progress_and_the_loop_time_left_on_hand_made_runs(tmp_path):
     # An algorithm with no finished run goes at all finished runs' pace, 430 s / 2100 steps.
     stranger = {"algorithm": "adr", "seed": 0, "status": "pending", "charged": 0, "budget": None}
     assert loop_time_left_s(rows[:2] + [stranger]) == pytest.approx(1000 * 430 / 2100)
-    assert np.isnan(loop_time_left_s(rows[2:]))
+    # None finished: at the pace so far of the one in progress, 35 s / 400 steps, for its 600 and levels' 1000.
+    assert loop_time_left_s(rows[2:]) == pytest.approx((600 + 1000) * 35 / 400)
+    assert np.isnan(loop_time_left_s(rows[3:]))
     files = {path: path.read_bytes() for path in out.rglob("*") if path.is_file()}
     result = run_poet("status", str(out))
     assert result.returncode == 0, result.stderr
