@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 52's student measurements still to make, one run after another on one core (the learner's study takes
 # two trials side by side beside it): the foot contacts, seeds 0-2; the hard levels' specialists; the GRU of 32
-# units, seeds 0-2. Each script skips what has finished and resumes what has started, so this is the command to
+# units, seeds 0-2; then the untuned learner's seeds 1 and 2 for the study's confirmation (they need no finished
+# study). Each script skips what has finished and resumes what has started, so this is the command to
 # run again after a stop or on a new machine:
 #   nohup experiments/student/queue.sh >> outputs/student_queue.log 2>&1 &
 here=$(dirname "$0")
@@ -10,3 +11,4 @@ VARIANTS=foot_contacts SEEDS="0 1 2" "$here/run.sh" lane 2
 "$here/specialists.sh" hard_14 hard_01 hard_02 hard_04 hard_06
 VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 1
 VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 2
+"$here/../tuning/confirm.sh" baseline

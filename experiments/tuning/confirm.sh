@@ -5,6 +5,9 @@
 # as the trials ran (quick, the validation sets, one core each without Ray, the study's pinned commit), so that
 # the student is chosen on three seeds.
 #   experiments/tuning/confirm.sh lane K    lane K of 2 (the jobs whose index is K-1 mod 2), each started or resumed
+#   experiments/tuning/confirm.sh baseline  the baseline's seeds alone, one after another on one core: they need
+#                                           no finished study, so they can run while it does (lanes skip them
+#                                           once finished: start the lanes after, never beside it)
 #   experiments/tuning/confirm.sh table     results/tuning/confirm.csv: each config's objective per seed and mean
 # Runs go to results/tuning/learner_confirm/trial_NNNN/seed_S and results/tuning/learner_baseline/seed_S.
 . "$(dirname "$0")/../pinned_worktree.sh"
@@ -75,6 +78,11 @@ case ${1:-} in
         one ${jobs[$index]} || echo "$(date -u +%FT%TZ) lane $2: ${jobs[$index]} failed, see its log"
       fi
     done ;;
+  baseline)
+    for seed in $seeds; do
+      echo "$(date -u +%FT%TZ) baseline $seed"
+      one baseline "$seed" || echo "$(date -u +%FT%TZ) baseline $seed failed, see its log"
+    done ;;
   table) table ;;
-  *) sed -n '2,9p' "$0"; exit 2 ;;
+  *) sed -n '2,12p' "$0"; exit 2 ;;
 esac
