@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from poet.cli.common import UserError, budget_names, read_config_object
 
@@ -26,6 +27,7 @@ def cmd_tune(args) -> int:
 def show_study(where) -> int:
     """``poet status`` on a study folder: a row per trial, then how many are finished and the best so far."""
     from poet.commands.tune import OBJECTIVE, RECENT_TRIALS, TuneError, study_status, study_time_left_s
+    from poet.records.rundir import LOCK_FILE, being_written
 
     try:
         status = study_status(where)
@@ -55,7 +57,11 @@ def show_study(where) -> int:
         print(line)
     counts = {state: sum(row["state"] == state for row in rows) for state in
               ("complete", "pruned", "fail", "running", "waiting")}
-    cut = " (a trial the tuner was killed during shows as running until --resume)" if counts["running"] else ""
+    cut = ""
+    if counts["running"] and not (Path(where) / LOCK_FILE).exists():  # a tuner from before the lock: no telling
+        cut = " (a trial the tuner was killed during shows as running until --resume)"
+    elif counts["running"] and not being_written(where):  # no tuner holds the study: its trials were cut short
+        cut = " (no tuner runs this study now: they were cut short and start again from their checkpoints on --resume)"
     print(f"{counts['complete'] + counts['pruned'] + counts['fail']} of {len(rows)} finished ({counts['complete']} "
           f"complete, {counts['pruned']} pruned, {counts['fail']} failed), {counts['running']} running{cut}, "
           f"{counts['waiting']} waiting")

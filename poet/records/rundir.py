@@ -87,6 +87,22 @@ def held(folder):
         os.close(descriptor)  # releases the lock
 
 
+def being_written(folder) -> bool:
+    """Whether a live process holds ``folder`` (``held``) now; read only: a folder without a lock file has no
+    writer, and the check never creates one."""
+    try:
+        descriptor = os.open(Path(folder) / LOCK_FILE, os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(descriptor)  # releases the shared lock it may have taken
+    return False
+
+
 def holds_nothing(folder: Path) -> bool:
     """An absent or empty directory, or one holding only its lock file (a writer killed before it wrote)."""
     folder = Path(folder)

@@ -6,7 +6,15 @@ import json
 
 import pytest
 
-from poet.records.rundir import LOCK_FILE, RunDirectoryError, held, holds_nothing, require_new, run_status
+from poet.records.rundir import (
+    LOCK_FILE,
+    RunDirectoryError,
+    being_written,
+    held,
+    holds_nothing,
+    require_new,
+    run_status,
+)
 from tests.helpers import hold_in_another_process
 
 
@@ -30,6 +38,24 @@ def test_a_held_directory_refuses_a_second_writer_until_the_holder_is_killed(tmp
     assert not holds_nothing(folder)
     with pytest.raises(RunDirectoryError, match="not empty"):
         require_new(folder)
+
+
+def test_being_written_tells_a_live_writer_and_creates_nothing(tmp_path):
+    folder = tmp_path / "run"
+    assert not being_written(folder) and not folder.exists()  # nothing there: no writer, nothing made
+    folder.mkdir()
+    assert not being_written(folder) and not (folder / LOCK_FILE).exists()
+    holder = hold_in_another_process(folder)
+    try:
+        assert being_written(folder)
+        assert being_written(folder)  # the check takes no lock it keeps
+    finally:
+        holder.kill()
+        holder.wait()
+    assert not being_written(folder)  # the writer killed: its lock file stays, unheld
+    with held(folder):
+        assert being_written(folder)  # within the writer's own process too
+    assert not being_written(folder)
 
 
 def test_a_run_without_its_checkpoint_is_finished_at_its_budget_and_stopped_short_of_it(tmp_path):

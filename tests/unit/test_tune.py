@@ -28,6 +28,7 @@ from poet.commands.tune import (
     study_time_left_s,
     trial_scores,
 )
+from poet.records.rundir import LOCK_FILE, held
 from terrains.test_set import TEST_SETS, VALIDATION_SETS, load_encodings
 
 SPACE = [Parameter("ars.step_size", "float", low=0.001, high=0.03, log=True)]
@@ -175,6 +176,13 @@ def test_status_reads_a_study_as_it_stands_and_never_writes_to_it(tmp_path, caps
     assert "3 of 5 finished (2 complete, 1 pruned, 0 failed), 1 running" in printed and "1 waiting" in printed
     assert "best so far: trial 3, 0.500" in printed and "step_size" in printed
     assert "h left at the pace of the last 4 finished trials, 2 trials side by side to one at a time" in printed
+    assert "(a trial the tuner was killed during shows as running until --resume)" in printed  # no lock: no telling
+    (out / LOCK_FILE).touch()  # a tuner that held the study has ended: its running trial was cut short
+    assert poet.cli.main(["status", str(out)]) == 0
+    assert "1 running (no tuner runs this study now: they were cut short" in capsys.readouterr().out
+    with held(out):  # a live tuner: its trial runs
+        assert poet.cli.main(["status", str(out)]) == 0
+    assert "1 running, 1 waiting" in capsys.readouterr().out
     assert hashlib.sha256((out / "study.db").read_bytes()).hexdigest() == before
 
     (out / "tune.json").write_text(json.dumps({"kind": "something else"}))
