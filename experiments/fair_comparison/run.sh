@@ -13,7 +13,8 @@
 #                                                   resumes)
 #   experiments/fair_comparison/run.sh lane K       lane K of 2 of the medium runs (the jobs whose index is K-1
 #                                                   mod 2), each started or resumed, then final-tested
-#   experiments/fair_comparison/run.sh report       the tables (success, distance, falls on the three sets)
+#   experiments/fair_comparison/run.sh report       the tables (success, distance, falls on the three sets;
+#                                                   the hard success within reach, within_reach.csv)
 # Arms: random on the box (the reference), random on the target (the hard region), levels, sfl, the open
 # generalist; ARMS adds adr and accel if the machine allows.
 . "$(dirname "$0")/../pinned_worktree.sh"
@@ -122,6 +123,10 @@ report() {
         --csv "$out/${metric}_$set.csv" > "$out/${metric}_$set.txt" || return 1
     done
   done
+  # The hard set's success over the 20 levels within this student's reach beside the whole set's (the four
+  # that no run and no specialist solved left out: results/student/within_reach.csv).
+  in_pin python experiments/student/within_reach.py "$root/results/student/hard_levels.csv" \
+    "$root/results/student/specialists" "$out/$run_budget"/*/ > "$out/within_reach.csv" || return 1
 }
 
 case ${1:-} in
