@@ -72,7 +72,8 @@ def show_study(where) -> int:
     if counts["running"] + counts["waiting"]:
         # A trial waits for the trials up to ``lag`` before it, so between one and ``lag`` run at once.
         most = max(1, min(int(identity.get("lag", 1)), counts["running"] + counts["waiting"]))
-        slowest, fastest = study_time_left_s(rows, 1), study_time_left_s(rows, most)
+        slowest = study_time_left_s(rows)  # one at a time; ``most`` at once divides it
+        fastest = slowest / most
         between = f"{fastest / 3600:.1f}-{slowest / 3600:.1f}" if most > 1 else f"{slowest / 3600:.1f}"
         side = f"{most} trials side by side to one at a time" if most > 1 else "one trial at a time"
         print("no trial has finished yet to estimate the time left from" if math.isnan(slowest) else
