@@ -323,7 +323,10 @@ def start_ray(*, address: str | None = None, num_workers: int | None = None) -> 
     # If ray was imported before our environment variable was set, apply it now.
     ray_constants.ENABLE_RAY_CLUSTER = False
     os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
-    ray.init(num_cpus=num_workers, _node_ip_address="127.0.0.1", **common)
+    # Ray starts its workers at niceness 15 so that they yield to its own daemons; here the workers are the
+    # computation, and beside any other busy process they would get a twentieth of a core. They run at the
+    # niceness of this command instead (``nice -n 19 poet run ...`` then lowers all of it).
+    ray.init(num_cpus=num_workers, _node_ip_address="127.0.0.1", _system_config={"worker_niceness": 0}, **common)
     return num_workers
 
 

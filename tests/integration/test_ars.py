@@ -176,3 +176,12 @@ def test_trainable_yaw_rate_command_changes_only_those_weights():
         pool.close()
     changed = np.flatnonzero(update.params != params)
     assert len(changed) > 0 and mask[changed].all()
+
+
+def test_ray_workers_run_at_the_niceness_of_the_command_that_started_them(ray_session):
+    import os
+
+    ray, _ = ray_session
+    # Ray's default would start them at 15: beside any busy process they would get a small share of a core.
+    worker_niceness = ray.get(ray.remote(lambda: os.nice(0)).remote())
+    assert worker_niceness == os.nice(0)
