@@ -85,6 +85,14 @@ class Parameter:
         """The values whose validity stands for the whole range: its ends, or every choice."""
         return list(self.choices) if self.kind == "choice" else [self.low, self.high]
 
+    def middle(self):
+        """A value inside the range (its first choice), where the other settings sit while one is at an end:
+        settings that bound each other (a lower and an upper bound whose ranges meet) are valid there."""
+        if self.kind == "choice":
+            return self.choices[0]
+        middle = (self.low * self.high) ** 0.5 if self.log else (self.low + self.high) / 2
+        return round(middle) if self.kind == "int" else middle
+
 
 def read_space(path) -> list[Parameter]:
     """The parameters of a space file ``{"KEY": {"float": [low, high], "log": true} | {"int": [low, high]} |
@@ -149,11 +157,12 @@ def overrides_of(values: dict) -> dict:
 
 def check_space(parameters: list[Parameter], algorithm: str, budget: str, base: dict) -> None:
     """TuneError (one line) unless every parameter is a setting of ``algorithm`` whose every end (or choice) is a
-    valid value at ``budget`` on top of ``base``: nothing of a study is written before this passes."""
+    valid value at ``budget`` on top of ``base``, the others at their middles: nothing of a study is written
+    before this passes. (A draw that breaks a bound between settings still fails its own trial, not the study.)"""
     keys = {p.key for p in parameters}
     if TOP_FRACTION in keys and "ars.directions" not in keys:
         raise TuneError(f"the space's {TOP_FRACTION} needs ars.directions in the same space")
-    middle = {p.key: p.ends()[0] for p in parameters}
+    middle = {p.key: p.middle() for p in parameters}
     for parameter in parameters:
         if parameter.key == TOP_FRACTION and not all(0 < float(v) <= 1 for v in parameter.ends()):
             raise TuneError(f"the space's {TOP_FRACTION} must lie in (0, 1]")

@@ -17,6 +17,7 @@ from poet.commands.tune import (
     TuneError,
     base_values,
     check_resume,
+    check_space,
     draw_settings,
     overrides_of,
     plot_settings,
@@ -133,6 +134,30 @@ def test_the_baseline_is_the_untuned_settings_and_must_lie_in_the_space():
     narrow = [Parameter("ars.step_size", "float", low=0.01, high=0.03)]
     with pytest.raises(TuneError, match=r"untuned ars.step_size = 0.003 lies outside the space"):
         base_values(narrow, "random", "quick", {})
+
+
+@pytest.mark.parametrize("budget", ["quick", "medium"])
+def test_every_shipped_space_is_valid_for_its_algorithm_and_holds_the_untuned_settings(budget):
+    """The studies of the fair comparison start from these: a space its own check refuses would stop one."""
+    from terrains.test_set import RUNS_DIR
+
+    for path in sorted((RUNS_DIR / "tune").glob("*.json")):
+        algorithm = "random" if path.stem == "learner" else path.stem
+        parameters = read_space(path)
+        check_space(parameters, algorithm, budget, {})
+        assert set(base_values(parameters, algorithm, budget, {})) == {p.key for p in parameters}
+
+
+def test_bounds_whose_ranges_meet_pass_the_check_and_ranges_whose_ends_cross_do_not():
+    meeting = [Parameter("open-generalist.mc_lower", "float", low=5.0, high=25.0),
+               Parameter("open-generalist.mc_upper", "float", low=25.0, high=45.0)]
+    check_space(meeting, "open-generalist", "quick", {})  # each end beside the other's middle (15 or 35)
+    crossing = [Parameter("open-generalist.mc_lower", "float", low=5.0, high=40.0),
+                Parameter("open-generalist.mc_upper", "float", low=10.0, high=45.0)]
+    with pytest.raises(TuneError, match="mc_lower = 40.0 is not a valid value"):
+        check_space(crossing, "open-generalist", "quick", {})
+    assert [Parameter("x", "float", 0.001, 0.1, log=True).middle(), Parameter("x", "int", 4, 9).middle(),
+            Parameter("x", "choice", choices=(64, 16)).middle()] == [pytest.approx(0.01), 6, 64]
 
 
 def test_a_study_with_a_baseline_resumes_only_as_one(tmp_path):
