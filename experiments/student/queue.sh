@@ -12,3 +12,5 @@ VARIANTS=foot_contacts SEEDS="0 1 2" "$here/run.sh" lane 2
 VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 1
 VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 2
 "$here/../tuning/confirm.sh" baseline
+# The specialists again, each from the best walker of the hard comparison (levels at medium, seed 0), the control first.
+FROM=levels "$here/specialists.sh" hard_06 hard_14 hard_01 hard_02 hard_04

@@ -7,14 +7,24 @@
 # control.
 #   experiments/student/specialists.sh [LEVEL ...]    the levels (default: all five), one after another, resumable
 # Runs go to results/student/specialists/LEVEL with their log beside them.
+#   FROM=levels experiments/student/specialists.sh ...  the same, each from the hard comparison's best walker on
+#                                          the hard set (levels at medium, seed 0, at its budget) instead of the
+#                                          shipped init, into results/student/specialists_from_levels/LEVEL
 . "$(dirname "$0")/../pinned_worktree.sh"
 commit=${PIN:-d011257}
 pin=$root/outputs/pinned/$commit
 pinned_worktree $commit "$pin" || exit 1
 levels=${*:-"hard_14 hard_01 hard_02 hard_04 hard_06"}
+dir=$root/results/student/specialists init=()
+case ${FROM:-} in
+  "") ;;
+  levels) dir=$root/results/student/specialists_from_levels
+    init=(--init "$root/results/hard_comparison/medium/levels/seed_0/agents_at_budget/generalist.npz") ;;
+  *) echo "FROM must be levels or unset" >&2; exit 2 ;;
+esac
 
 for level in $levels; do
-  out=$root/results/student/specialists/$level
+  out=$dir/$level
   mkdir -p "$(dirname "$out")"
   (
     cd "$pin" && . .venv/bin/activate
@@ -23,7 +33,7 @@ for level in $levels; do
         poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1 || exit 1
       else
         poet run random --budget quick --config "runs/student/specialists/${level}_config.json" --seed 0 \
-          --out "$out" --local --no-progress > "$out.log" 2>&1 || exit 1
+          "${init[@]}" --out "$out" --local --no-progress > "$out.log" 2>&1 || exit 1
       fi
     fi
     [ -f "$out/final_test.csv" ] || poet final-test "$out" --local >> "$out.log" 2>&1
