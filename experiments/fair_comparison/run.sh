@@ -126,7 +126,7 @@ report() {
   # The hard set's success over the 20 levels within this student's reach beside the whole set's (the four
   # that no run and no specialist solved left out: results/student/within_reach.csv).
   in_pin python experiments/student/within_reach.py "$root/results/student/hard_levels.csv" \
-    "$root/results/student/specialists" "$out/$run_budget"/*/ > "$out/within_reach.csv" || return 1
+    "$root/results/student/specialists,$root/results/student/specialists_from_levels" "$out/$run_budget"/*/ > "$out/within_reach.csv" || return 1
 }
 
 case ${1:-} in
