@@ -12,5 +12,7 @@ VARIANTS=foot_contacts SEEDS="0 1 2" "$here/run.sh" lane 2
 VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 1
 VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 2
 "$here/../tuning/confirm.sh" baseline
+# The study's best so far (trial 25) on seeds 1 and 2, before the study ends (confirm.sh trial).
+"$here/../tuning/confirm.sh" trial 0025
 # The specialists again, each from the best walker of the hard comparison (levels at medium, seed 0), the control first.
 FROM=levels "$here/specialists.sh" hard_06 hard_14 hard_01 hard_02 hard_04

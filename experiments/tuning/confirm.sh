@@ -8,6 +8,10 @@
 #   experiments/tuning/confirm.sh baseline  the baseline's seeds alone, one after another on one core: they need
 #                                           no finished study, so they can run while it does (lanes skip them
 #                                           once finished: start the lanes after, never beside it)
+#   experiments/tuning/confirm.sh trial NNNN  one trial's seeds, one after another on one core, before the study
+#                                           ends (the best so far, most likely among the top TOP at the end: the
+#                                           lanes skip them once finished; if it is not, it stays a candidate
+#                                           beside them in the table)
 #   experiments/tuning/confirm.sh table     results/tuning/confirm.csv: each config's objective per seed and mean
 # Runs go to results/tuning/learner_confirm/trial_NNNN/seed_S and results/tuning/learner_baseline/seed_S.
 . "$(dirname "$0")/../pinned_worktree.sh"
@@ -83,6 +87,12 @@ case ${1:-} in
       echo "$(date -u +%FT%TZ) baseline $seed"
       one baseline "$seed" || echo "$(date -u +%FT%TZ) baseline $seed failed, see its log"
     done ;;
+  trial)
+    [ -f "$study/trials/${2:?trial NNNN}.json" ] || { echo "no trial $2 in $study" >&2; exit 2; }
+    for seed in $seeds; do
+      echo "$(date -u +%FT%TZ) trial $2 seed $seed"
+      one "$2" "$seed" || echo "$(date -u +%FT%TZ) trial $2 seed $seed failed, see its log"
+    done ;;
   table) table ;;
-  *) sed -n '2,12p' "$0"; exit 2 ;;
+  *) sed -n '2,16p' "$0"; exit 2 ;;
 esac
