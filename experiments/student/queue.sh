@@ -16,3 +16,8 @@ VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 2
 "$here/../tuning/confirm.sh" trial 0025
 # The specialists again, each from the best walker of the hard comparison (levels at medium, seed 0), the control first.
 FROM=levels "$here/specialists.sh" hard_06 hard_14 hard_01 hard_02 hard_04
+# Issue 22's unfinished runs (results/plr_terrain_seeds: their checkpoints are in the tree): seeds 0 and 1 resume,
+# then the control's missing seed 1 (results/level_scores/regret).
+"$here/../plr_terrain_seeds/run.sh" 0
+"$here/../plr_terrain_seeds/run.sh" 1
+"$here/../level_scores/run.sh" regret 1
