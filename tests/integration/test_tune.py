@@ -162,3 +162,20 @@ def test_bad_input_is_one_line_and_writes_nothing_or_damages_no_study(tmp_path, 
     done = run_poet(*study_args(tmp_path, broken), "--resume")
     assert done.returncode == 2 and "not an Optuna study database" in done.stderr
     assert (broken / "study.db").read_text() == "not a database"
+
+
+def test_a_draw_that_breaks_a_rule_between_settings_fails_its_own_trial_and_the_study_goes_on(tmp_path, monkeypatch):
+    """Each end beside the other's middle is valid, so the space passes its check; a draw that crosses the two
+    bounds is not, and its run refuses it (exit 2): that trial fails, the next one runs, no best is written."""
+    import poet.commands.tune as tune
+
+    space = {"adr.widen_above": {"float": [0.3, 0.6]}, "adr.narrow_below": {"float": [0.1, 0.35]}}
+    (tmp_path / "space.json").write_text(json.dumps(space))
+    monkeypatch.setattr(tune, "draw_settings", lambda *_: {"adr.widen_above": 0.31, "adr.narrow_below": 0.34})
+    study = tune.Study("adr", tmp_path / "study", trials=2, budget="smoke", space=tmp_path / "space.json",
+                       config=TINY, poll_s=0.2)
+    summary = study.run()
+    assert (summary["trials"], summary["failed"], summary["complete"]) == (2, 2, 0)
+    assert not (tmp_path / "study" / "best.json").exists()
+    log = (tmp_path / "study" / "trials" / "0000.log").read_text()
+    assert "narrow_below < widen_above" in log and "Traceback" not in log
