@@ -14,7 +14,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import pandas as pd  # noqa: E402
 
-from terrains.test_set import TEST_SETS  # noqa: E402
+from terrains import TEST_SETS  # noqa: E402
 
 BANDS = [0.0, 0.25, 0.5, 0.75, 1.0]
 tests = pd.concat([pd.read_csv(path) for folder in sys.argv[1:] for path in sorted(Path(folder).glob("*/final_test.csv"))])

@@ -21,8 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from terrains.generate import CELL_SIZE, COLS, ROWS, heightfield  # noqa: E402
-from terrains.test_set import named_test_set  # noqa: E402
+from terrains import CELL_SIZE, COLS, ROWS, heightfield, named_test_set  # noqa: E402
 
 AHEAD_M, SIDE_M, WINDOW_M = 1.5, 0.2, 0.1
 
