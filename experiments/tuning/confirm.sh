@@ -12,6 +12,8 @@
 #                                           ends (the best so far, most likely among the top TOP at the end: the
 #                                           lanes skip them once finished; if it is not, it stays a candidate
 #                                           beside them in the table)
+#   experiments/tuning/confirm.sh wait      return once every confirmation run has finished (the baseline's, the
+#                                           top trials', any trial's confirmed early), whoever runs them
 #   experiments/tuning/confirm.sh table     results/tuning/confirm.csv: each config's objective per seed and mean
 # Runs go to results/tuning/learner_confirm/trial_NNNN/seed_S and results/tuning/learner_baseline/seed_S.
 . "$(dirname "$0")/../pinned_worktree.sh"
@@ -50,6 +52,22 @@ one() {  # config (baseline or NNNN) at seed S: trained or resumed
    else
      poet run random --budget quick --config "$file" --seed "$seed" --out "$out" --local --no-progress > "$out.log" 2>&1
    fi)
+}
+
+all_finished() {  # every confirmation run there is to make has finished
+  local config seed out
+  for config in baseline $(top_trials); do
+    for seed in $seeds; do
+      if [ "$config" = baseline ]; then out=$root/results/tuning/learner_baseline/seed_$seed
+      else out=$root/results/tuning/learner_confirm/trial_$config/seed_$seed; fi
+      [ -f "$out/run.json" ] || return 1
+      (cd "$pin" && . .venv/bin/activate && poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished") || return 1
+    done
+  done
+  for out in "$root"/results/tuning/learner_confirm/trial_*/seed_*/; do
+    [ -d "$out" ] || continue
+    (cd "$pin" && . .venv/bin/activate && poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished") || return 1
+  done
 }
 
 table() {  # the objective of each run, as the study scores a trial (main's package: poet.commands.tune)
@@ -93,6 +111,8 @@ case ${1:-} in
       echo "$(date -u +%FT%TZ) trial $2 seed $seed"
       one "$2" "$seed" || echo "$(date -u +%FT%TZ) trial $2 seed $seed failed, see its log"
     done ;;
+  wait)
+    until all_finished; do sleep 300; done ;;
   table) table ;;
-  *) sed -n '2,16p' "$0"; exit 2 ;;
+  *) sed -n '2,18p' "$0"; exit 2 ;;
 esac

@@ -4,6 +4,8 @@
 # after a stop or on a new machine: it resumes). `tidy` leaves each finished trial's run directory only what the
 # tables read (run.json, metrics.csv, test.csv, archive.csv): its checkpoint and agents go.
 #   experiments/tuning/learner.sh          the study, in the background (log: outputs/tuning_learner.log)
+#   experiments/tuning/learner.sh run      the same in the foreground, returning when the study has ended
+#                                          (experiments/issue52.sh chains the later steps after it)
 #   experiments/tuning/learner.sh tidy     tidy the finished trials (run it before committing)
 #   experiments/tuning/learner.sh baseline the untuned learner as a trial runs (seed 0, quick, scored on the
 #                                          validation sets), into results/tuning/learner_baseline: what the study
@@ -48,11 +50,16 @@ baseline() {
 case ${1:-} in
   tidy) tidy ;;
   baseline) baseline ;;
+  run)
+    mkdir -p "$root/outputs" "$(dirname "$out")"
+    resume=""; [ -f "$out/tune.json" ] && resume="--resume"
+    (cd "$pin" && . .venv/bin/activate && poet tune random --space learner --trials 60 --budget quick \
+      --workers 2 --seed 0 --out "$out" $resume >> "$root/outputs/tuning_learner.log" 2>&1) ;;
   "")
     mkdir -p "$root/outputs" "$(dirname "$out")"
     resume=""; [ -f "$out/tune.json" ] && resume="--resume"
     (cd "$pin" && . .venv/bin/activate && nohup poet tune random --space learner --trials 60 --budget quick \
       --workers 2 --seed 0 --out "$out" $resume >> "$root/outputs/tuning_learner.log" 2>&1 &)
     echo "the study runs in the background; watch it with: poet status $out/trials/NNNN, or $out/trials.csv" ;;
-  *) sed -n '2,10p' "$0"; exit 2 ;;
+  *) sed -n '2,12p' "$0"; exit 2 ;;
 esac
