@@ -332,3 +332,14 @@ def test_experiment_scripts_use_only_the_public_api():
                         f"{where} import {name}: not exported"
                 else:
                     assert hasattr(module, name) and not name.startswith("_"), f"{where} import {name}: not public"
+
+
+def test_every_experiment_shell_script_parses():
+    """The experiments' scripts run for hours in the background: a syntax error found there costs a session."""
+    import subprocess
+
+    scripts = sorted((ROOT / "experiments").rglob("*.sh"))
+    assert scripts
+    for path in scripts:
+        checked = subprocess.run(["bash", "-n", str(path)], capture_output=True, text=True)
+        assert checked.returncode == 0, f"{path.relative_to(ROOT)}: {checked.stderr.strip()}"
