@@ -13,9 +13,12 @@ step "the learner's study"
 "$here/tuning/learner.sh" run || exit 1
 step "its confirmation"
 "$here/tuning/confirm.sh" lane 1 & "$here/tuning/confirm.sh" lane 2 & wait
-"$here/tuning/confirm.sh" wait  # runs the student queue holds (trial 25's, the baseline's) finish there
-"$here/tuning/confirm.sh" table || exit 1
 root=$(git -C "$here" rev-parse --show-toplevel)
+for trial in "$root"/results/tuning/learner_confirm/trial_*; do  # a trial confirmed early, if no longer in the top
+  [ -d "$trial" ] && "$here/tuning/confirm.sh" trial "${trial##*_}"
+done
+"$here/tuning/confirm.sh" wait  # runs the student queue holds (trial 25's) finish there
+"$here/tuning/confirm.sh" table || exit 1
 if [ ! -f "$root/results/fair_comparison/student.json" ]; then
   step "the student"
   "$here/fair_comparison/run.sh" student || exit 1
