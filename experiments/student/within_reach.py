@@ -9,11 +9,11 @@ A hard level is *within reach* if some run of the hard comparison succeeded on i
 level alone, experiments/student/specialists.sh, read from its own rows of its final test; the second argument
 is one folder of specialists or several, comma-separated: from the shipped init, from another policy);
 *unsolved* if no run solved it and none of its specialists, each trained on it alone with a quick budget,
-ever succeeded either; *untried* if no run solved it and no specialist of it has been final-tested yet. Unsolved is not shown beyond a blind policy:
-the control (``hard_06``, the level most runs solved) has a specialist too, and where that one fails on its own
-level as well, that kind of specialist cannot tell a level beyond reach (said on stderr, per folder). Per run given (a folder
-of runs: its seeds), the hard-set success over every level and over the levels within reach, and the levels'
-counts; the classification goes to stderr. Every agent here is one generalist, so its episodes are its answers.
+ever succeeded either; *untried* if no run solved it and no specialist of it has been final-tested yet.
+Unsolved is not shown beyond a blind policy: the control (``hard_06``, the level most runs solved) has a
+specialist too, and where that one fails on its own level as well, that kind of specialist cannot tell a level
+beyond reach (said on stderr, per folder). Per run given (a folder of runs: its seeds), the hard-set success
+over every level and over the levels within reach, and the levels' counts; the classification goes to stderr. Every agent here is one generalist, so its episodes are its answers.
 """
 import sys
 from pathlib import Path

@@ -37,17 +37,21 @@ print(" ".join(f"{int(t.user_attrs['index']):04d}" for t in done[: int(sys.argv[
 TOP
 }
 
+run_dir() {  # where config (baseline or NNNN) runs at seed S
+  if [ "$1" = baseline ]; then echo "$root/results/tuning/learner_baseline/seed_$2"
+  else echo "$root/results/tuning/learner_confirm/trial_$1/seed_$2"; fi
+}
+
+finished() { [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null | grep -q "^all 1 run(s) finished"); }
+
 one() {  # config (baseline or NNNN) at seed S: trained or resumed
   local config=$1 seed=$2 out file
-  if [ "$config" = baseline ]; then
-    out=$root/results/tuning/learner_baseline/seed_$seed file=$root/runs/student/validation_sets.json
-  else
-    out=$root/results/tuning/learner_confirm/trial_$config/seed_$seed file=$study/trials/$config.json
-  fi
+  out=$(run_dir "$config" "$seed")
+  if [ "$config" = baseline ]; then file=$root/runs/student/validation_sets.json; else file=$study/trials/$config.json; fi
   mkdir -p "$(dirname "$out")"
+  finished "$out" && return 0
   (cd "$pin" && . .venv/bin/activate
    if [ -f "$out/run.json" ]; then
-     poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished" && exit 0
      poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1
    else
      poet run random --budget quick --config "$file" --seed "$seed" --out "$out" --local --no-progress > "$out.log" 2>&1
@@ -57,16 +61,11 @@ one() {  # config (baseline or NNNN) at seed S: trained or resumed
 all_finished() {  # every confirmation run there is to make has finished
   local config seed out
   for config in baseline $(top_trials); do
-    for seed in $seeds; do
-      if [ "$config" = baseline ]; then out=$root/results/tuning/learner_baseline/seed_$seed
-      else out=$root/results/tuning/learner_confirm/trial_$config/seed_$seed; fi
-      [ -f "$out/run.json" ] || return 1
-      (cd "$pin" && . .venv/bin/activate && poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished") || return 1
-    done
+    for seed in $seeds; do finished "$(run_dir "$config" "$seed")" || return 1; done
   done
   for out in "$root"/results/tuning/learner_confirm/trial_*/seed_*/; do
     [ -d "$out" ] || continue
-    (cd "$pin" && . .venv/bin/activate && poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished") || return 1
+    finished "$out" || return 1
   done
 }
 

@@ -47,19 +47,19 @@ baseline() {
    fi)
 }
 
+study() {  # the study, started or resumed, until it ends
+  mkdir -p "$root/outputs" "$(dirname "$out")"
+  local resume=""; [ -f "$out/tune.json" ] && resume="--resume"
+  (cd "$pin" && . .venv/bin/activate && poet tune random --space learner --trials 60 --budget quick \
+    --workers 2 --seed 0 --out "$out" $resume >> "$root/outputs/tuning_learner.log" 2>&1)
+}
+
 case ${1:-} in
   tidy) tidy ;;
   baseline) baseline ;;
-  run)
-    mkdir -p "$root/outputs" "$(dirname "$out")"
-    resume=""; [ -f "$out/tune.json" ] && resume="--resume"
-    (cd "$pin" && . .venv/bin/activate && poet tune random --space learner --trials 60 --budget quick \
-      --workers 2 --seed 0 --out "$out" $resume >> "$root/outputs/tuning_learner.log" 2>&1) ;;
+  run) study ;;
   "")
-    mkdir -p "$root/outputs" "$(dirname "$out")"
-    resume=""; [ -f "$out/tune.json" ] && resume="--resume"
-    (cd "$pin" && . .venv/bin/activate && nohup poet tune random --space learner --trials 60 --budget quick \
-      --workers 2 --seed 0 --out "$out" $resume >> "$root/outputs/tuning_learner.log" 2>&1 &)
+    (nohup "$0" run >/dev/null 2>&1 &)
     echo "the study runs in the background; watch it with: poet status $out/trials/NNNN, or $out/trials.csv" ;;
   *) sed -n '2,12p' "$0"; exit 2 ;;
 esac

@@ -139,9 +139,9 @@ def test_the_baseline_is_the_untuned_settings_and_must_lie_in_the_space():
 @pytest.mark.parametrize("budget", ["quick", "medium"])
 def test_every_shipped_space_is_valid_for_its_algorithm_and_holds_the_untuned_settings(budget):
     """The studies of the fair comparison start from these: a space its own check refuses would stop one."""
-    from terrains.test_set import RUNS_DIR
+    from poet.commands.tune import SPACES_DIR
 
-    for path in sorted((RUNS_DIR / "tune").glob("*.json")):
+    for path in sorted(SPACES_DIR.glob("*.json")):
         algorithm = "random" if path.stem == "learner" else path.stem
         parameters = read_space(path)
         check_space(parameters, algorithm, budget, {})
