@@ -1,4 +1,4 @@
-# Sourced by the results/*/run.sh scripts: `pinned_worktree COMMIT DIR` makes DIR a worktree of this
+# Sourced by the experiments/ scripts: `pinned_worktree COMMIT DIR` makes DIR a worktree of this
 # repository detached at COMMIT, with its own venv and the package installed there, unless DIR already has
 # one (marked installed), so that runs started from a commit keep its code while main moves on. It sets `root` to the
 # repository's top folder (where the scripts write their runs).
@@ -17,4 +17,27 @@ pinned_worktree() {
   fi
   (cd "$dir" && python3 -m venv .venv && . .venv/bin/activate && pip install -q -e .) || return 1
   touch "$done"
+}
+
+# `run_finished PIN RUN`: the run at RUN has trained to its budget (`poet status`, by the code at PIN).
+run_finished() {
+  [ -f "$2/run.json" ] && (cd "$1" && . .venv/bin/activate && poet status "$2" 2>/dev/null | grep -q "^all 1 run(s) finished")
+}
+# `pinned_train PIN RUN ALGORITHM ARG...`: unless the run at RUN has finished, trains it with the code at PIN
+# (`poet run ALGORITHM ARG... --out RUN`, on one core without Ray), resuming it if it has started; its log is
+# RUN.log. Relative paths in ARG are the pin's.
+pinned_train() {
+  local pin=$1 run=$2 algorithm=$3; shift 3
+  run_finished "$pin" "$run" && return 0
+  mkdir -p "$(dirname "$run")"
+  (cd "$pin" && . .venv/bin/activate
+   if [ -f "$run/run.json" ]; then
+     poet run "$algorithm" --out "$run" --resume --local --no-progress >> "$run.log" 2>&1
+   else
+     poet run "$algorithm" "$@" --out "$run" --local --no-progress > "$run.log" 2>&1
+   fi)
+}
+# `pinned_final_test PIN RUN`: the run's final test with the code at PIN, unless it has one.
+pinned_final_test() {
+  [ -f "$2/final_test.csv" ] || (cd "$1" && . .venv/bin/activate && poet final-test "$2" --local >> "$2.log" 2>&1)
 }

@@ -98,21 +98,11 @@ study() {  # one arm's study, started or resumed
     --baseline --workers 2 --seed 0 --out "$dir" $resume >> "$out/tuning/$arm.log" 2>&1
 }
 
-finished() { [ -f "$1/run.json" ] && in_pin poet status "$1" 2>/dev/null | grep -q "^all 1 run(s) finished"; }
-
 one() {  # one medium run from its arm's best settings, started or resumed, then its final test
   local arm=$1 seed=$2 run=$out/$run_budget/$1/seed_$2 best=$out/tuning/$1/best.json
   [ -f "$best" ] || { echo "no $best: the arm's study has not finished" >&2; return 1; }
-  mkdir -p "$(dirname "$run")"
-  if ! finished "$run"; then
-    if [ -f "$run/run.json" ]; then
-      in_pin poet run "$(algorithm_of "$arm")" --out "$run" --resume --local --no-progress >> "$run.log" 2>&1 || return 1
-    else
-      in_pin poet run "$(algorithm_of "$arm")" --budget "$run_budget" --config "$best" --seed "$seed" --out "$run" --local \
-        --no-progress > "$run.log" 2>&1 || return 1
-    fi
-  fi
-  [ -f "$run/final_test.csv" ] || in_pin poet final-test "$run" --local >> "$run.log" 2>&1
+  pinned_train "$pin" "$run" "$(algorithm_of "$arm")" --budget "$run_budget" --config "$best" --seed "$seed" \
+    && pinned_final_test "$pin" "$run"
 }
 
 report() {

@@ -19,24 +19,11 @@ pin_of() {  # the worktree a variant runs from, made if it is not there
 variants=${VARIANTS:-"step_0.01 step_0.01_noise_0.02 fall_penalty_30 top_8 population_16 gru_16 gru_32 foot_contacts"}
 seeds=${SEEDS:-"0 1 2"}
 
-finished() { [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null) | grep -q "^all 1 run(s) finished"; }
-
 one() {  # train (or resume) and final-test one run
   local variant=$1 seed=$2 out=$root/results/student/quick/$1/seed_$2 pin
   pin=$(pin_of "$variant") || return 1
-  mkdir -p "$(dirname "$out")"
-  (
-    cd "$pin" && . .venv/bin/activate
-    if ! finished "$out"; then
-      if [ -f "$out/run.json" ]; then
-        poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1 || exit 1
-      else
-        poet run random --budget quick --config "$root/runs/student/$variant.json" --seed "$seed" --out "$out" \
-          --local --no-progress > "$out.log" 2>&1 || exit 1
-      fi
-    fi
-    [ -f "$out/final_test.csv" ] || poet final-test "$out" --local >> "$out.log" 2>&1
-  )
+  pinned_train "$pin" "$out" random --budget quick --config "$root/runs/student/$variant.json" --seed "$seed" \
+    && pinned_final_test "$pin" "$out"
 }
 
 case ${1:-} in

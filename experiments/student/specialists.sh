@@ -25,17 +25,6 @@ esac
 
 for level in $levels; do
   out=$dir/$level
-  mkdir -p "$(dirname "$out")"
-  (
-    cd "$pin" && . .venv/bin/activate
-    if ! (poet status "$out" 2>/dev/null | grep -q "^all 1 run(s) finished"); then
-      if [ -f "$out/run.json" ]; then
-        poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1 || exit 1
-      else
-        poet run random --budget quick --config "runs/student/specialists/${level}_config.json" --seed 0 \
-          "${init[@]}" --out "$out" --local --no-progress > "$out.log" 2>&1 || exit 1
-      fi
-    fi
-    [ -f "$out/final_test.csv" ] || poet final-test "$out" --local >> "$out.log" 2>&1
-  ) || echo "$(date -u +%FT%TZ) $level failed, see $out.log"
+  { pinned_train "$pin" "$out" random --budget quick --config "runs/student/specialists/${level}_config.json" --seed 0 \
+      "${init[@]}" && pinned_final_test "$pin" "$out"; } || echo "$(date -u +%FT%TZ) $level failed, see $out.log"
 done

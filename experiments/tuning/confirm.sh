@@ -42,30 +42,21 @@ run_dir() {  # where config (baseline or NNNN) runs at seed S
   else echo "$root/results/tuning/learner_confirm/trial_$1/seed_$2"; fi
 }
 
-finished() { [ -f "$1/run.json" ] && (cd "$pin" && . .venv/bin/activate && poet status "$1" 2>/dev/null | grep -q "^all 1 run(s) finished"); }
-
 one() {  # config (baseline or NNNN) at seed S: trained or resumed
   local config=$1 seed=$2 out file
   out=$(run_dir "$config" "$seed")
   if [ "$config" = baseline ]; then file=$root/runs/student/validation_sets.json; else file=$study/trials/$config.json; fi
-  mkdir -p "$(dirname "$out")"
-  finished "$out" && return 0
-  (cd "$pin" && . .venv/bin/activate
-   if [ -f "$out/run.json" ]; then
-     poet run random --out "$out" --resume --local --no-progress >> "$out.log" 2>&1
-   else
-     poet run random --budget quick --config "$file" --seed "$seed" --out "$out" --local --no-progress > "$out.log" 2>&1
-   fi)
+  pinned_train "$pin" "$out" random --budget quick --config "$file" --seed "$seed"
 }
 
 all_finished() {  # every confirmation run there is to make has finished
   local config seed out
   for config in baseline $(top_trials); do
-    for seed in $seeds; do finished "$(run_dir "$config" "$seed")" || return 1; done
+    for seed in $seeds; do run_finished "$pin" "$(run_dir "$config" "$seed")" || return 1; done
   done
   for out in "$root"/results/tuning/learner_confirm/trial_*/seed_*/; do
     [ -d "$out" ] || continue
-    finished "$out" || return 1
+    run_finished "$pin" "$out" || return 1
   done
 }
 
