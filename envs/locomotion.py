@@ -4,7 +4,8 @@
 
 Action space: ``Box(-1, 1, (16,))``.  Values 0-11 are foot-position residuals
 per leg (FR, FL, RR, RL) and axis (x, y, z), scaled to +-0.12 m in x and
-+-0.10 m in y and z and added to the trajectory generators' targets; values
++-0.10 m in y and z and added to the trajectory generators' targets (each foot
+under its hip, or ``stance_widening`` m further out sideways; default 0); values
 12-15 are per-leg frequency offsets scaled to +-0.5 Hz around 1.25 Hz.
 Out-of-range values are clipped; a NaN or inf action ends the episode as a
 fall with zero reward.
@@ -139,7 +140,7 @@ from envs.observation import (
     observation_version_of,
     wrap_angle,
 )
-from envs.pmtg import NOMINAL_FEET, TrajectoryGenerators
+from envs.pmtg import TrajectoryGenerators
 from envs.portable_math import rotate_transposed
 from envs.rewards import REWARDS
 from terrains import CELL_SIZE, COLS, FLAT, ROWS, TerrainCache, validate_encoding
@@ -185,6 +186,7 @@ class A1TerrainEnv(gymnasium.Env):
         max_turn_rate: float = 0.5,
         max_steps: int = a1.EPISODE_STEPS,
         foot_contacts: bool = False,
+        stance_widening: float = 0.0,
         terrain_cache_size: int = 64,
         render_mode: str | None = None,
     ):
@@ -227,7 +229,8 @@ class A1TerrainEnv(gymnasium.Env):
 
         self.terrain_cache = TerrainCache(capacity=terrain_cache_size)
         self.dt = 1.0 / a1.POLICY_HZ
-        self.tg = TrajectoryGenerators(self.dt)
+        self.stance_widening = stance_widening
+        self._make_generators()
         self._build_simulation()
         self._terrain_key = None
         self._heights = None
@@ -238,7 +241,7 @@ class A1TerrainEnv(gymnasium.Env):
         "push_force", "push_time", "push_direction", "strong_push_probability",
         "strong_push_force", "payload", "target_heading", "start_yaw_range", "heading_gain",
         "max_yaw_rate_command", "yaw_rate_command", "turn_probability", "loop_probability", "max_turn_rate",
-        "max_steps", "foot_contacts",
+        "max_steps", "foot_contacts", "stance_widening",
     )
 
     def _set_observation_space(self) -> None:
@@ -247,6 +250,15 @@ class A1TerrainEnv(gymnasium.Env):
             # Rebuilt only on a change: ``configure`` runs before every worker episode.
             self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (size,), dtype=np.float32)
             self.observation_version = observation_version_of(size)
+
+    def _make_generators(self) -> None:
+        try:
+            self.tg = TrajectoryGenerators(self.dt, stance_widening=self.stance_widening)
+        except (TypeError, ValueError) as error:
+            if hasattr(self, "tg"):  # a configure() that fails changes nothing
+                self.stance_widening = self.tg.stance_widening
+            raise EnvSettingsError(str(error)) from None
+        self.stance_widening = self.tg.stance_widening
 
     def _check_commands(self) -> None:
         check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,
@@ -281,6 +293,9 @@ class A1TerrainEnv(gymnasium.Env):
             setattr(self, name, float(getattr(self, name)))
         self.foot_contacts = bool(self.foot_contacts)
         self._set_observation_space()
+        if self.stance_widening != self.tg.stance_widening:
+            self._make_generators()
+            self.nominal_angles = inverse_kinematics(self.tg.nominal).ravel()
         self._check_commands()
 
     # ----------------------------------------------------------------- set-up
@@ -317,7 +332,7 @@ class A1TerrainEnv(gymnasium.Env):
         )
         self.base_mass = c.getDynamicsInfo(self.robot, -1)[0]
         self._cid = c._client  # raw pybullet calls in the hot loop skip bullet_client's per-call wrapper
-        self.nominal_angles = inverse_kinematics(NOMINAL_FEET).ravel()
+        self.nominal_angles = inverse_kinematics(self.tg.nominal).ravel()
         self._state_id = None
 
     def set_terrain(self, encoding, seed: int) -> None:
@@ -425,7 +440,7 @@ class A1TerrainEnv(gymnasium.Env):
         self.physics_step_count = 0
         self.start_position = np.array(start)
         self._previous_position = np.array(start)
-        self._targets = (NOMINAL_FEET, NOMINAL_FEET, NOMINAL_FEET)  # this and the two previous foot targets
+        self._targets = (self.tg.nominal,) * 3  # this and the two previous foot targets
         self.fell = False
         self.kicked = False  # the strong push has come (a level's score leaves such episodes out)
         self.yaw, self._path_distance = self.start_yaw, 0.0

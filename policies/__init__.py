@@ -1,6 +1,6 @@
 """Policy networks and policy files."""
 
-from policies.files import PolicyFileError, atomic_save_npz, load_policy, save_policy
+from policies.files import PolicyFileError, atomic_save_npz, env_settings_of, load_policy, save_policy
 from policies.network import (
     NUM_PARAMETERS,
     POLICY_LAYOUT,
@@ -34,6 +34,7 @@ __all__ = [
     "RunningStats",
     "add_foot_contacts",
     "atomic_save_npz",
+    "env_settings_of",
     "grow_hidden",
     "input_column",
     "load_policy",

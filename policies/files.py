@@ -4,7 +4,8 @@ Arrays: ``params`` (as many as the GRU's hidden size and the observation's size 
 8 units on 43 values), ``obs_count`` (), ``obs_mean`` (O,), ``obs_m2`` (O,) for an observation of O values
 (43, or 47 with foot contacts: the metadata's ``observation_version`` says which), and ``metadata``: a JSON string with the parameter layout,
 the observation layout version, the training config and seed, and the
-project version.
+project version; and ``stance_widening`` (m) for a policy trained with its feet further out than under the
+hips (``envs.pmtg.nominal_feet``), which every evaluation of it must use (``env_settings_of``).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from envs.observation import (
     observation_size_of,
     observation_version_of,
 )
+from envs.pmtg import MAX_STANCE_WIDENING
 from policies.network import hidden_size_of, layout_as_json
 from policies.normalizer import RunningStats
 
@@ -91,6 +93,17 @@ def save_policy(path, params: np.ndarray, stats: RunningStats, metadata: dict) -
     )
 
 
+def controller_metadata(stance_widening: float) -> dict:
+    """The controller's settings as a policy file's metadata records them: nothing for the default stance."""
+    return {"stance_widening": float(stance_widening)} if stance_widening else {}
+
+
+def env_settings_of(metadata: dict) -> dict:
+    """The env settings a policy (its ``load_policy`` metadata) was trained with, to evaluate it with: a
+    ``GRUPolicy``'s ``env_settings``."""
+    return {"stance_widening": float(metadata.get("stance_widening", 0.0))}
+
+
 def load_policy(path, *, observation_version: str | None = None) -> tuple[np.ndarray, RunningStats, dict]:
     """Read a policy file: (params, observation statistics, metadata); PolicyFileError if it is not usable.
 
@@ -138,6 +151,10 @@ def load_policy(path, *, observation_version: str | None = None) -> tuple[np.nda
         raise PolicyFileError(f"policy file {path} has arrays of the wrong shape")
     if not (np.all(np.isfinite(params)) and np.all(np.isfinite(arrays["obs_mean"])) and np.all(np.isfinite(arrays["obs_m2"]))):
         raise PolicyFileError(f"policy file {path} holds non-finite numbers")
+    widening = metadata.get("stance_widening", 0.0)
+    if isinstance(widening, bool) or not isinstance(widening, (int, float)) or not abs(widening) <= MAX_STANCE_WIDENING:
+        raise PolicyFileError(f"policy file {path} has stance_widening {widening!r}: not a number in "
+                              f"[-{MAX_STANCE_WIDENING}, {MAX_STANCE_WIDENING}] m")
     stats = RunningStats(size, float(arrays["obs_count"]), arrays["obs_mean"], arrays["obs_m2"])
     return params.astype(np.float64), stats, metadata
 

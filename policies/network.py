@@ -191,15 +191,17 @@ class GRUPolicy:
     """Acts from raw observations: normalise, GRU over the proprioceptive part, MLP.
 
     ``params`` (num_parameters(H, O),) and a normaliser with ``normalize(obs)`` and ``mean`` (O,): the
-    observation size O is the normaliser's, and ``observation_size`` tells ``run_episode`` what the env gives.
+    observation size O is the normaliser's, and ``observation_size`` tells ``run_episode`` what the env gives;
+    ``env_settings`` (``policies.files.env_settings_of`` a policy file's metadata) what else it must set.
     Call ``reset()`` at every episode start (zeroes the GRU state).  Every
     dot product adds its terms first to last, with no fused multiply-add, and
     tanh and exp are the C library's: an action has the same bits on every
     CPU (``policies/_forward.c``, or ``envs.portable_math`` without it).
     """
 
-    def __init__(self, params: np.ndarray, normalizer, *, compiled: bool = True):
+    def __init__(self, params: np.ndarray, normalizer, *, compiled: bool = True, env_settings: dict | None = None):
         self.observation_size = normalizer.mean.size  # what it reads: 43 values, or 47 with foot contacts
+        self.env_settings = dict(env_settings or {})  # the controller it was trained with (policies.files)
         weights = unflatten(params, self.observation_size)
         self.hidden_size = hidden_size = weights["gru_hidden"].shape[1]
         self.normalizer = normalizer

@@ -19,7 +19,7 @@ def cmd_robustness(args) -> int:
         write_rows,
     )
     from poet.records.rundir import project_path
-    from policies.files import load_policy
+    from policies.files import env_settings_of, load_policy
 
     tests = [t.strip() for t in args.tests.split(",") if t.strip()]
     levels = {}
@@ -35,10 +35,11 @@ def cmd_robustness(args) -> int:
             raise UserError(str(error) if "level" in str(error) else f"--levels {text!r}: give TEST=v1,v2,...") from None
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
-    policies = []
+    policies, env_settings = [], []
     for path, label in zip(args.policy, policy_labels(args.policy)):
-        params, stats, _ = load_policy(path)
+        params, stats, metadata = load_policy(path)
         policies.append((label, params, stats))
+        env_settings.append(env_settings_of(metadata))
     out = Path(args.out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise UserError(f"{out} is not empty; give a new --out")
@@ -46,7 +47,8 @@ def cmd_robustness(args) -> int:
 
     pool = make_pool(workers=args.workers, address=args.address, local=args.local)
     try:
-        rows = run_suite(pool, policies, levels=levels, episodes=args.episodes, seed=args.seed)
+        rows = run_suite(pool, policies, levels=levels, episodes=args.episodes, seed=args.seed,
+                         env_settings=env_settings)
     finally:
         pool.close()
     out.mkdir(parents=True, exist_ok=True)

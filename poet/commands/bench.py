@@ -307,10 +307,10 @@ def bench_gait(policy_path, *, episodes: int = 5, seed: int = 0, skip_s: float =
     from envs import A1TerrainEnv
     from envs.a1 import POLICY_HZ
     from poet.learner.rollout import run_episode
-    from policies import GRUPolicy, Normalizer, load_policy
+    from policies import GRUPolicy, Normalizer, env_settings_of, load_policy
 
-    params, stats, _ = load_policy(policy_path)
-    policy = GRUPolicy(params, Normalizer(stats))
+    params, stats, metadata = load_policy(policy_path)
+    policy = GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(metadata))
     env = A1TerrainEnv(randomize_friction=True)
     skip, cycle = int(skip_s * POLICY_HZ), int(0.8 * POLICY_HZ)
     pitch_std, max_pitch, max_roll, air, apex, power, speed = [], [], [], [], [], [], []

@@ -11,7 +11,7 @@ from envs import A1TerrainEnv
 from envs.commands import HEADING_GAIN
 from poet.learner.rollout import run_episode
 from poet.records.config import ConfigError
-from policies.files import load_policy
+from policies.files import env_settings_of, load_policy
 from policies.network import GRUPolicy
 from policies.normalizer import Normalizer
 
@@ -57,7 +57,7 @@ def evaluate_policy_file(
     if heading_gain > 0 and yaw_rate != 0:
         raise ConfigError("a constant yaw-rate command needs the heading loop off (heading gain 0)")
     params, stats, metadata = load_policy(policy_path)
-    policy = GRUPolicy(params, Normalizer(stats))
+    policy = GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(metadata))
     env = A1TerrainEnv(
         random_pushes=pushes,
         randomize_friction=friction is None,

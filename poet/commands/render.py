@@ -7,7 +7,7 @@ from pathlib import Path
 from envs import A1TerrainEnv
 from poet.learner.rollout import run_episode
 from poet.records.config import ConfigError
-from policies.files import load_policy
+from policies.files import env_settings_of, load_policy
 from policies.network import GRUPolicy
 from policies.normalizer import Normalizer
 
@@ -33,8 +33,8 @@ def render_gif(policy_path, encoding, out_path, *, seed: int = 0, terrain_seed: 
     out_path = Path(out_path)
     if out_path.suffix.lower() != ".gif":
         raise ConfigError(f"--out must name a .gif file, got {out_path}")
-    params, stats, _ = load_policy(policy_path)
-    policy = GRUPolicy(params, Normalizer(stats))
+    params, stats, metadata = load_policy(policy_path)
+    policy = GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(metadata))
     every = max(1, round(STEPS_PER_SECOND / fps))
     height = width * 3 // 4
     frames = []

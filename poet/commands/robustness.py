@@ -130,16 +130,18 @@ def episode_draws(seed: int, episodes: int) -> list[dict]:
 
 
 def run_suite(pool, policies: list[tuple[str, np.ndarray, object]], *, levels: dict, episodes: int = 10,
-              seed: int = 0) -> list[dict]:
-    """Rows (dicts of ``ROW_COLUMNS``) of every policy ((label, params (9272,), stats)) on every case."""
+              seed: int = 0, env_settings: list[dict] | None = None) -> list[dict]:
+    """Rows (dicts of ``ROW_COLUMNS``) of every policy ((label, params (9272,), stats)) on every case;
+    ``env_settings``, one dict per policy, the controller each was trained with (``policies.env_settings_of``)."""
     draws = episode_draws(seed, episodes)
     base = {"random_pushes": False, "randomize_friction": True, "strong_push_probability": 0.0, "payload": 0.0,
             "start_yaw_range": 0.0, "push_force": None, "push_time": None}
     specs, labels = [], []
     for p, (label, _, _) in enumerate(policies):
+        own = env_settings[p] if env_settings else {}
         for case in cases(levels):
             for episode, draw in enumerate(draws):
-                settings = {**base, **case.settings}
+                settings = {**base, **own, **case.settings}
                 if case.test == "push" and case.level > 0:
                     settings.update(push_force=case.level, push_time=draw["push_time"],
                                     push_direction=draw["push_direction"])

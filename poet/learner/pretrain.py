@@ -44,7 +44,7 @@ from poet.records.rundir import (
     write_checkpoint,
     write_run_json,
 )
-from policies.files import load_policy, save_policy
+from policies.files import controller_metadata, load_policy, save_policy
 from policies.network import HIDDEN_SIZE, num_parameters
 from policies.normalizer import RunningStats
 from terrains import FLAT
@@ -161,7 +161,8 @@ class Pretraining:
                 "strong_push_probability": self.config.strong_push_probability,
                 "strong_push_force": self.config.strong_push_force, "start_yaw_range": self.config.start_yaw_range,
                 "heading_gain": self.config.heading_gain, "turn_probability": self.config.turn_probability,
-                "loop_probability": self.config.loop_probability, "max_turn_rate": self.config.max_turn_rate}
+                "loop_probability": self.config.loop_probability, "max_turn_rate": self.config.max_turn_rate,
+                "stance_widening": self.config.stance_widening}
 
     def _start_fresh(self, pool) -> dict:
         write_run_json(self.out, {"config": to_dict(self.config), "seed": self.seed,
@@ -210,7 +211,8 @@ class Pretraining:
 
     def _policy_metadata(self, state: dict, kind: str) -> dict:
         metadata = {"kind": kind, "config": to_dict(self.config), "seed": self.seed, "iteration": state["iteration"],
-                    "env_steps": state["env_steps"], "trained_by": "poet pretrain"}
+                    "env_steps": state["env_steps"], "trained_by": "poet pretrain",
+                    **controller_metadata(self.config.stance_widening)}
         if self.init_policy_metadata is not None:
             metadata["init_policy"] = self.init_policy_metadata
         return metadata
@@ -236,7 +238,7 @@ class Pretraining:
             pair = Pair(state["params"], state["stats"], FLAT, 0, self._settings(iteration), self.shaping)
             update = ars_iteration(pool, [pair], config=self.ars, run_seed=self.seed, iteration=iteration)[0]
             evaluation_settings = {"random_pushes": False, "randomize_friction": True, "max_steps": config.episode_steps,
-                                   "heading_gain": config.heading_gain}
+                                   "heading_gain": config.heading_gain, "stance_widening": config.stance_widening}
             turns = [rate for rate in (config.eval_turn_rate, -config.eval_turn_rate) if config.eval_turn_rate > 0]
             outcomes = evaluate_policies(
                 pool, [update.params], [update.stats],

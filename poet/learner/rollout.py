@@ -126,11 +126,14 @@ def run_episode(
     if given, is called after every step (to measure the gait, for example).  With ``frames_dir``,
     writes every ``frame_every``-th frame there as ``frame_NNNN.png``.  A policy with an
     ``observation_size`` (a ``GRUPolicy``: 43, or 47 with foot contacts) switches the env's ``foot_contacts``
-    to give it what it reads, so that no caller can pair a policy with the wrong observation.
+    to give it what it reads, and applies its ``env_settings`` (a policy file's controller: the stance), so
+    that no caller can pair a policy with the wrong observation or controller.
     """
     wanted = getattr(policy, "observation_size", None)
     if wanted is not None and env.observation_space.shape != (wanted,):
         env.configure(foot_contacts=wanted == observation_size(True))
+    if getattr(policy, "env_settings", None):
+        env.configure(**policy.env_settings)
     observation, info = env.reset(seed=seed, options=options)
     policy.reset()
     total, tilt, heading_cost, max_heading, parts = 0.0, 0.0, 0.0, 0.0, {}

@@ -11,6 +11,7 @@ import numpy as np
 
 from envs.commands import HEADING_GAIN
 from envs.observation import observation_size
+from envs.pmtg import nominal_feet
 from poet.learner.ars import ARSConfig
 from poet.learner.rollout import Shaping
 from policies.network import MAX_HIDDEN_SIZE, add_foot_contacts, grow_hidden, hidden_size_of
@@ -46,6 +47,9 @@ class TrainingSettings:
     # Foot contacts in the observation (envs.observation: four more values, read by the MLP); an init policy
     # without them gets their inputs with zero weights (policies.network.add_foot_contacts: the same gait).
     foot_contacts: bool = False
+    # Each foot's nominal position this far further out sideways (m; envs.pmtg.nominal_feet), in training and
+    # evaluation; written into the policies trained so, which every evaluation of them then uses.
+    stance_widening: float = 0.0
 
     def check_training_settings(self) -> None:
         """ValueError (one line) for a shared setting out of its range."""
@@ -57,6 +61,7 @@ class TrainingSettings:
             raise ValueError("heading_gain, heading_weight and tracking_weight must be at least 0")
         if self.eval_episodes < 1 or self.episode_steps < 1:
             raise ValueError("eval_episodes and episode_steps must be at least 1")
+        nominal_feet(self.stance_widening)  # its own ValueError out of range
         if not 0 <= self.hidden_size <= MAX_HIDDEN_SIZE:
             raise ValueError(f"hidden_size must be 0 (the init policy's) or 1 to {MAX_HIDDEN_SIZE}")
 

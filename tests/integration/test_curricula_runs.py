@@ -34,7 +34,8 @@ VARIANTS = {"random-on-the-hard-region": ("random", {"random": {"region": "hard"
             "plr-training-on-new-levels": ("plr", {"plr": {"buffer_size": 3, "new_levels_train": True}}),
             "accel-training-on-new-levels": ("accel", {"accel": {"buffer_size": 3, "new_levels_train": True}}),
             "random-with-a-grown-gru": ("random", {"hidden_size": 16}),
-            "random-with-foot-contacts": ("random", {"foot_contacts": True})}
+            "random-with-foot-contacts": ("random", {"foot_contacts": True}),
+            "random-with-a-wider-stance": ("random", {"stance_widening": 0.02})}
 
 
 @pytest.fixture
@@ -508,6 +509,19 @@ def test_a_variant_runs_and_a_killed_run_resumes_to_the_same_run(tmp_path, varia
         budget = [r for r in rows(whole / "test.csv") if r["iteration"] == rows(whole / "final_test.csv")[0]["iteration"]]
         assert budget and all(again[r["test_set"], r["terrain"], r["terrain_seed"], r["episode"]] == r["distance_m"]
                               for r in budget)
+    if "stance_widening" in section:  # the agents say their stance, and every later episode of them stands so
+        from poet.commands.evaluate import evaluate_policy_file
+        from policies import load_policy, save_policy
+
+        agent = whole / "agents" / "generalist.npz"
+        params, stats, metadata = load_policy(agent)
+        assert metadata["stance_widening"] == 0.02
+        assert json.loads((whole / "run.json").read_text())["config"]["stance_widening"] == 0.02
+        save_policy(tmp_path / "as_if_narrow.npz", params, stats, {})  # the same weights, the default stance
+        terrain = [{"name": "rough", "encoding": [0.5, 0.5, 0.3, 0.4, 0.4, 0.5, 0.2, 0.5], "seed": 0}]
+        wide, narrow = (evaluate_policy_file(path, terrain, episodes=2)["episodes"]
+                        for path in (agent, tmp_path / "as_if_narrow.npz"))
+        assert [e["distance_m"] for e in wide] != [e["distance_m"] for e in narrow]  # evaluate read the stance
 
 
 def test_an_init_policy_that_reads_foot_contacts_needs_the_setting_and_is_refused_without_it(tmp_path):

@@ -109,3 +109,14 @@ def test_a_state_that_cannot_round_trip_is_refused_at_registration_naming_the_fi
     fine = dataclasses.make_dataclass("State", [("agents", list[Agent]), ("best", dict[str, float]),
                                                 ("last", tuple[int, ...]), ("cell", int | None), ("pair", tuple[int, str])])
     check_state_type(fine)  # every documented type passes
+
+
+def test_the_stance_widening_reaches_training_and_evaluation_and_a_bad_one_is_refused():
+    config, _ = resolve("smoke", {"stance_widening": 0.01}, algorithms=("random",))
+    assert config.training_settings()["stance_widening"] == config.evaluation_settings()["stance_widening"] == 0.01
+    assert resolve("smoke", {}, algorithms=("random",))[0].evaluation_settings()["stance_widening"] == 0.0
+    for bad in (0.2, "wide"):
+        with pytest.raises(ConfigError, match="stance_widening"):
+            resolve("smoke", {"stance_widening": bad}, algorithms=("random",))
+    with pytest.raises(ValueError, match="stance_widening"):
+        PretrainConfig(stance_widening=-0.3)

@@ -64,6 +64,33 @@ def test_foot_contacts_follow_the_other_values_and_change_none_of_them():
     touching.close()
 
 
+def test_a_wider_stance_moves_every_foot_out_alone_and_a_bad_one_changes_nothing():
+    from envs import EnvSettingsError
+    from envs.pmtg import NOMINAL_FEET, nominal_feet
+
+    wide = nominal_feet(0.02)
+    np.testing.assert_array_equal(nominal_feet(0.0), NOMINAL_FEET)
+    np.testing.assert_allclose(np.abs(wide[:, 1]) - np.abs(NOMINAL_FEET[:, 1]), 0.02)  # out, on both sides
+    np.testing.assert_array_equal(wide[:, [0, 2]], NOMINAL_FEET[:, [0, 2]])
+    plain, widened = A1TerrainEnv(encoding=ROUGH), A1TerrainEnv(encoding=ROUGH)
+    widened.configure(stance_widening=0.02)
+    narrow, wider = rollout_observations(plain, 3), rollout_observations(widened, 3)
+    assert not np.array_equal(narrow[0], wider[0])  # it stands on other joint angles from the start
+    built = A1TerrainEnv(encoding=ROUGH, stance_widening=0.02)
+    np.testing.assert_array_equal(rollout_observations(built, 3), wider)
+    for bad in (0.2, float("nan"), "wide", True):
+        with pytest.raises(EnvSettingsError, match="stance_widening must be a number"):
+            widened.configure(stance_widening=bad)
+        assert widened.stance_widening == 0.02
+    np.testing.assert_array_equal(rollout_observations(widened, 3), wider)
+    widened.configure(stance_widening=0.0)
+    np.testing.assert_array_equal(rollout_observations(widened, 3), narrow)
+    with pytest.raises(EnvSettingsError, match="stance_widening"):
+        A1TerrainEnv(stance_widening=-0.06)
+    for env in (plain, widened, built):
+        env.close()
+
+
 def test_registered_with_gymnasium():
     import gymnasium
 

@@ -229,6 +229,34 @@ def test_a_policy_file_with_foot_contacts_round_trips_and_says_its_layout(tmp_pa
         load_policy(tmp_path / "contacts.npz")  # 43 values' layout does not fit its parameters
 
 
+def test_a_policy_trained_with_a_wider_stance_says_so_and_every_episode_of_it_stands_so(tmp_path):
+    from envs import A1TerrainEnv
+    from policies.files import controller_metadata, env_settings_of
+
+    params, stats, _ = load_policy(PRETRAINED_FLAT)
+    save_policy(tmp_path / "wide.npz", params, stats, controller_metadata(0.02))
+    save_policy(tmp_path / "plain.npz", params, stats, controller_metadata(0.0))
+    plain_metadata, wide_metadata = load_policy(tmp_path / "plain.npz")[2], load_policy(tmp_path / "wide.npz")[2]
+    assert "stance_widening" not in plain_metadata  # a default policy's file is as before
+    assert env_settings_of(plain_metadata) == {"stance_widening": 0.0}
+    assert env_settings_of(wide_metadata) == {"stance_widening": 0.02}
+    env = A1TerrainEnv(max_steps=60)  # the default stance, until a policy says otherwise
+    from_file = run_episode(env, GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(wide_metadata)),
+                            seed=1, keep_observations=True)
+    assert env.stance_widening == 0.02
+    direct = run_episode(A1TerrainEnv(max_steps=60, stance_widening=0.02), GRUPolicy(params, Normalizer(stats)),
+                         seed=1, keep_observations=True)
+    np.testing.assert_array_equal(from_file.observations, direct.observations)
+    narrow = run_episode(env, GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(plain_metadata)),
+                         seed=1, keep_observations=True)
+    assert env.stance_widening == 0.0 and not np.array_equal(narrow.observations, direct.observations)
+    env.close()
+    for bad in (0.2, "wide", True, None):
+        save_policy(tmp_path / "bad.npz", params, stats, {"stance_widening": bad})
+        with pytest.raises(PolicyFileError, match="has stance_widening"):
+            load_policy(tmp_path / "bad.npz")
+
+
 def test_a_json_string_is_stored_compressed_not_four_bytes_a_character(tmp_path):
     # numpy keeps a str array as UTF-32; a checkpoint's archive document is hundreds of kB of JSON
     document = json.dumps({"archive": [{"encoding": [0.123456789] * 8, "status": "retired"}] * 2000})

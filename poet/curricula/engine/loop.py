@@ -68,7 +68,7 @@ from poet.records.rundir import (
 )
 from poet.records.scores import TEST_COLUMNS, test_scalars
 from policies import PRETRAINED_FLAT
-from policies.files import PolicyFileError, load_policy, save_policy
+from policies.files import PolicyFileError, controller_metadata, load_policy, save_policy
 from terrains import load_encodings
 from terrains.test_set import BROAD_TEST_SET, DEFAULT_TEST_SET, set_file
 
@@ -264,7 +264,8 @@ class CurriculumRun:
         save_policy(folder / f"{agent.name}.npz", agent.params, agent.stats, {
             "kind": "curriculum agent", "trained_by": f"poet run {self.algorithm.name}", "seed": self.seed,
             "budget": self.budget_name, "iteration": iteration, "env_steps": env_steps,
-            "origin": agent.origin, "init_policy": self.init_metadata})
+            "origin": agent.origin, "init_policy": self.init_metadata,
+            **controller_metadata(self.config.stance_widening)})
 
     def _budget_test(self, pool, state: LoopState, iteration: int, env_steps: int, agents: list[Agent]) -> None:
         """Both test sets whole for the agents of the last iteration that ended within the budget.

@@ -87,13 +87,14 @@ class CurriculumConfig(TrainingSettings):
         return {"reward": self.reward, "random_pushes": self.random_pushes, "push_std": self.push_std,
                 "randomize_friction": self.randomize_friction, "strong_push_probability": self.strong_push_probability,
                 "strong_push_force": self.strong_push_force, "start_yaw_range": self.start_yaw_range,
-                "heading_gain": self.heading_gain, "max_steps": self.episode_steps}
+                "heading_gain": self.heading_gain, "max_steps": self.episode_steps,
+                "stance_widening": self.stance_widening}
 
     def evaluation_settings(self) -> dict:
         """Evaluation, criterion, transfers and the test set: no pushes, facing the target, random friction."""
         return {"reward": self.reward, "random_pushes": False, "randomize_friction": True,
                 "strong_push_probability": 0.0, "start_yaw_range": 0.0, "heading_gain": self.heading_gain,
-                "max_steps": self.episode_steps}
+                "max_steps": self.episode_steps, "stance_widening": self.stance_widening}
 
 
 def resolve(budget: str, overrides: dict | None = None, algorithms=None) -> tuple[CurriculumConfig, dict]:
