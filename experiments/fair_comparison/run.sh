@@ -66,6 +66,13 @@ study = optuna.load_study(study_name="poet-tune", storage=f"sqlite:///{sys.argv[
 finished = [t for t in study.get_trials(deepcopy=False) if t.state.is_finished() and not t.user_attrs.get("cut_short")]
 sys.exit(0 if len(finished) >= 60 else 1)
 DONE
+  # The stance's width (results/student/quick/stance_*) was measured after the study began: the student waits
+  # for those runs' final tests, and takes the stance by hand if it won (README says so).
+  local variant seed
+  for variant in stance_1cm stance_2cm; do for seed in 0 1 2; do
+    [ -f "$root/results/student/quick/$variant/seed_$seed/final_test.csv" ] \
+      || { echo "the stance's runs ($variant, seed $seed) are not final-tested yet: no student yet" >&2; return 1; }
+  done; done
   [ -f "$out/student.json" ] && { echo "$out/student.json exists: edit it by hand" >&2; return 1; }
   [ -f "$root/results/tuning/confirm.csv" ] \
     || { echo "no results/tuning/confirm.csv: run experiments/tuning/confirm.sh first" >&2; return 1; }
