@@ -5,6 +5,14 @@
 root=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel) || exit 1
 
 pinned_worktree() {
+  local dir=$2
+  [ -f "$dir/.venv/poet-installed" ] && return 0
+  mkdir -p "$(dirname "$dir")"
+  # One maker at a time: two lanes started together both find no worktree and would both make it.
+  ( flock 9 && make_pinned_worktree "$1" "$dir" ) 9> "$dir.lock"
+}
+
+make_pinned_worktree() {
   local commit=$1 dir=$2 done=$2/.venv/poet-installed
   [ -f "$done" ] && return 0
   if [ ! -d "$dir" ]; then
