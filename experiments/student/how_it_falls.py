@@ -1,7 +1,8 @@
 """How the student falls on bumpy ground (issue 52's falls goal): over, sideways or on its nose, and on what
 slope of the ground under it.
 
-    python experiments/student/how_it_falls.py POLICY.npz [--episodes N] [--widen M] > results/student/FILE.csv
+    python experiments/student/how_it_falls.py POLICY.npz [--episodes N] [--widen M] \
+        > results/student/how_it_falls/AGENT_widen_M.csv 2> results/student/how_it_falls/AGENT_widen_M.txt
 
 The policy walks N (default 5) episodes on each of 4 terrain seeds of the hand-made set's bumpy
 terrains (hills, steep_hills, rough_mix) and of the broad set's terrains whose hills amplitude (encoding value
