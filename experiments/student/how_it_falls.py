@@ -1,7 +1,7 @@
 """How the student falls on bumpy ground (issue 52's falls goal): over, sideways or on its nose, and on what
 slope of the ground under it.
 
-    python experiments/student/how_it_falls.py POLICY.npz [--episodes N] [--widen M] \
+    python experiments/student/how_it_falls.py POLICY.npz [--episodes N] [--widen M] [--hard] \
         > results/student/how_it_falls/AGENT_widen_M.csv 2> results/student/how_it_falls/AGENT_widen_M.txt
 
 The policy walks N (default 5) episodes on each of 4 terrain seeds of the hand-made set's bumpy
@@ -12,6 +12,7 @@ PyBullet pitch is nose down), and the ground's own pitch and roll under the base
 0.2 m ahead of and behind, left and right of it, in the world frame: the heading loop keeps the robot along +x),
 as a mean over the last 0.5 s before the fall and at the step before it; and how long the body had leaned
 more than 0.3 rad that way when it fell (lean_s: time a policy had to catch it). A summary to stderr.
+With --hard, the hard set's 24 levels instead (its success beside: upright and at least 1 m).
 With --widen M, every foot's target is M metres further out sideways than the policy asks (its y residual
 shifted, then clipped to the residual's range as the env clips it): would a wider stance alone roll less?
 """
@@ -28,10 +29,11 @@ from envs import A1TerrainEnv  # noqa: E402
 from envs.a1 import LEG_SIDE  # noqa: E402
 from envs.pmtg import RESIDUAL_SCALE  # noqa: E402
 from poet.learner.rollout import run_episode  # noqa: E402
+from poet.records.scores import success  # noqa: E402
 from policies.files import env_settings_of, load_policy  # noqa: E402
 from policies.network import GRUPolicy  # noqa: E402
 from policies.normalizer import Normalizer  # noqa: E402
-from terrains import broad_test_set, default_test_set  # noqa: E402
+from terrains import broad_test_set, default_test_set, named_test_set  # noqa: E402
 
 HALF_BASE_M, TERRAIN_SEEDS, LOOKBACK_STEPS = 0.2, 4, 30
 LEAN_RAD = 0.3  # a tilt the gait does not reach on its own: where a fall's lean begins
@@ -81,14 +83,17 @@ def lean_seconds(angle: np.ndarray, dt: float) -> float:
     return (len(angle) - 1 - (upright[-1] if len(upright) else -1)) * dt
 
 
-def main(policy_path: str, episodes: int, widen: float) -> None:
+def main(policy_path: str, episodes: int, widen: float, hard: bool) -> None:
     params, stats, metadata = load_policy(policy_path)
     policy = GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(metadata))
     if widen:
         policy = Widened(policy, widen)
     env = A1TerrainEnv(randomize_friction=True)
-    terrains = [("handmade", t) for t in default_test_set() if t["name"] in BUMPY]
-    terrains += [("broad", t) for t in broad_test_set() if t["encoding"][4] > 0.5]
+    if hard:
+        terrains = [("hard", t) for t in named_test_set("hard")]
+    else:
+        terrains = [("handmade", t) for t in default_test_set() if t["name"] in BUMPY]
+        terrains += [("broad", t) for t in broad_test_set() if t["encoding"][4] > 0.5]
     falls, counts = [], []
     try:
         for set_name, terrain in terrains:
@@ -122,8 +127,9 @@ def main(policy_path: str, episodes: int, widen: float) -> None:
     table = pd.DataFrame(falls)
     table.to_csv(sys.stdout, index=False)
     counts = pd.DataFrame(counts)
+    counts["success"] = success(counts["distance_m"], counts["fell"])
     print(f"{len(table)} falls in {len(counts)} episodes", file=sys.stderr)
-    print(counts.groupby("set")[["fell", "distance_m"]].mean().round(3).to_string(), file=sys.stderr)
+    print(counts.groupby("set")[["fell", "distance_m", "success"]].mean().round(3).to_string(), file=sys.stderr)
     if len(table):
         print(table["over"].value_counts().to_string(), file=sys.stderr)
         sizes = table.filter(like="_recent").abs().assign(over=table["over"], step=table["step"], lean_s=table["lean_s"])
@@ -136,5 +142,6 @@ if __name__ == "__main__":
     parser.add_argument("policy")
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--widen", type=float, default=0.0)
+    parser.add_argument("--hard", action="store_true")
     args = parser.parse_args()
-    main(args.policy, args.episodes, args.widen)
+    main(args.policy, args.episodes, args.widen, args.hard)
