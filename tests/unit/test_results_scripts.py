@@ -119,3 +119,28 @@ def test_hard_comparison_push_falls_sums_each_arm_and_band():
     assert table.loc[("one push, 3000-6000 N", "levels")].to_dict() == {
         "policies": 1, "episodes": 2, "falls": 2, "mean_distance_m": 2.5}
     assert ("one push, 1000-2000 N", "a1_flat") not in table.index
+
+
+def test_how_it_falls_times_the_last_lean_and_widens_every_foot_outwards():
+    import numpy as np
+
+    script = load(ROOT / "experiments" / "student" / "how_it_falls.py")
+    dt = 1 / 60
+    # Leaning past 0.3 rad in the fall's direction since the sixth value: three steps before the end.
+    assert script.lean_seconds(np.array([0.0, 0.1, 0.35, 0.5, 0.2, 0.4, 0.8, 1.05]), dt) == 3 * dt
+    assert script.lean_seconds(np.array([0.0, 0.4, -0.2, -0.5, -1.1]), dt) == 2 * dt  # the other way
+    assert script.lean_seconds(np.array([0.5, 0.7, 1.2]), dt) == 3 * dt  # leaning from the start
+
+    class Constant:
+        env_settings = {"stance_widening": 0.0}
+
+        def reset(self):
+            pass
+
+        def act(self, observation):
+            return np.full(16, 0.95)
+
+    action = script.Widened(Constant(), 0.01).act(np.zeros(43))
+    # 1 cm is 0.1 of the y residual's range: -0.1 for the right legs (FR, RR: out is -y), +0.1 for the left, clipped
+    np.testing.assert_allclose(action[[1, 4, 7, 10]], [0.85, 1.0, 0.85, 1.0])
+    np.testing.assert_array_equal(np.delete(action, [1, 4, 7, 10]), np.full(12, 0.95))
