@@ -1,7 +1,7 @@
 """How the student falls on bumpy ground (issue 52's falls goal): over, sideways or on its nose, and on what
 slope of the ground under it.
 
-    python experiments/student/how_it_falls.py POLICY.npz [--episodes N] [--widen M] [--hard] \
+    python experiments/student/how_it_falls.py POLICY.npz [--episodes N] [--widen M] [--lower M] [--hard] \
         > results/student/how_it_falls/AGENT_widen_M.csv 2> results/student/how_it_falls/AGENT_widen_M.txt
 
 The policy walks N (default 5) episodes on each of 4 terrain seeds of the hand-made set's bumpy
@@ -13,8 +13,9 @@ PyBullet pitch is nose down), and the ground's own pitch and roll under the base
 as a mean over the last 0.5 s before the fall and at the step before it; and how long the body had leaned
 more than 0.3 rad that way when it fell (lean_s: time a policy had to catch it). A summary to stderr.
 With --hard, the hard set's 24 levels instead (its success beside: upright and at least 1 m).
-With --widen M, every foot's target is M metres further out sideways than the policy asks (its y residual
-shifted, then clipped to the residual's range as the env clips it): would a wider stance alone roll less?
+With --widen M, every foot's target is M metres further out sideways than the policy asks, and with --lower M
+M metres nearer its hip (the body that much lower): its y or z residual shifted, then clipped to the residual's
+range as the env clips it. Would a wider or lower stance alone fall less?
 """
 import argparse
 import math
@@ -60,19 +61,21 @@ class Pose:
         self.rows.append((roll, pitch, ground_roll, ground_pitch))
 
 
-class Widened:
-    """The policy with every foot's y target ``widen`` metres further out (action values 1, 4, 7, 10)."""
+class Shifted:
+    """The policy with every foot's target ``widen`` metres further out (action values 1, 4, 7, 10) and ``lower``
+    metres nearer its hip (values 2, 5, 8, 11)."""
 
-    def __init__(self, policy, widen: float):
-        self.policy, self.shift = policy, LEG_SIDE * widen / RESIDUAL_SCALE[1]
-        self.env_settings = policy.env_settings
+    def __init__(self, policy, *, widen: float = 0.0, lower: float = 0.0):
+        self.policy, self.env_settings = policy, policy.env_settings
+        self.widen, self.lower = LEG_SIDE * widen / RESIDUAL_SCALE[1], lower / RESIDUAL_SCALE[2]
 
     def reset(self) -> None:
         self.policy.reset()
 
     def act(self, observation: np.ndarray) -> np.ndarray:
         action = np.array(self.policy.act(observation), dtype=float)
-        action[1:12:3] = np.clip(action[1:12:3] + self.shift, -1.0, 1.0)
+        action[1:12:3] = np.clip(action[1:12:3] + self.widen, -1.0, 1.0)
+        action[2:12:3] = np.clip(action[2:12:3] + self.lower, -1.0, 1.0)
         return action
 
 
@@ -83,11 +86,11 @@ def lean_seconds(angle: np.ndarray, dt: float) -> float:
     return (len(angle) - 1 - (upright[-1] if len(upright) else -1)) * dt
 
 
-def main(policy_path: str, episodes: int, widen: float, hard: bool) -> None:
+def main(policy_path: str, episodes: int, widen: float, lower: float, hard: bool) -> None:
     params, stats, metadata = load_policy(policy_path)
     policy = GRUPolicy(params, Normalizer(stats), env_settings=env_settings_of(metadata))
-    if widen:
-        policy = Widened(policy, widen)
+    if widen or lower:
+        policy = Shifted(policy, widen=widen, lower=lower)
     env = A1TerrainEnv(randomize_friction=True)
     if hard:
         terrains = [("hard", t) for t in named_test_set("hard")]
@@ -142,6 +145,7 @@ if __name__ == "__main__":
     parser.add_argument("policy")
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--widen", type=float, default=0.0)
+    parser.add_argument("--lower", type=float, default=0.0)
     parser.add_argument("--hard", action="store_true")
     args = parser.parse_args()
-    main(args.policy, args.episodes, args.widen, args.hard)
+    main(args.policy, args.episodes, args.widen, args.lower, args.hard)

@@ -121,7 +121,7 @@ def test_hard_comparison_push_falls_sums_each_arm_and_band():
     assert ("one push, 1000-2000 N", "a1_flat") not in table.index
 
 
-def test_how_it_falls_times_the_last_lean_and_widens_every_foot_outwards():
+def test_how_it_falls_times_the_last_lean_and_shifts_every_foot_out_or_up():
     import numpy as np
 
     script = load(ROOT / "experiments" / "student" / "how_it_falls.py")
@@ -140,7 +140,10 @@ def test_how_it_falls_times_the_last_lean_and_widens_every_foot_outwards():
         def act(self, observation):
             return np.full(16, 0.95)
 
-    action = script.Widened(Constant(), 0.01).act(np.zeros(43))
+    action = script.Shifted(Constant(), widen=0.01).act(np.zeros(43))
     # 1 cm is 0.1 of the y residual's range: -0.1 for the right legs (FR, RR: out is -y), +0.1 for the left, clipped
     np.testing.assert_allclose(action[[1, 4, 7, 10]], [0.85, 1.0, 0.85, 1.0])
     np.testing.assert_array_equal(np.delete(action, [1, 4, 7, 10]), np.full(12, 0.95))
+    lowered = script.Shifted(Constant(), lower=-0.02).act(np.zeros(43))  # 2 cm higher: z down by 0.2
+    np.testing.assert_allclose(lowered[[2, 5, 8, 11]], np.full(4, 0.75))
+    np.testing.assert_array_equal(np.delete(lowered, [2, 5, 8, 11]), np.full(12, 0.95))
