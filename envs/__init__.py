@@ -14,6 +14,7 @@ from envs.observation import (
     PROPRIOCEPTIVE_SIZE,
     YAW_RATE_COMMAND_INDEX,
 )
+from envs.pmtg import RESIDUAL_SCALE, nominal_feet
 
 ENV_ID = "poet/A1Terrain-v0"
 if ENV_ID not in gymnasium.registry:
@@ -30,5 +31,7 @@ __all__ = [
     "OBSERVATION_SLICES",
     "OBSERVATION_VERSION",
     "PROPRIOCEPTIVE_SIZE",
+    "RESIDUAL_SCALE",
     "YAW_RATE_COMMAND_INDEX",
+    "nominal_feet",
 ]

@@ -26,14 +26,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from envs import A1TerrainEnv  # noqa: E402
-from envs.a1 import LEG_SIDE  # noqa: E402
-from envs.pmtg import RESIDUAL_SCALE  # noqa: E402
+from envs import RESIDUAL_SCALE, A1TerrainEnv, nominal_feet  # noqa: E402
+from poet.analysis.metrics import success  # noqa: E402
 from poet.learner.rollout import run_episode  # noqa: E402
-from poet.records.scores import success  # noqa: E402
-from policies.files import env_settings_of, load_policy  # noqa: E402
-from policies.network import GRUPolicy  # noqa: E402
-from policies.normalizer import Normalizer  # noqa: E402
+from policies import GRUPolicy, Normalizer, env_settings_of, load_policy  # noqa: E402
 from terrains import broad_test_set, default_test_set, named_test_set  # noqa: E402
 
 HALF_BASE_M, TERRAIN_SEEDS, LOOKBACK_STEPS = 0.2, 4, 30
@@ -67,7 +63,8 @@ class Shifted:
 
     def __init__(self, policy, *, widen: float = 0.0, lower: float = 0.0):
         self.policy, self.env_settings = policy, policy.env_settings
-        self.widen, self.lower = LEG_SIDE * widen / RESIDUAL_SCALE[1], lower / RESIDUAL_SCALE[2]
+        outward = np.sign(nominal_feet()[:, 1])  # each leg's side: -1 right, +1 left
+        self.widen, self.lower = outward * widen / RESIDUAL_SCALE[1], lower / RESIDUAL_SCALE[2]
 
     def reset(self) -> None:
         self.policy.reset()
