@@ -69,7 +69,7 @@ DONE
   # The stance's width (results/student/quick/stance_*) was measured after the study began: the student waits
   # for those runs' final tests, and takes the stance by hand if it won (README says so).
   local variant seed
-  for variant in stance_1cm stance_2cm; do for seed in 0 1 2; do
+  for variant in stance_1cm; do for seed in 0 1 2; do
     [ -f "$root/results/student/quick/$variant/seed_$seed/final_test.csv" ] \
       || { echo "the stance's runs ($variant, seed $seed) are not final-tested yet: no student yet" >&2; return 1; }
   done; done

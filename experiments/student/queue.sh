@@ -14,11 +14,13 @@ VARIANTS=gru_32 SEEDS="0 1 2" "$here/run.sh" lane 2
 "$here/../tuning/confirm.sh" baseline
 # The study's best so far (trial 25) on seeds 1 and 2, before the study ends (confirm.sh trial).
 "$here/../tuning/confirm.sh" trial 0025
-# The stance's width, 1 and 2 cm further out (how_it_falls.py: most falls on bumps are sideways), seeds 0-2, in two
-# lanes side by side: the fair comparison's student waits for them.
-VARIANTS="stance_1cm stance_2cm" SEEDS="0 1 2" "$here/run.sh" lane 1 &
-VARIANTS="stance_1cm stance_2cm" SEEDS="0 1 2" "$here/run.sh" lane 2 &
+# The stance's width, 1 cm further out (how_it_falls.py: most falls on bumps are sideways), seeds 0-2, in two lanes
+# side by side: the fair comparison's student waits for them. (2 cm did worse than 1 on both trained agents and
+# costs the init 58% of its flat distance: not trained.) Then the init's last phase again with the stance.
+VARIANTS=stance_1cm SEEDS="0 1 2" "$here/run.sh" lane 1 &
+VARIANTS=stance_1cm SEEDS="0 1 2" "$here/run.sh" lane 2 &
 wait
+"$here/pretrain_stance.sh"
 # The specialists again, each from the best walker of the hard comparison (levels at medium, seed 0), the control first.
 FROM=levels "$here/specialists.sh" hard_06 hard_14 hard_01 hard_02 hard_04
 # Issue 22's unfinished runs (results/plr_terrain_seeds: their checkpoints are in the tree): seeds 0 and 1 resume,

@@ -9,8 +9,8 @@
 # The GRU's size (gru_*) came later: those variants run from commit 9f2655c, whose settings are 6c13e7e's; the
 # foot contacts (foot_contacts) later still, from 743fa96, whose settings are 9f2655c's with foot_contacts added
 # (foot_contacts_prior_0_1, seed 0 only: from 8d902e8, the contacts' statistics starting at mean 0, variance 1).
-# The stance's width (stance_1cm, stance_2cm: each foot 1 or 2 cm further out sideways) from ef4dfdf, which added
-# the setting; its other settings resolve as 743fa96's (new keys at their defaults).
+# The stance's width (stance_1cm: each foot 1 cm further out sideways) from ef4dfdf, which added the setting; its
+# other settings resolve as 743fa96's (new keys at their defaults).
 . "$(dirname "$0")/../pinned_worktree.sh"
 pin_of() {  # the worktree a variant runs from, made if it is not there
   local commit=6c13e7e
