@@ -259,6 +259,7 @@ class A1TerrainEnv(gymnasium.Env):
                 self.stance_widening = self.tg.stance_widening
             raise EnvSettingsError(str(error)) from None
         self.stance_widening = self.tg.stance_widening
+        self.nominal_angles = inverse_kinematics(self.tg.nominal).ravel()  # the joints the robot starts on
 
     def _check_commands(self) -> None:
         check_command_settings(heading_gain=self.heading_gain, turn_probability=self.turn_probability,
@@ -295,7 +296,6 @@ class A1TerrainEnv(gymnasium.Env):
         self._set_observation_space()
         if self.stance_widening != self.tg.stance_widening:
             self._make_generators()
-            self.nominal_angles = inverse_kinematics(self.tg.nominal).ravel()
         self._check_commands()
 
     # ----------------------------------------------------------------- set-up
@@ -332,7 +332,6 @@ class A1TerrainEnv(gymnasium.Env):
         )
         self.base_mass = c.getDynamicsInfo(self.robot, -1)[0]
         self._cid = c._client  # raw pybullet calls in the hot loop skip bullet_client's per-call wrapper
-        self.nominal_angles = inverse_kinematics(self.tg.nominal).ravel()
         self._state_id = None
 
     def set_terrain(self, encoding, seed: int) -> None:

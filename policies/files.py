@@ -26,7 +26,7 @@ from envs.observation import (
     observation_size_of,
     observation_version_of,
 )
-from envs.pmtg import MAX_STANCE_WIDENING
+from envs.pmtg import MAX_STANCE_WIDENING, nominal_feet
 from policies.network import hidden_size_of, layout_as_json
 from policies.normalizer import RunningStats
 
@@ -152,9 +152,13 @@ def load_policy(path, *, observation_version: str | None = None) -> tuple[np.nda
     if not (np.all(np.isfinite(params)) and np.all(np.isfinite(arrays["obs_mean"])) and np.all(np.isfinite(arrays["obs_m2"]))):
         raise PolicyFileError(f"policy file {path} holds non-finite numbers")
     widening = metadata.get("stance_widening", 0.0)
-    if isinstance(widening, bool) or not isinstance(widening, (int, float)) or not abs(widening) <= MAX_STANCE_WIDENING:
+    try:
+        if isinstance(widening, bool) or not isinstance(widening, (int, float)):  # JSON: a number, not "0.01"
+            raise ValueError
+        nominal_feet(widening)  # the controller's own range check
+    except ValueError:
         raise PolicyFileError(f"policy file {path} has stance_widening {widening!r}: not a number in "
-                              f"[-{MAX_STANCE_WIDENING}, {MAX_STANCE_WIDENING}] m")
+                              f"[-{MAX_STANCE_WIDENING}, {MAX_STANCE_WIDENING}] m") from None
     stats = RunningStats(size, float(arrays["obs_count"]), arrays["obs_mean"], arrays["obs_m2"])
     return params.astype(np.float64), stats, metadata
 
